@@ -1,0 +1,58 @@
+//! Typed errors: every message names the field and the value at fault.
+
+use thiserror::Error;
+
+/// Everything that can go wrong when setting up or running a plan.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// A numeric or textual parameter is out of range, non-finite, or unknown.
+    #[error("{field} {expected}, got {value}")]
+    InvalidParameter {
+        field: String,
+        value: String,
+        expected: String,
+    },
+    /// A state the problem names (start, goal) is unusable.
+    #[error("{field} {reason}: {value}")]
+    InvalidState {
+        field: String,
+        value: String,
+        reason: String,
+    },
+    /// A planner name that is not one of ours.
+    #[error("planner must be one of rrt, b2u-rrt, mt-rrt, got {0:?}")]
+    UnknownPlanner(String),
+}
+
+/// Result alias for the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, expected: &str) -> Error {
+    Error::InvalidParameter {
+        field: field.to_string(),
+        value: value.to_string(),
+        expected: expected.to_string(),
+    }
+}
+
+/// Checks that `value` is finite and inside `[lo, hi]`.
+pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(invalid(
+            field,
+            value,
+            &format!("must be a finite number in [{lo}, {hi}]"),
+        ))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(field, value, "must be a finite number > 0"))
+    }
+}

@@ -1,0 +1,341 @@
+//! The unicycle robot: state, limits, footprint and exact constant-control arcs.
+
+use crate::error::{check_positive, check_range, invalid, Result};
+use nalgebra::{Isometry2, Point2, Vector2};
+use parry2d::shape::SharedShape;
+use std::f64::consts::PI;
+
+/// Unicycle state: position, heading, and the (v, omega) held on the edge that reached it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub v: f64,
+    pub omega: f64,
+}
+
+impl State {
+    pub fn new(x: f64, y: f64, theta: f64, v: f64, omega: f64) -> Self {
+        State {
+            x,
+            y,
+            theta,
+            v,
+            omega,
+        }
+    }
+
+    pub fn position(&self) -> [f64; 2] {
+        [self.x, self.y]
+    }
+
+    pub fn isometry(&self) -> Isometry2<f64> {
+        Isometry2::new(Vector2::new(self.x, self.y), self.theta)
+    }
+}
+
+/// Wraps an angle to (-pi, pi].
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    let mut r = a % (2.0 * PI);
+    if r > PI {
+        r -= 2.0 * PI;
+    } else if r <= -PI {
+        r += 2.0 * PI;
+    }
+    r
+}
+
+/// sin(u)/u, stable near zero.
+#[inline]
+fn sinc(u: f64) -> f64 {
+    if u.abs() < 1e-4 {
+        1.0 - u * u / 6.0
+    } else {
+        u.sin() / u
+    }
+}
+
+/// Holds (v, omega) for time `t` from `s`: the exact arc (a line when omega = 0).
+///
+/// Uses the chord form (length v·t·sinc(omega·t/2) along theta + omega·t/2), which
+/// is exact and has no 1/omega blow-up.
+#[inline]
+pub fn propagate(s: &State, v: f64, omega: f64, t: f64) -> State {
+    let half = 0.5 * omega * t;
+    let chord = v * t * sinc(half);
+    let mid = s.theta + half;
+    State {
+        x: s.x + chord * mid.cos(),
+        y: s.y + chord * mid.sin(),
+        theta: wrap_angle(s.theta + omega * t),
+        v,
+        omega,
+    }
+}
+
+/// The robot's body outline, in the body frame (x forward, centred at the origin).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Footprint {
+    Disk {
+        radius: f64,
+    },
+    /// `length` along the heading, `width` across it, centred on the robot origin.
+    Rectangle {
+        length: f64,
+        width: f64,
+    },
+    /// A convex polygon, counter-clockwise or clockwise, in the body frame.
+    Polygon {
+        vertices: Vec<[f64; 2]>,
+    },
+}
+
+/// Velocity and acceleration limits plus the time step of one edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    pub v_min: f64,
+    pub v_max: f64,
+    pub omega_max: f64,
+    pub a_v: f64,
+    pub a_omega: f64,
+    pub dt: f64,
+}
+
+/// A unicycle robot: limits and a parry footprint that turns with the heading.
+#[derive(Clone)]
+pub struct Robot {
+    pub limits: Limits,
+    pub footprint: Footprint,
+    shape: SharedShape,
+    bounding_radius: f64,
+}
+
+impl std::fmt::Debug for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Robot")
+            .field("limits", &self.limits)
+            .field("footprint", &self.footprint)
+            .finish()
+    }
+}
+
+impl Robot {
+    /// Validates the limits and builds the footprint shape.
+    pub fn new(footprint: Footprint, limits: Limits) -> Result<Robot> {
+        let l = limits;
+        check_range("robot.v_min", l.v_min, -1e12, 1e12)?;
+        check_range("robot.v_max", l.v_max, -1e12, 1e12)?;
+        if l.v_max <= l.v_min {
+            return Err(invalid(
+                "robot.v_max",
+                l.v_max,
+                &format!("must be greater than robot.v_min = {}", l.v_min),
+            ));
+        }
+        check_range("robot.omega_max", l.omega_max, 0.0, 1e12)?;
+        check_positive("robot.a_v", l.a_v)?;
+        check_range("robot.a_omega", l.a_omega, 0.0, 1e12)?;
+        check_positive("robot.dt", l.dt)?;
+        let (shape, bounding_radius) = match &footprint {
+            Footprint::Disk { radius } => {
+                let r = check_positive("robot.footprint.radius", *radius)?;
+                (SharedShape::ball(r), r)
+            }
+            Footprint::Rectangle { length, width } => {
+                let hl = 0.5 * check_positive("robot.footprint.length", *length)?;
+                let hw = 0.5 * check_positive("robot.footprint.width", *width)?;
+                (SharedShape::cuboid(hl, hw), hl.hypot(hw))
+            }
+            Footprint::Polygon { vertices } => {
+                let pts: Vec<Point2<f64>> =
+                    vertices.iter().map(|p| Point2::new(p[0], p[1])).collect();
+                if pts.len() < 3 || pts.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
+                    return Err(invalid(
+                        "robot.footprint.vertices",
+                        format!("{vertices:?}"),
+                        "must be at least 3 finite [x, y] points",
+                    ));
+                }
+                let pts = counter_clockwise_convex(pts).ok_or_else(|| {
+                    invalid(
+                        "robot.footprint.vertices",
+                        format!("{vertices:?}"),
+                        "must form a convex polygon with non-zero area, in order",
+                    )
+                })?;
+                let shape = SharedShape::convex_polyline(pts.clone()).ok_or_else(|| {
+                    invalid(
+                        "robot.footprint.vertices",
+                        format!("{vertices:?}"),
+                        "must form a convex polygon with non-zero area, in order",
+                    )
+                })?;
+                let r = pts.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+                (shape, r)
+            }
+        };
+        Ok(Robot {
+            limits,
+            footprint,
+            shape,
+            bounding_radius,
+        })
+    }
+
+    /// The parry shape of the footprint in the body frame.
+    pub fn shape(&self) -> &SharedShape {
+        &self.shape
+    }
+
+    /// Distance from the robot origin to the farthest footprint point.
+    pub fn bounding_radius(&self) -> f64 {
+        self.bounding_radius
+    }
+
+    /// True when (v, omega) lies inside the velocity limits.
+    pub fn within_limits(&self, v: f64, omega: f64) -> bool {
+        let l = &self.limits;
+        v >= l.v_min && v <= l.v_max && omega.abs() <= l.omega_max
+    }
+
+    /// The reachable (v, omega) window after one time step from (v, omega): the
+    /// acceleration bounds clipped to the velocity limits.
+    pub fn control_window(&self, v: f64, omega: f64) -> ([f64; 2], [f64; 2]) {
+        let l = &self.limits;
+        let dv = l.a_v * l.dt;
+        let dw = l.a_omega * l.dt;
+        let v_lo = (v - dv).max(l.v_min);
+        let v_hi = (v + dv).min(l.v_max);
+        let w_lo = (omega - dw).max(-l.omega_max);
+        let w_hi = (omega + dw).min(l.omega_max);
+        // A state outside the limits still gets a non-empty window, nearest the limits.
+        (
+            [v_lo.min(v_hi), v_hi.max(v_lo)],
+            [w_lo.min(w_hi), w_hi.max(w_lo)],
+        )
+    }
+}
+
+/// Returns the vertices counter-clockwise if they form a strictly convex polygon.
+fn counter_clockwise_convex(mut pts: Vec<Point2<f64>>) -> Option<Vec<Point2<f64>>> {
+    let n = pts.len();
+    let cross = |i: usize| {
+        let a = pts[i];
+        let b = pts[(i + 1) % n];
+        let c = pts[(i + 2) % n];
+        (b - a).perp(&(c - b))
+    };
+    let signs: Vec<f64> = (0..n).map(cross).collect();
+    let all_pos = signs.iter().all(|&c| c > 0.0);
+    let all_neg = signs.iter().all(|&c| c < 0.0);
+    if all_neg {
+        pts.reverse();
+    }
+    (all_pos || all_neg).then_some(pts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fine forward-Euler integration of the unicycle as the reference.
+    fn integrate(s: &State, v: f64, w: f64, t: f64) -> State {
+        let n = 200_000;
+        let h = t / n as f64;
+        let (mut x, mut y, mut th) = (s.x, s.y, s.theta);
+        for _ in 0..n {
+            // midpoint rule: second order, plenty at this step count
+            let tm = th + 0.5 * w * h;
+            x += v * tm.cos() * h;
+            y += v * tm.sin() * h;
+            th += w * h;
+        }
+        State::new(x, y, wrap_angle(th), v, w)
+    }
+
+    #[test]
+    fn arc_matches_fine_integration() {
+        let s = State::new(3.0, -2.0, 0.7, 0.0, 0.0);
+        for &(v, w, t) in &[
+            (5.0, 0.0, 0.5),
+            (5.0, 1.3, 0.5),
+            (-2.0, -0.9, 1.0),
+            (8.0, 1e-7, 0.5),
+            (0.0, 2.0, 0.5),
+        ] {
+            let a = propagate(&s, v, w, t);
+            let b = integrate(&s, v, w, t);
+            assert!((a.x - b.x).abs() < 1e-8, "x {a:?} {b:?}");
+            assert!((a.y - b.y).abs() < 1e-8, "y {a:?} {b:?}");
+            assert!(wrap_angle(a.theta - b.theta).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn full_circle_returns_home() {
+        let s = State::new(1.0, 1.0, 0.3, 0.0, 0.0);
+        let w = 1.0;
+        let e = propagate(&s, 2.0, w, 2.0 * PI / w);
+        assert!((e.x - 1.0).abs() < 1e-12 && (e.y - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_is_half_open() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.5 - 4.0 * PI) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn window_clips_to_limits() {
+        let lim = Limits {
+            v_min: 0.0,
+            v_max: 20.0,
+            omega_max: 1.5,
+            a_v: 20.0,
+            a_omega: 3.0,
+            dt: 0.5,
+        };
+        let r = Robot::new(Footprint::Disk { radius: 4.0 }, lim).unwrap();
+        let (v, w) = r.control_window(5.0, 1.0);
+        assert_eq!(v, [0.0, 15.0]);
+        assert_eq!(w, [-0.5, 1.5]);
+    }
+
+    #[test]
+    fn bad_limits_name_the_field() {
+        let lim = Limits {
+            v_min: 0.0,
+            v_max: 20.0,
+            omega_max: 1.5,
+            a_v: -1.0,
+            a_omega: 3.0,
+            dt: 0.5,
+        };
+        let e = Robot::new(Footprint::Disk { radius: 4.0 }, lim)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("robot.a_v") && e.contains("-1"), "{e}");
+        let lim = Limits {
+            a_v: 1.0,
+            dt: f64::NAN,
+            ..lim
+        };
+        let e = Robot::new(Footprint::Disk { radius: 4.0 }, lim)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("robot.dt") && e.contains("NaN"), "{e}");
+        let e = Robot::new(
+            Footprint::Polygon {
+                vertices: vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]],
+            },
+            Limits { dt: 0.5, ..lim },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("robot.footprint.vertices"), "{e}");
+    }
+}

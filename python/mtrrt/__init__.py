@@ -1,0 +1,1 @@
+"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core."""
