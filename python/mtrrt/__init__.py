@@ -1,1 +1,27 @@
-"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core."""
+"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core.
+
+    >>> import mtrrt
+    >>> problem = mtrrt.load_problem("maps/maze.png")
+    >>> result = mtrrt.plan(problem, planner="mt-rrt", seed=1)
+"""
+
+from mtrrt.maps import MapData, MapError, load_map, load_scen
+from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan
+from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+
+__all__ = [
+    "PLANNERS",
+    "Footprint",
+    "MapData",
+    "MapError",
+    "Problem",
+    "ProblemError",
+    "Result",
+    "Robot",
+    "Tree",
+    "default_parameters",
+    "load_map",
+    "load_problem",
+    "load_scen",
+    "plan",
+]

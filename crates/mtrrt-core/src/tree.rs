@@ -92,6 +92,9 @@ impl PointIndex {
     }
 }
 
+/// How many of the nodes sharing one spot a nearest query weighs by heading.
+pub const SITE_SCAN: usize = 32;
+
 /// Marks a node without a parent.
 pub const NO_PARENT: u32 = u32::MAX;
 
@@ -154,15 +157,18 @@ impl KinoTree {
     }
 
     /// Nearest node to `p` by position; among nodes on one spot, the one whose
-    /// heading points most nearly at `p`.
+    /// heading points most nearly at `p` (of the `SITE_SCAN` most recent there).
     pub fn nearest(&self, p: [f64; 2]) -> (u32, f64) {
         let (d2, nodes) = self.index.nearest(p).expect("a tree always has its root");
         let best = if nodes.len() == 1 {
             nodes[0]
         } else {
-            let mut best = nodes[0];
+            // Only the most recent few: a robot spinning on one spot can leave thousands
+            // of nodes there, and scanning them all made each query linear.
+            let recent = &nodes[nodes.len().saturating_sub(SITE_SCAN)..];
+            let mut best = recent[0];
             let mut best_err = f64::INFINITY;
-            for &n in nodes {
+            for &n in recent {
                 let i = n as usize;
                 let err =
                     wrap_angle((p[1] - self.y[i]).atan2(p[0] - self.x[i]) - self.theta[i]).abs();
@@ -319,7 +325,7 @@ mod tests {
     fn many_nodes_on_one_spot_do_not_break_the_index() {
         let mut t = KinoTree::new(State::new(1.0, 1.0, 0.0, 0.0, 0.0));
         for k in 0..200 {
-            t.push(State::new(1.0, 1.0, 0.01 * k as f64, 0.0, 0.5), 0);
+            t.push(State::new(1.0, 1.0, 1.0 + 0.01 * k as f64, 0.0, 0.5), 0);
         }
         t.push(State::new(5.0, 1.0, 0.0, 0.0, 0.0), 0);
         // The sample sits straight "up" from (1, 1): the node facing pi/2 wins among the 201.

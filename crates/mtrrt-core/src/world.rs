@@ -464,7 +464,7 @@ mod tests {
             });
             let checked = w.motion_free(&r, &s, v, om, 0.5);
             // Never optimistic; conservative only within sampling resolution.
-            assert!(!(checked && !sampled_free), "optimistic at {s:?}");
+            assert!(!checked || sampled_free, "optimistic at {s:?}");
             if checked != sampled_free {
                 disagreements += 1;
             }

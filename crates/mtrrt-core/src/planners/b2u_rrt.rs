@@ -13,7 +13,7 @@
 use super::{Planner, Search};
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::sampling::Gmm;
-use crate::tree::{Forest, KinoTree, NO_PARENT};
+use crate::tree::{Forest, KinoTree};
 use rand::Rng;
 
 /// The bidirectional-to-unidirectional baseline.
@@ -72,34 +72,27 @@ impl Planner for B2uRrt {
             }
         }
 
-        // Unidirectional phase: follow the goal tree's branch from the meeting node.
+        // Unidirectional phase: the goal tree's nodes become an equal-weight GMM.
         let switched_at = search.stats.iterations;
-        if let (None, Some(m)) = (goal, meeting) {
-            let mut branch = Vec::new();
-            let mut c = m;
-            while c != NO_PARENT {
-                branch.push(goal_tree.position(c));
-                c = goal_tree.parent[c as usize];
-            }
-            let sigma = [search.params.gmm_sigma_x, search.params.gmm_sigma_y];
-            let mut cursor = 0usize;
+        if let (None, Some(_)) = (goal, meeting) {
+            let means: Vec<[f64; 2]> = goal_tree
+                .nodes(gt)
+                .iter()
+                .map(|&n| goal_tree.position(n))
+                .collect();
+            let gmm = Gmm::new(
+                means,
+                [search.params.gmm_sigma_x, search.params.gmm_sigma_y],
+            );
             while goal.is_none() && search.next_iteration() {
                 let x = if search.rng.random::<f64>() < search.params.heuristic_probability {
-                    Gmm::new(vec![branch[cursor]], sigma).sample(&mut search.rng)
+                    gmm.sample(&mut search.rng)
                 } else {
                     search.sample()
                 };
                 if let Some(n) = search.extend(&mut start, x) {
-                    let s = start.state(n);
-                    if search.in_goal(&s) {
+                    if search.in_goal(&start.state(n)) {
                         goal = Some(n);
-                        break;
-                    }
-                    // Move the target past every branch node the tree now reaches.
-                    for (j, b) in branch.iter().enumerate().skip(cursor) {
-                        if (s.x - b[0]).hypot(s.y - b[1]) < lambda {
-                            cursor = (j + 1).min(branch.len() - 1);
-                        }
                     }
                 }
             }

@@ -109,7 +109,7 @@ impl<'p, 'c> Search<'p, 'c> {
         }
         // The clock and the cancel hook are polled every 64 samples: cheap enough
         // to be invisible, frequent enough to stop within microseconds.
-        if self.stats.iterations % 64 == 0 {
+        if self.stats.iterations.is_multiple_of(64) {
             if Instant::now() >= self.deadline {
                 self.stopped = Some(Status::TimeLimit);
                 return false;
