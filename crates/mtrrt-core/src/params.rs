@@ -64,7 +64,7 @@ impl Default for PlannerParams {
             gmm_sigma_y: 5.0,
             gmm_selection: GmmSelection::Random,
             initial_trees: 20,
-            guided_extensions: 30,
+            guided_extensions: 100,
             goal_tree_step: 0.0,
             heuristic_probability: 0.8,
         }
@@ -141,7 +141,7 @@ pub const PARAMS: &[(&str, &str, &str)] = &[
     (
         "guided_extensions",
         "mt-rrt",
-        "GMM-guided Extend calls a contact with a heuristic tree buys; default 30",
+        "GMM-guided Extend calls a contact with a heuristic tree buys; default 100",
     ),
     (
         "goal_tree_step",

@@ -1,0 +1,5 @@
+import sys
+
+from mtrrt.cli import main
+
+sys.exit(main())

@@ -1,0 +1,127 @@
+"""Plots in the style of the paper's Fig. 2: map, trees, path in red, start and goal."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from mtrrt.maps import MapData
+
+# The paper's colours: rooted tree orange, heuristic (and goal) trees blue, path red.
+TREE_COLOURS = {"rooted": "#f28e2b", "heuristic": "#1f77b4", "goal": "#1f77b4"}
+PATH_COLOUR = "#d62728"
+START_COLOUR = "#d62728"
+GOAL_COLOUR = "#2ca02c"
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    if os.environ.get("MPLBACKEND") is None:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def draw_map(ax: Any, map_data: MapData) -> None:
+    """Obstacles black on white, in world coordinates (y up)."""
+    from matplotlib.patches import Circle, Polygon, Rectangle
+
+    xmin, ymin, xmax, ymax = map_data.bounds
+    if map_data.occupancy is not None:
+        rows, cols = map_data.occupancy.shape
+        ox, oy = map_data.origin
+        res = map_data.resolution
+        ax.imshow(
+            map_data.occupancy,
+            cmap="gray_r",
+            vmin=0,
+            vmax=1,
+            origin="upper",
+            extent=(ox, ox + cols * res, oy, oy + rows * res),
+            interpolation="nearest",
+        )
+    for x0, y0, x1, y1 in map_data.rectangles:
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color="black"))
+    for cx, cy, r in map_data.circles:
+        ax.add_patch(Circle((cx, cy), r, color="black"))
+    for poly in map_data.polygons:
+        ax.add_patch(Polygon(poly, closed=True, color="black"))
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def arc_points(path: np.ndarray, controls: np.ndarray, steps: int = 8) -> np.ndarray:
+    """Points along each constant-(v, omega) arc of a path, for drawing."""
+    if len(path) == 0:
+        return np.zeros((0, 2))
+    out = [path[0, :2]]
+    for state, (v, omega, duration) in zip(path[:-1], controls, strict=True):
+        t = np.linspace(0.0, duration, steps + 1)[1:]
+        half = 0.5 * omega * t
+        sinc = np.sinc(half / np.pi)  # numpy's sinc is sin(pi x) / (pi x)
+        chord = v * t * sinc
+        mid = state[2] + half
+        out.extend(np.column_stack([state[0] + chord * np.cos(mid), state[1] + chord * np.sin(mid)]))
+    return np.asarray(out)
+
+
+def draw_trees(ax: Any, trees: Iterable[Any], linewidth: float = 0.4) -> None:
+    """Tree edges as straight chords, coloured by role."""
+    from matplotlib.collections import LineCollection
+
+    for tree in trees:
+        nodes = np.asarray(tree.nodes)
+        parents = np.asarray(tree.parents)
+        child = np.flatnonzero(parents >= 0)
+        if len(child) == 0:
+            ax.plot(nodes[:, 0], nodes[:, 1], ".", ms=1.5, color=TREE_COLOURS.get(tree.kind, "gray"))
+            continue
+        segments = np.stack([nodes[parents[child], :2], nodes[child, :2]], axis=1)
+        ax.add_collection(LineCollection(segments, colors=TREE_COLOURS.get(tree.kind, "gray"), linewidths=linewidth))
+
+
+def draw_result(ax: Any, problem: Any, result: Any, title: str | None = None) -> None:
+    """Map, trees, path, start and goal on one axes."""
+    from matplotlib.patches import Circle
+
+    draw_map(ax, problem.map)
+    draw_trees(ax, result.trees)
+    if result.solved:
+        pts = arc_points(result.path, result.controls)
+        ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLOUR, linewidth=1.6)
+    if problem.goal is not None:
+        ax.add_patch(Circle(problem.goal, problem.goal_radius, color=GOAL_COLOUR, alpha=0.5))
+        ax.plot(*problem.goal, "o", color=GOAL_COLOUR, ms=5)
+    if problem.start is not None:
+        ax.plot(problem.start[0], problem.start[1], "o", color=START_COLOUR, ms=5)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def plot_result(problem: Any, result: Any, file: str | os.PathLike[str] | None = None, title: str | None = None) -> Any:
+    """A Fig. 2-style figure of one result; saved to `file` when given. Returns the figure."""
+    plt = _pyplot()
+    xmin, ymin, xmax, ymax = problem.map.bounds
+    aspect = (ymax - ymin) / (xmax - xmin)
+    fig, ax = plt.subplots(figsize=(6.0, 6.0 * aspect + 0.4))
+    if title is None:
+        s = result.stats
+        title = (
+            f"{result.planner}, seed {result.seed}: "
+            + (f"{s['time_s'] * 1e3:.1f} ms, length {s['trajectory_length']:.0f}" if result.solved else result.status)
+            + f", {int(s['invalid_connections'])} invalid"
+        )
+    draw_result(ax, problem, result, title)
+    fig.tight_layout()
+    if file is not None:
+        fig.savefig(file, dpi=150)
+        plt.close(fig)
+    return fig
