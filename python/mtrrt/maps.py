@@ -1,0 +1,521 @@
+"""Map loading: raster images, ROS map_server YAML, MovingAI .map/.scen and vector scenes.
+
+Every loader returns a `MapData` in map units with the ROS map_server convention
+(docs/INTERFACES.md): the origin is the world position of the bottom-left corner,
+y points up, and occupancy row 0 is the TOP line of the image.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from dataclasses import dataclass
+from numbers import Real
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from PIL import Image
+
+__all__ = [
+    "MapData",
+    "MapError",
+    "Scenario",
+    "load_map",
+    "load_scen",
+    "scenario_to_world",
+]
+
+IMAGE_SUFFIXES = (".png", ".pgm", ".ppm", ".pbm", ".pnm", ".bmp", ".jpg", ".jpeg")
+
+# ROS map_server defaults, used for an image without a YAML file.
+ROS_OCCUPIED_THRESH = 0.65
+ROS_FREE_THRESH = 0.196
+
+MOVINGAI_FREE = frozenset(".GS")
+# W (water) is only passable for water-going agents in MovingAI; a ground robot treats it
+# as an obstacle, like T (trees), @ and O (out of bounds).
+MOVINGAI_BLOCKED = frozenset("@OTW")
+
+ROS_KEYS = frozenset(
+    {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode", "unknown"}
+)
+VECTOR_KEYS = frozenset({"bounds", "shapes"})
+
+PathLike = str | os.PathLike[str]
+
+
+class MapError(ValueError):
+    """A map or scenario file is missing, malformed or has a bad value (the message names both)."""
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads `1e-3` as a float (YAML 1.2), as ROS's yaml-cpp does."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)[eE][-+]?\d+$"),
+    list("-+0123456789."),
+)
+
+
+def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
+    """Parse a YAML or JSON file whose top level must be a mapping (shared with mtrrt.problem)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"file not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"cannot read {path}: {exc}") from None
+    try:
+        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, Loader=_Loader)
+    except (json.JSONDecodeError, yaml.YAMLError) as exc:
+        raise error(f"invalid {path.suffix[1:].upper()} in {path}: {exc}") from None
+    if not isinstance(data, dict):
+        raise error(f"top level must be a mapping, got {type(data).__name__} in {path}")
+    return data
+
+
+def _is_number(value: object) -> bool:
+    """A real number that is not a bool (YAML `true` must not pass as 1)."""
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def _finite_number(value: object, field: str, where: str, *, positive: bool = False) -> float:
+    if _is_number(value) and math.isfinite(float(value)) and (not positive or float(value) > 0):
+        return float(value)
+    need = "a finite number > 0" if positive else "a finite number"
+    raise MapError(f"{field} must be {need}, got {value!r}{where}")
+
+
+def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float, ...]:
+    if (
+        isinstance(value, (list, tuple))
+        and len(value) == n
+        and all(_is_number(v) and math.isfinite(float(v)) for v in value)
+    ):
+        return tuple(float(v) for v in value)
+    raise MapError(f"{field} must be a list of {n} finite numbers, got {value!r}{where}")
+
+
+def _convex_ccw(
+    vertices: object, field: str, where: str = "", error: type[ValueError] = MapError
+) -> np.ndarray:
+    """Validate a convex, non-degenerate polygon and return it counter-clockwise as (K, 2).
+
+    Strictly convex: collinear or repeated vertices are rejected, so every edge has a
+    well-defined outward normal (separating-axis tests rely on it).
+    """
+    try:
+        poly = np.array(vertices, dtype=np.float64)
+    except (TypeError, ValueError):
+        poly = np.empty((0,))
+    if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
+        raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
+    edges = np.roll(poly, -1, axis=0) - poly
+    following = np.roll(edges, -1, axis=0)
+    cross = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
+    scale = float(np.max(np.abs(poly))) or 1.0
+    if np.any(np.abs(cross) <= 1e-12 * scale * scale):
+        raise error(f"{field} is degenerate (repeated or collinear vertices): {vertices!r}{where}")
+    if not (np.all(cross > 0) or np.all(cross < 0)):
+        raise error(f"{field} is not convex: {vertices!r}{where}")
+    # Same-sign turns can still wind twice (a pentagram); a simple convex polygon turns once.
+    turning = np.arctan2(cross, np.einsum("ij,ij->i", edges, following)).sum()
+    if abs(abs(turning) - 2 * math.pi) > 1e-6:
+        raise error(f"{field} is not convex (self-intersecting): {vertices!r}{where}")
+    return poly if cross[0] > 0 else poly[::-1].copy()
+
+
+def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field: str) -> np.ndarray:
+    arr = np.array(value, dtype=dtype)
+    if arr.size == 0 and shape_tail:
+        arr = arr.reshape((0, *shape_tail))
+    if arr.shape[1:] != shape_tail:
+        raise MapError(f"{field} must have shape (N, {', '.join(map(str, shape_tail))}), got {arr.shape}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class MapData:
+    """A map in world units (see module docstring). Arrays are read-only; equality is identity."""
+
+    source: str
+    resolution: float
+    origin: tuple[float, float]
+    width: float
+    height: float
+    occupancy: np.ndarray | None
+    rectangles: np.ndarray
+    circles: np.ndarray
+    polygons: tuple[np.ndarray, ...]
+    rule: str
+
+    def __post_init__(self) -> None:
+        where = f" in {self.source}" if self.source else ""
+        set_ = object.__setattr__  # frozen: normalise the fields once, here
+        set_(self, "resolution", _finite_number(self.resolution, "resolution", where, positive=True))
+        set_(self, "origin", _finite_vector(self.origin, 2, "origin", where))
+        set_(self, "width", _finite_number(self.width, "width", where, positive=True))
+        set_(self, "height", _finite_number(self.height, "height", where, positive=True))
+        if self.occupancy is not None:
+            occ = np.array(self.occupancy, dtype=bool)
+            if occ.ndim != 2 or occ.size == 0:
+                raise MapError(f"occupancy must be a non-empty 2-D array, got shape {occ.shape}{where}")
+            rows, cols = occ.shape
+            if not (math.isclose(self.width, cols * self.resolution) and math.isclose(self.height, rows * self.resolution)):
+                raise MapError(
+                    f"width x height must be cols x rows times the resolution, {cols * self.resolution:g} x "
+                    f"{rows * self.resolution:g}, got {self.width:g} x {self.height:g}{where}"
+                )
+            occ.setflags(write=False)
+            set_(self, "occupancy", occ)
+        rects = _frozen_array(self.rectangles, np.float64, (4,), "rectangles")
+        if not np.isfinite(rects).all() or np.any(rects[:, 2:] <= rects[:, :2]):
+            raise MapError(f"rectangles must be finite with xmax > xmin and ymax > ymin{where}")
+        circles = _frozen_array(self.circles, np.float64, (3,), "circles")
+        if not np.isfinite(circles).all() or np.any(circles[:, 2] <= 0):
+            raise MapError(f"circles must be finite with radius > 0{where}")
+        polys = tuple(_convex_ccw(p, f"polygons[{i}]", where) for i, p in enumerate(self.polygons))
+        for p in polys:
+            p.setflags(write=False)
+        set_(self, "rectangles", rects)
+        set_(self, "circles", circles)
+        set_(self, "polygons", polys)
+
+    @classmethod
+    def from_occupancy(
+        cls,
+        occupancy: np.ndarray,
+        resolution: float = 1.0,
+        origin: tuple[float, float] = (0.0, 0.0),
+        source: str = "",
+        rule: str = "boolean grid, True = obstacle",
+    ) -> MapData:
+        """A raster map; `occupancy` is bool (rows, cols) with row 0 the top line."""
+        shape = np.shape(occupancy)
+        if len(shape) != 2 or 0 in shape:
+            raise MapError(f"empty map: occupancy must be a non-empty 2-D array, got shape {shape}")
+        rows, cols = shape
+        return cls(
+            source, resolution, origin, cols * resolution, rows * resolution, occupancy,
+            np.empty((0, 4)), np.empty((0, 3)), (), rule,
+        )
+
+    @classmethod
+    def from_shapes(
+        cls,
+        bounds: tuple[float, float, float, float],
+        rectangles: object = (),
+        circles: object = (),
+        polygons: tuple[object, ...] = (),
+        source: str = "",
+    ) -> MapData:
+        """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax)."""
+        xmin, ymin, xmax, ymax = bounds
+        return cls(
+            source, 1.0, (xmin, ymin), xmax - xmin, ymax - ymin, None,
+            np.asarray(rectangles, dtype=np.float64), np.asarray(circles, dtype=np.float64),
+            tuple(polygons), "vector shapes (rectangles, circles, convex polygons) are obstacles",
+        )
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) in world units; everything outside is an obstacle."""
+        ox, oy = self.origin
+        return (ox, oy, ox + self.width, oy + self.height)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {
+            "source": self.source,
+            "width": self.width,
+            "height": self.height,
+            "resolution": self.resolution,
+            "origin": list(self.origin),
+            "rule": self.rule,
+        }
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One MovingAI .scen line; coordinates are (column, row) with row 0 at the top."""
+
+    bucket: int
+    map: str
+    width: int
+    height: int
+    start_x: int
+    start_y: int
+    goal_x: int
+    goal_y: int
+    optimal_length: float
+
+
+def load_map(path: PathLike) -> MapData:
+    """Load a map by its extension (.png .pgm .ppm .bmp .jpg, ROS/vector .yaml, .json, .map)."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix in IMAGE_SUFFIXES:
+        return _load_image_map(p, str(p), negate=False, occupied_thresh=ROS_OCCUPIED_THRESH,
+                               free_thresh=ROS_FREE_THRESH, mode="trinary", unknown_free=False,
+                               resolution=1.0, origin=(0.0, 0.0))
+    if suffix == ".map":
+        return _load_movingai(p)
+    if suffix in (".yaml", ".yml", ".json"):
+        data = _read_mapping(p, MapError)
+        if "shapes" in data:
+            return _load_vector(p, data)
+        if "image" in data:
+            return _load_ros_yaml(p, data)
+        if "map" in data:
+            raise MapError(f"{p} is a problem file (it has 'map:'); load it with mtrrt.problem.load_problem")
+        raise MapError(f"{p} is neither a ROS map YAML (needs 'image:') nor a vector scene (needs 'shapes:')")
+    if not p.exists():
+        raise MapError(f"file not found: {p}")
+    raise MapError(
+        f"unknown map extension {p.suffix!r} of {p}; expected one of "
+        f"{', '.join(IMAGE_SUFFIXES)}, .yaml, .yml, .json, .map"
+    )
+
+
+def _load_ros_yaml(path: Path, data: dict[str, Any]) -> MapData:
+    where = f" in {path}"
+    unknown_keys = sorted(set(data) - ROS_KEYS)
+    if unknown_keys:
+        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
+    for key in ("image", "resolution", "origin"):
+        if key not in data:
+            raise MapError(f"missing required key {key!r}{where}")
+    image = data["image"]
+    if not isinstance(image, str) or not image:
+        raise MapError(f"image must be a file name, got {image!r}{where}")
+    resolution = _finite_number(data["resolution"], "resolution", where, positive=True)
+    origin = data["origin"]
+    if not isinstance(origin, (list, tuple)) or len(origin) not in (2, 3):
+        raise MapError(f"origin must be [x, y, yaw] of finite numbers, got {origin!r}{where}")
+    ox, oy, *yaw = _finite_vector(origin, len(origin), "origin", where)
+    if yaw and yaw[0] != 0.0:
+        raise MapError(f"origin yaw must be 0 (rotated map origins are unsupported), got {yaw[0]!r}{where}")
+    negate = data.get("negate", 0)
+    if negate not in (0, 1) or not isinstance(negate, (int, bool)):
+        raise MapError(f"negate must be 0 or 1, got {negate!r}{where}")
+    occ_th = data.get("occupied_thresh", ROS_OCCUPIED_THRESH)
+    free_th = data.get("free_thresh", ROS_FREE_THRESH)
+    for key, value in (("occupied_thresh", occ_th), ("free_thresh", free_th)):
+        if not (_is_number(value) and 0.0 <= float(value) <= 1.0):
+            raise MapError(f"{key} must be a number in [0, 1], got {value!r}{where}")
+    if float(free_th) > float(occ_th):
+        raise MapError(f"free_thresh must be <= occupied_thresh, got {free_th!r} > {occ_th!r}{where}")
+    mode = data.get("mode", "trinary")
+    if mode not in ("trinary", "scale", "raw"):
+        raise MapError(f"mode must be trinary, scale or raw, got {mode!r}{where}")
+    unknown = data.get("unknown", "obstacle")
+    if unknown not in ("obstacle", "free"):
+        raise MapError(f"unknown must be obstacle or free, got {unknown!r}{where}")
+    image_path = Path(image) if Path(image).is_absolute() else path.parent / image
+    return _load_image_map(image_path, str(path), negate=bool(negate), occupied_thresh=float(occ_th),
+                           free_thresh=float(free_th), mode=mode, unknown_free=unknown == "free",
+                           resolution=resolution, origin=(ox, oy))
+
+
+def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
+    """Grayscale values as float and their full-scale value (255, or 65535 for 16-bit images).
+
+    Colour is reduced to luminance (Pillow's ITU-R 601-2 "L"), not ROS's channel mean; an
+    alpha channel is ignored, so a transparent pixel counts by its colour alone.
+    """
+    of = f" (the image of {source})" if source != str(path) else ""
+    if not path.exists():
+        raise MapError(f"image file not found: {path}{of}")
+    try:
+        with Image.open(path) as img:
+            img.load()
+            if img.mode in ("I", "I;16", "I;16B", "I;16L", "I;16N"):
+                values, full = np.asarray(img, dtype=np.float64), 65535.0
+            elif img.mode == "F":
+                raise MapError(f"floating-point images are unsupported: {path}{of}")
+            else:
+                values, full = np.asarray(img.convert("L"), dtype=np.float64), 255.0
+    except MapError:
+        raise
+    except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
+        raise MapError(f"cannot read image {path}{of}: {exc}") from None
+    if values.size == 0:
+        raise MapError(f"empty map: image {path} has no pixels{of}")
+    return values, full
+
+
+def _load_image_map(
+    image_path: Path, source: str, *, negate: bool, occupied_thresh: float, free_thresh: float,
+    mode: str, unknown_free: bool, resolution: float, origin: tuple[float, float],
+) -> MapData:
+    values, full = _read_gray(image_path, source)
+    unknown_as = "free" if unknown_free else "obstacle"
+    if mode == "raw":
+        # ROS raw: the (negated) pixel value is the OccupancyGrid value, 0..100 percent and
+        # 255 = -1 unknown; we threshold value/100 like trinary (values 101..254 count as 100).
+        if full != 255.0:
+            raise MapError(f"mode raw needs an 8-bit image, got a 16-bit one: {image_path} (the image of {source})")
+        grid = 255.0 - values if negate else values
+        p = np.minimum(grid, 100.0) / 100.0
+        occupied = (p > occupied_thresh) & (grid != 255.0)
+        free = (p < free_thresh) & (grid != 255.0)
+        formula = "v' = 255 - v, " if negate else "v' = v, "
+        formula += "p = min(v', 100)/100, v' = 255 unknown"
+    else:
+        p = values / full if negate else (full - values) / full
+        occupied, free = p > occupied_thresh, p < free_thresh
+        top = int(full)
+        formula = f"p = v/{top}" if negate else f"p = ({top} - v)/{top}"
+    # scale mode's in-between probabilities cannot live in a boolean grid: they are
+    # treated as unknown, exactly like trinary.
+    unknown = ~(occupied | free)
+    occupancy = occupied | (unknown & (not unknown_free))
+    rule = (
+        f"ROS {mode}: {formula}; occupied if p > {occupied_thresh:g}, free if p < {free_thresh:g}, "
+        f"unknown -> {unknown_as}"
+    )
+    return MapData.from_occupancy(occupancy, resolution, origin, source, rule)
+
+
+def _load_movingai(path: Path) -> MapData:
+    where = f" in {path}"
+    try:
+        lines = path.read_text(encoding="ascii").splitlines()
+    except FileNotFoundError:
+        raise MapError(f"file not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"cannot read {path}: {exc}") from None
+    header: dict[str, str] = {}
+    for number, expected in enumerate(("type", "height|width", "height|width", "map"), start=1):
+        line = lines[number - 1].strip() if number <= len(lines) else ""
+        key, _, value = line.partition(" ")
+        if key not in expected.split("|") or key in header:
+            raise MapError(f"MovingAI header line {number} must start with {expected!r}, got {line!r}{where}")
+        header[key] = value.strip()
+    if header["type"] != "octile":
+        raise MapError(f"MovingAI type must be 'octile', got {header['type']!r}{where}")
+    size = {}
+    for key in ("height", "width"):
+        if not re.fullmatch(r"\d+", header[key]):
+            raise MapError(f"MovingAI {key} must be a non-negative integer, got {header[key]!r}{where}")
+        size[key] = int(header[key])
+    rows, cols = size["height"], size["width"]
+    if rows == 0 or cols == 0:
+        raise MapError(f"empty map: height {rows}, width {cols}{where}")
+    body = [line.rstrip("\r\n") for line in lines[4:]]
+    while body and not body[-1].strip():
+        body.pop()  # trailing blank lines are harmless
+    if len(body) != rows:
+        raise MapError(f"MovingAI map has {len(body)} rows, header says height {rows}{where}")
+    grid = np.zeros((rows, cols), dtype=bool)
+    for r, line in enumerate(body):
+        if len(line) != cols:
+            raise MapError(f"MovingAI row {r} has length {len(line)}, header says width {cols}{where}")
+        bad = set(line) - MOVINGAI_FREE - MOVINGAI_BLOCKED
+        if bad:
+            c = min(line.index(ch) for ch in bad)
+            raise MapError(f"unknown MovingAI character {line[c]!r} at row {r}, column {c}{where}")
+        grid[r] = [ch in MOVINGAI_BLOCKED for ch in line]
+    rule = "MovingAI: '.', 'G', 'S' free; '@', 'O', 'T', 'W' (water) obstacle"
+    return MapData.from_occupancy(grid, 1.0, (0.0, 0.0), str(path), rule)
+
+
+def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
+    where = f" in {path}"
+    unknown_keys = sorted(set(data) - VECTOR_KEYS)
+    if unknown_keys:
+        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: bounds, shapes")
+    if "bounds" not in data:
+        raise MapError(f"missing required key 'bounds'{where}")
+    xmin, ymin, xmax, ymax = _finite_vector(data["bounds"], 4, "bounds", where)
+    if xmax <= xmin or ymax <= ymin:
+        raise MapError(f"empty map: bounds must have xmax > xmin and ymax > ymin, got {data['bounds']!r}{where}")
+    shapes = data["shapes"]
+    if not isinstance(shapes, list):
+        raise MapError(f"shapes must be a list, got {shapes!r}{where}")
+    rects: list[tuple[float, ...]] = []
+    circles: list[tuple[float, ...]] = []
+    polys: list[np.ndarray] = []
+    for i, shape in enumerate(shapes):
+        field = f"shapes[{i}]"
+        if not isinstance(shape, dict) or "type" not in shape:
+            raise MapError(f"{field} must be a mapping with a 'type', got {shape!r}{where}")
+        kind = shape["type"]
+        keys = {"rectangle": {"min", "max"}, "circle": {"center", "radius"}, "polygon": {"vertices"}}.get(kind)
+        if keys is None:
+            raise MapError(f"{field}.type must be rectangle, circle or polygon, got {kind!r}{where}")
+        if set(shape) - {"type"} != keys:
+            raise MapError(f"{field} ({kind}) needs exactly the keys {sorted(keys)}, got {sorted(shape)}{where}")
+        if kind == "rectangle":
+            lo = _finite_vector(shape["min"], 2, f"{field}.min", where)
+            hi = _finite_vector(shape["max"], 2, f"{field}.max", where)
+            if hi[0] <= lo[0] or hi[1] <= lo[1]:
+                raise MapError(f"{field} (rectangle) needs max > min on both axes, got {lo} and {hi}{where}")
+            rects.append(lo + hi)
+        elif kind == "circle":
+            centre = _finite_vector(shape["center"], 2, f"{field}.center", where)
+            circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
+        else:
+            polys.append(_convex_ccw(shape["vertices"], f"{field} (polygon)", where))
+    return MapData.from_shapes((xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)),
+                               np.reshape(circles, (-1, 3)), tuple(polys), str(path))
+
+
+def load_scen(path: PathLike) -> list[Scenario]:
+    """Read a MovingAI .scen file (`version 1` header, nine tab-separated fields a line)."""
+    p = Path(path)
+    where = f" in {p}"
+    try:
+        lines = p.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        raise MapError(f"file not found: {p}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"cannot read {p}: {exc}") from None
+    if not lines or not re.fullmatch(r"version\s+1(\.0)?", lines[0].strip()):
+        raise MapError(f"first line must be 'version 1', got {lines[0] if lines else ''!r}{where}")
+    scenarios = []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        fields = line.rstrip("\r\n").split("\t")
+        if len(fields) != 9:
+            fields = line.split()  # some generators separate with spaces
+        if len(fields) != 9:
+            raise MapError(f"line {number} must have 9 fields, got {len(fields)}: {line!r}{where}")
+        try:
+            bucket, width, height, sx, sy, gx, gy = (int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7))
+            optimal = float(fields[8])
+        except ValueError:
+            raise MapError(f"line {number} has a non-numeric field: {line!r}{where}") from None
+        if not math.isfinite(optimal) or optimal < 0:
+            raise MapError(f"optimal length must be a finite number >= 0, got {fields[8]!r} on line {number}{where}")
+        for name, value, limit in (("start x", sx, width), ("start y", sy, height),
+                                   ("goal x", gx, width), ("goal y", gy, height)):
+            if not 0 <= value < limit:
+                raise MapError(f"{name} must be in [0, {limit}), got {value} on line {number}{where}")
+        scenarios.append(Scenario(bucket, fields[1], width, height, sx, sy, gx, gy, optimal))
+    return scenarios
+
+
+def scenario_to_world(s: Scenario, map: MapData) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Start and goal cell centres in world coordinates (y up) for a MovingAI scenario."""
+    if map.occupancy is None:
+        raise MapError(f"scenario needs a raster map, {map.source or 'the map'} is a vector scene")
+    rows, cols = map.occupancy.shape
+    if (s.width, s.height) != (cols, rows):
+        raise MapError(
+            f"scenario map size {s.width}x{s.height} does not match {map.source or 'the map'} ({cols}x{rows})"
+        )
+    ox, oy = map.origin
+    res = map.resolution
+
+    def centre(col: int, row: int) -> tuple[float, float]:
+        return (ox + (col + 0.5) * res, oy + (rows - row - 0.5) * res)
+
+    return centre(s.start_x, s.start_y), centre(s.goal_x, s.goal_y)

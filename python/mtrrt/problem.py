@@ -1,0 +1,263 @@
+"""Planning problems: robot footprint and limits, start and goal on a map.
+
+Python checks types and finiteness (and that start and goal lie inside the map);
+the ranges of the robot limits and the planner parameter names are checked in Rust.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from mtrrt.maps import MapData, _convex_ccw, _is_number, _read_mapping, load_map
+
+__all__ = [
+    "DEFAULT_GOAL_RADIUS",
+    "DEFAULT_ROBOT",
+    "Footprint",
+    "Problem",
+    "ProblemError",
+    "Robot",
+    "load_problem",
+]
+
+PROBLEM_SUFFIXES = (".problem.yaml", ".problem.yml", ".problem.json")
+PROBLEM_KEYS = frozenset(
+    {"map", "start", "goal", "goal_radius", "goal_heading", "goal_heading_tolerance", "robot", "planner"}
+)
+ROBOT_LIMITS = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
+
+FootprintKind = Literal["disk", "rectangle", "polygon"]
+
+
+class ProblemError(ValueError):
+    """A problem file or value is malformed (the message names the field, the value and the file)."""
+
+
+def _finite(value: object, field: str, *, positive: bool = False) -> float:
+    if _is_number(value) and math.isfinite(float(value)) and (not positive or float(value) > 0):
+        return float(value)
+    raise ProblemError(f"{field} must be a finite number{' > 0' if positive else ''}, got {value!r}")
+
+
+def _vector(value: object, names: str, field: str) -> tuple[float, ...]:
+    n = len(names.split(", "))
+    if (
+        isinstance(value, (list, tuple, np.ndarray))
+        and len(value) == n
+        and all(_is_number(v) and math.isfinite(float(v)) for v in value)
+    ):
+        return tuple(float(v) for v in value)
+    shown = list(value) if isinstance(value, (tuple, np.ndarray)) else value
+    raise ProblemError(f"{field} must be [{names}] of finite numbers, got {shown!r}")
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """Robot shape in the body frame: x forward, centred on the reference point (x, y).
+
+    A rectangle spans x in [-length/2, length/2], y in [-width/2, width/2]; polygon
+    vertices must be convex and are stored counter-clockwise.
+    """
+
+    kind: FootprintKind
+    radius: float | None = None
+    length: float | None = None
+    width: float | None = None
+    vertices: tuple[tuple[float, float], ...] | None = None
+
+    def __post_init__(self) -> None:
+        given = {k for k in ("radius", "length", "width", "vertices") if getattr(self, k) is not None}
+        needs = {"disk": {"radius"}, "rectangle": {"length", "width"}, "polygon": {"vertices"}}.get(self.kind)
+        if needs is None:
+            raise ProblemError(f"footprint type must be disk, rectangle or polygon, got {self.kind!r}")
+        if given != needs:
+            raise ProblemError(f"footprint {self.kind} needs exactly {sorted(needs)}, got {sorted(given)}")
+        for key in ("radius", "length", "width"):
+            if key in needs:
+                object.__setattr__(self, key, _finite(getattr(self, key), f"footprint {key}", positive=True))
+        if self.vertices is not None:
+            poly = _convex_ccw(self.vertices, "footprint polygon", error=ProblemError)
+            object.__setattr__(self, "vertices", tuple((float(x), float(y)) for x, y in poly))
+
+    @classmethod
+    def disk(cls, radius: float) -> Footprint:
+        return cls("disk", radius=radius)
+
+    @classmethod
+    def rectangle(cls, length: float, width: float) -> Footprint:
+        return cls("rectangle", length=length, width=width)
+
+    @classmethod
+    def polygon(cls, vertices: object) -> Footprint:
+        return cls("polygon", vertices=vertices)  # type: ignore[arg-type]  # validated and converted
+
+    @classmethod
+    def from_dict(cls, data: object) -> Footprint:
+        """Parse `{type: disk, radius: r}` / `{type: rectangle, length, width}` / `{type: polygon, vertices}`."""
+        if not isinstance(data, Mapping) or "type" not in data:
+            raise ProblemError(f"footprint must be a mapping with a 'type', got {data!r}")
+        fields = {k: v for k, v in data.items() if k != "type"}
+        unknown = sorted(set(fields) - {"radius", "length", "width", "vertices"})
+        if unknown:
+            raise ProblemError(f"unknown footprint key {unknown[0]!r}")
+        return cls(data["type"], **fields)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The form the native module takes (and the problem file uses)."""
+        if self.kind == "disk":
+            return {"type": "disk", "radius": self.radius}
+        if self.kind == "rectangle":
+            return {"type": "rectangle", "length": self.length, "width": self.width}
+        return {"type": "polygon", "vertices": [list(v) for v in self.vertices or ()]}
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Unicycle limits: v in [v_min, v_max], |omega| <= omega_max, accelerations, time step dt."""
+
+    footprint: Footprint
+    v_min: float
+    v_max: float
+    omega_max: float
+    a_v: float
+    a_omega: float
+    dt: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.footprint, Footprint):
+            raise ProblemError(f"robot footprint must be a Footprint, got {self.footprint!r}")
+        for key in ROBOT_LIMITS:
+            object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
+
+    @classmethod
+    def from_dict(cls, data: object, base: Robot | None = None) -> Robot:
+        """Parse a `robot:` mapping; keys it omits come from `base` (default DEFAULT_ROBOT)."""
+        base = base or DEFAULT_ROBOT
+        if not isinstance(data, Mapping):
+            raise ProblemError(f"robot must be a mapping, got {data!r}")
+        unknown = sorted(set(data) - {"footprint", *ROBOT_LIMITS})
+        if unknown:
+            raise ProblemError(f"unknown robot key {unknown[0]!r}; allowed: footprint, {', '.join(ROBOT_LIMITS)}")
+        footprint = Footprint.from_dict(data["footprint"]) if "footprint" in data else base.footprint
+        limits = {key: data.get(key, getattr(base, key)) for key in ROBOT_LIMITS}
+        return cls(footprint, **limits)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"footprint": self.footprint.to_dict(), **{key: getattr(self, key) for key in ROBOT_LIMITS}}
+
+
+# The robot of the paper's experiments, used when a map comes without a problem file.
+DEFAULT_ROBOT = Robot(Footprint.disk(4.0), v_min=0.0, v_max=20.0, omega_max=1.5, a_v=20.0, a_omega=3.0, dt=0.5)
+DEFAULT_GOAL_RADIUS = 10.0
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A map, a robot and a query. start/goal may be None until the caller supplies them."""
+
+    map: MapData
+    start: tuple[float, float, float] | None
+    goal: tuple[float, float] | None
+    goal_radius: float = DEFAULT_GOAL_RADIUS
+    goal_heading: float | None = None
+    goal_heading_tolerance: float | None = None
+    robot: Robot = DEFAULT_ROBOT
+    params: dict[str, float | int | str] = dataclasses.field(default_factory=dict)
+    source: str = ""  # the problem file, "" when there is none
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        if not isinstance(self.map, MapData):
+            raise ProblemError(f"map must be a MapData, got {self.map!r}")
+        if not isinstance(self.robot, Robot):
+            raise ProblemError(f"robot must be a Robot, got {self.robot!r}")
+        if self.start is not None:
+            set_(self, "start", _vector(self.start, "x, y, theta", "start"))
+        if self.goal is not None:
+            set_(self, "goal", _vector(self.goal, "x, y", "goal"))
+        set_(self, "goal_radius", _finite(self.goal_radius, "goal_radius", positive=True))
+        if (self.goal_heading is None) != (self.goal_heading_tolerance is None):
+            raise ProblemError(
+                "goal_heading and goal_heading_tolerance must be given together, got "
+                f"{self.goal_heading!r} and {self.goal_heading_tolerance!r}"
+            )
+        if self.goal_heading is not None:
+            set_(self, "goal_heading", _finite(self.goal_heading, "goal_heading"))
+            set_(self, "goal_heading_tolerance",
+                 _finite(self.goal_heading_tolerance, "goal_heading_tolerance", positive=True))
+        if not isinstance(self.params, Mapping) or not all(isinstance(k, str) for k in self.params):
+            raise ProblemError(f"planner must be a mapping of parameter names to values, got {self.params!r}")
+        set_(self, "params", dict(self.params))
+        xmin, ymin, xmax, ymax = self.map.bounds
+        for name, point in (("start", self.start), ("goal", self.goal)):
+            if point is not None and not (xmin <= point[0] <= xmax and ymin <= point[1] <= ymax):
+                raise ProblemError(
+                    f"{name} ({point[0]:g}, {point[1]:g}) is outside the map bounds "
+                    f"[{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}]"
+                )
+
+    def replace(self, **changes: Any) -> Problem:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _is_problem_file(path: Path) -> bool:
+    name = path.name.lower()
+    if name.endswith(PROBLEM_SUFFIXES):
+        return True
+    if path.suffix.lower() in (".yaml", ".yml", ".json") and path.exists():
+        data = _read_mapping(path, ProblemError)
+        return "map" in data and "image" not in data and "shapes" not in data
+    return False
+
+
+def _parse_problem(path: Path, map_data: MapData | None) -> Problem:
+    """Parse a problem file; `map_data` (when given) replaces the map the file names."""
+    data = _read_mapping(path, ProblemError)
+    try:
+        unknown = sorted(set(data) - PROBLEM_KEYS)
+        if unknown:
+            raise ProblemError(f"unknown key {unknown[0]!r}; allowed: {', '.join(sorted(PROBLEM_KEYS))}")
+        if map_data is None:
+            if not isinstance(data.get("map"), str):
+                raise ProblemError(f"map must be a map file name, got {data.get('map')!r}")
+            map_path = Path(data["map"])
+            map_data = load_map(map_path if map_path.is_absolute() else path.parent / map_path)
+        robot = Robot.from_dict(data["robot"]) if "robot" in data else DEFAULT_ROBOT
+        params = data.get("planner") or {}
+        return Problem(
+            map=map_data,
+            start=data.get("start"),
+            goal=data.get("goal"),
+            goal_radius=data.get("goal_radius", DEFAULT_GOAL_RADIUS),
+            goal_heading=data.get("goal_heading"),
+            goal_heading_tolerance=data.get("goal_heading_tolerance"),
+            robot=robot,
+            params=params,
+            source=str(path),
+        )
+    except ProblemError as exc:
+        raise ProblemError(f"{exc} in {path}") from None
+
+
+def load_problem(path: str | os.PathLike[str]) -> Problem:
+    """Load a problem file, or a map (then STEM.problem.yaml beside it, if any, supplies the rest).
+
+    A map without a problem file gets DEFAULT_ROBOT, DEFAULT_GOAL_RADIUS and start = goal = None.
+    """
+    p = Path(path)
+    if _is_problem_file(p):
+        return _parse_problem(p, None)
+    map_data = load_map(p)
+    beside = p.with_name(p.name[: len(p.name) - len(p.suffix)] + ".problem.yaml")
+    if beside.exists():
+        return _parse_problem(beside, map_data)
+    return Problem(map=map_data, start=None, goal=None)

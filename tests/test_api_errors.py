@@ -1,0 +1,116 @@
+"""Bad input reaches the user as a ValueError naming the field and the value."""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import mtrrt
+from mtrrt import _core
+
+
+def _robot(**changes: float) -> mtrrt.Robot:
+    base = dict(v_min=0.0, v_max=20.0, omega_max=1.5, a_v=20.0, a_omega=3.0, dt=0.5)
+    base.update(changes)
+    return mtrrt.Robot(mtrrt.Footprint.disk(4.0), **base)
+
+
+@pytest.mark.parametrize(
+    ("changes", "needle"),
+    [
+        ({"v_max": -1.0}, "robot.v_max"),
+        ({"a_v": 0.0}, "robot.a_v"),
+        ({"dt": -0.5}, "robot.dt"),
+        ({"omega_max": -2.0}, "robot.omega_max"),
+    ],
+)
+def test_robot_limits(bundled: dict, changes: dict, needle: str) -> None:
+    problem = bundled["room"].replace(robot=_robot(**changes))
+    with pytest.raises(ValueError, match=needle) as e:
+        mtrrt.plan(problem, "rrt")
+    value = next(iter(changes.values()))
+    assert f"{value:g}" in str(e.value) or str(value) in str(e.value)
+
+
+def test_start_and_goal(bundled: dict) -> None:
+    room = bundled["room"]
+    occ = room.map.occupancy
+    rows, cols = occ.shape
+    r, c = np.argwhere(occ)[len(np.argwhere(occ)) // 2]
+    wall = (c + 0.5, rows - 1 - r + 0.5)
+    with pytest.raises(ValueError, match=r"start.*collision"):
+        mtrrt.plan(room.replace(start=(*wall, 0.0)), "rrt")
+    with pytest.raises(ValueError, match=r"goal.*collision"):
+        mtrrt.plan(room.replace(goal=wall), "rrt")
+    with pytest.raises(ValueError, match=r"start .*outside"):
+        room.replace(start=(-5.0, 10.0, 0.0))
+    with pytest.raises(ValueError, match="goal_radius"):
+        room.replace(goal_radius=-1.0)
+    with pytest.raises(ValueError, match="start"):
+        room.replace(start=(math.nan, 10.0, 0.0))
+
+
+@pytest.mark.parametrize(
+    ("params", "needle"),
+    [
+        ({"time_limit": -1.0}, "time_limit"),
+        ({"max_iterations": 2.5}, "max_iterations"),
+        ({"connect_radius": math.inf}, "connect_radius"),
+        ({"goal_bias": 2.0}, "goal_bias"),
+        ({"gmm_selection": "best"}, "gmm_selection"),
+        ({"n_v": 0}, "n_v"),
+        ({"lambda": 3.0}, "lambda"),
+        ({"w2": True}, "w2"),
+    ],
+)
+def test_planner_parameters(bundled: dict, params: dict, needle: str) -> None:
+    with pytest.raises(ValueError, match=needle):
+        mtrrt.plan(bundled["room"], "mt-rrt", **params)
+
+
+def test_planner_and_seed(bundled: dict) -> None:
+    with pytest.raises(ValueError, match="prm"):
+        mtrrt.plan(bundled["room"], "prm")
+    with pytest.raises(ValueError, match="seed"):
+        mtrrt.plan(bundled["room"], "rrt", seed=-1)
+
+
+def test_world_shapes() -> None:
+    with pytest.raises(ValueError, match=r"rectangles\[0\]"):
+        _core.World((0, 0, 10, 10), rectangles=np.array([[5.0, 5.0, 1.0, 1.0]]))
+    with pytest.raises(ValueError, match="bounds"):
+        _core.World((0, 0, -10, 10))
+    with pytest.raises(ValueError, match="resolution"):
+        _core.World((0, 0, 10, 10), occupancy=np.zeros((10, 10), bool), resolution=0.0)
+    with pytest.raises(ValueError, match=r"polygons\[0\]"):
+        _core.World((0, 0, 10, 10), polygons=[np.array([[0.0, 0.0], [1.0, 1.0]])])
+    with pytest.raises(ValueError, match="footprint.type"):
+        _core.Robot({"type": "blob"}, 0, 1, 1, 1, 1, 1)
+    with pytest.raises(ValueError, match="footprint.vertices"):
+        _core.Robot({"type": "polygon", "vertices": [[0, 0], [1, 1], [2, 2]]}, 0, 1, 1, 1, 1, 1)
+
+
+def test_gil_is_released_while_planning(bundled: dict) -> None:
+    ticks = 0
+    done = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    before = ticks
+    unreachable = bundled["maze"].replace(goal_radius=1e-6)
+    r = mtrrt.plan(unreachable, "rrt", seed=0, max_iterations=10**9, time_limit=0.5)
+    done.set()
+    t.join()
+    assert r.status == "time limit"
+    # With the GIL held for 0.5 s the counter could not have moved.
+    assert ticks - before > 50

@@ -1,0 +1,68 @@
+"""The bundled maps: size, format, problem files, and that they match their generator."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+from checker import collision_mask
+from mtrrt.maps import load_map
+from mtrrt.problem import DEFAULT_ROBOT, load_problem
+from PIL import Image
+
+MAPS = Path(__file__).resolve().parent.parent / "maps"
+NAMES = ("room", "clutter", "maze")
+
+
+def generator() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("make_maps", MAPS / "make_maps.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_bundled_map_loads_as_450_by_350(name: str) -> None:
+    with Image.open(MAPS / f"{name}.png") as img:
+        assert img.mode == "L" and img.size == (450, 350)
+        assert set(np.unique(np.asarray(img)).tolist()) == {0, 255}
+    m = load_map(MAPS / f"{name}.png")
+    assert m.occupancy.shape == (350, 450)
+    assert (m.width, m.height, m.resolution, m.origin) == (450.0, 350.0, 1.0, (0.0, 0.0))
+    border = np.concatenate([m.occupancy[:2].ravel(), m.occupancy[-2:].ravel(),
+                             m.occupancy[:, :2].ravel(), m.occupancy[:, -2:].ravel()])
+    assert border.all(), "a black border of at least 2 px"
+    assert 0.03 < m.occupancy.mean() < 0.5
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_problem_start_and_goal_are_free(name: str) -> None:
+    p = load_problem(MAPS / f"{name}.problem.yaml")
+    assert p.map.source == str(MAPS / f"{name}.png")
+    assert p.robot == DEFAULT_ROBOT and p.goal_radius == 10.0
+    assert p.start[0] < 225 and p.start[1] < 175, "start in the bottom-left region (y up)"
+    assert p.goal[0] > 225 and p.goal[1] > 175, "goal in the top-right region"
+    hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal, 0.0)]))
+    assert not hit.any() and not out.any()
+    # The map alone finds the same problem file beside it.
+    assert load_problem(MAPS / f"{name}.png").start == p.start
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_bundled_files_match_the_generator(name: str) -> None:
+    gen = generator()
+    occ, start, goal = getattr(gen, name)()
+    assert np.array_equal(occ, load_map(MAPS / f"{name}.png").occupancy)
+    p = load_problem(MAPS / f"{name}.problem.yaml")
+    assert p.start[:2] == start and p.goal == goal
+    assert gen.reachable(occ, start, goal, gen.ROBOT_RADIUS + 1)
+
+
+def test_solvability_check_detects_a_blocked_map() -> None:
+    gen = generator()
+    occ, start, goal = gen.room()
+    occ[:, 140:160] = True  # seal the left column wall's door
+    assert not gen.reachable(occ, start, goal, gen.ROBOT_RADIUS + 1)

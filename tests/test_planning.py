@@ -1,0 +1,104 @@
+"""Every planner on every bundled map: solved, and every path and tree passes the
+independent checker in tests/checker.py (fine sampling against the occupancy grid)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from checker import check_path, check_tree
+from conftest import BUNDLED
+
+import mtrrt
+
+SEEDS = range(100)
+
+
+def _violations(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
+    return check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius)
+
+
+@pytest.mark.parametrize("planner", mtrrt.PLANNERS)
+@pytest.mark.parametrize("name", BUNDLED)
+def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str, planner: str) -> None:
+    problem = bundled[name]
+    solved = 0
+    for seed in SEEDS:
+        r = mtrrt.plan(problem, planner, seed=seed)
+        if not r.solved:
+            assert len(r.path) == 0 and r.status in ("iteration limit", "time limit")
+            continue
+        solved += 1
+        bad = _violations(problem, r)
+        assert not bad, f"{planner} on {name}, seed {seed}: {bad[:3]}"
+        assert r.trajectory_length == pytest.approx(np.abs(r.controls[:, 0] * r.controls[:, 2]).sum())
+    assert solved >= 98, f"{planner} solved {name} in only {solved} of {len(SEEDS)} seeds"
+
+
+@pytest.mark.parametrize("planner", mtrrt.PLANNERS)
+def test_tree_invariants(bundled: dict, planner: str) -> None:
+    problem = bundled["clutter"]
+    r = mtrrt.plan(problem, planner, seed=5)
+    assert r.solved
+    kinds = [t.kind for t in r.trees]
+    assert kinds[0] == "rooted"
+    assert set(kinds[1:]) <= {"mt-rrt": {"heuristic"}, "b2u-rrt": {"goal"}, "rrt": set()}[planner]
+    total = 0
+    for t in r.trees:
+        total += len(t.nodes)
+        bad = check_tree(problem.map, problem.robot, t.nodes, t.parents, t.kind)
+        assert not bad, f"{planner} {t.kind} tree: {bad[:3]}"
+    # The path is a branch of the rooted tree.
+    rooted = r.trees[0].nodes
+    for state in r.path:
+        assert np.any(np.all(np.isclose(rooted, state, atol=0, rtol=0), axis=1))
+    if planner == "mt-rrt":
+        s = r.stats
+        alive = len(r.trees) - 1
+        assert s["info_trees_alive"] == alive
+        # Every heuristic tree ever planted is alive, merged into another, or consumed.
+        assert s["info_trees_created"] == alive + s["info_trees_merged"] + s["info_trees_consumed"]
+        assert s["info_trees_consumed"] >= 1
+        assert total <= s["nodes"]
+
+
+@pytest.mark.parametrize("planner", mtrrt.PLANNERS)
+def test_same_seed_same_result_bit_for_bit(bundled: dict, planner: str) -> None:
+    problem = bundled["room"]
+    a = mtrrt.plan(problem, planner, seed=11)
+    b = mtrrt.plan(problem, planner, seed=11)
+    c = mtrrt.plan(problem, planner, seed=12)
+    assert a.path.tobytes() == b.path.tobytes()
+    assert a.controls.tobytes() == b.controls.tobytes()
+    for ta, tb in zip(a.trees, b.trees, strict=True):
+        assert ta.nodes.tobytes() == tb.nodes.tobytes() and ta.parents.tobytes() == tb.parents.tobytes()
+    assert {k: v for k, v in a.stats.items() if k != "time_s"} == {k: v for k, v in b.stats.items() if k != "time_s"}
+    assert a.path.tobytes() != c.path.tobytes()
+
+
+def test_goal_heading_is_honoured(bundled: dict) -> None:
+    problem = bundled["clutter"].replace(goal_heading=np.pi / 2, goal_heading_tolerance=0.3)
+    r = mtrrt.plan(problem, "rrt", seed=3)
+    assert r.solved
+    end = r.path[-1]
+    assert abs((end[2] - np.pi / 2 + np.pi) % (2 * np.pi) - np.pi) <= 0.3
+
+
+def test_iteration_budget_stops_the_search(bundled: dict) -> None:
+    for planner in mtrrt.PLANNERS:
+        r = mtrrt.plan(bundled["maze"], planner, seed=0, max_iterations=50)
+        assert not r.solved and r.status == "iteration limit"
+        assert r.stats["iterations"] <= 50
+        assert r.path.shape == (0, 5) and r.controls.shape == (0, 3)
+
+
+def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:
+    problem = bundled["clutter"]
+    robot = problem.robot.__class__(
+        mtrrt.Footprint.rectangle(10.0, 6.0), **{k: getattr(problem.robot, k)
+                                                 for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
+    )
+    problem = problem.replace(robot=robot)
+    for planner in mtrrt.PLANNERS:
+        r = mtrrt.plan(problem, planner, seed=2)
+        assert r.solved, planner
+        assert not _violations(problem, r), planner
