@@ -66,7 +66,7 @@ impl Default for PlannerParams {
             initial_trees: 20,
             guided_extensions: 100,
             goal_tree_step: 0.0,
-            heuristic_probability: 0.8,
+            heuristic_probability: 0.3,
         }
     }
 }
@@ -151,7 +151,7 @@ pub const PARAMS: &[(&str, &str, &str)] = &[
     (
         "heuristic_probability",
         "b2u-rrt",
-        "share of heuristic samples once the trees have met; default 0.8",
+        "share of heuristic samples once the trees have met; default 0.3",
     ),
 ];
 
