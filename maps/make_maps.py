@@ -41,7 +41,7 @@ def fill(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float, value: boo
     """Set the pixels covering world [x0, x1) x [y0, y1)."""
     c0, c1 = round(x0), round(x1)
     r0, r1 = HEIGHT - round(y1), HEIGHT - round(y0)
-    occ[max(r0, 0):max(r1, 0), max(c0, 0):max(c1, 0)] = value
+    occ[max(r0, 0) : max(r1, 0), max(c0, 0) : max(c1, 0)] = value
 
 
 def room() -> tuple[np.ndarray, Point, Point]:
@@ -82,7 +82,7 @@ def clutter(seed: int = 8, count: int = 45, batch: int = 4096) -> tuple[np.ndarr
         while ok.any() and len(blocks) < count:
             i = int(np.argmax(ok))
             blocks = np.vstack([blocks, cand[i]])
-            ok &= _gaps(cand, cand[i:i + 1])[:, 0] >= MIN_GAP
+            ok &= _gaps(cand, cand[i : i + 1])[:, 0] >= MIN_GAP
             ok[: i + 1] = False
         if len(blocks) == count:
             break
@@ -152,7 +152,7 @@ def reachable(occ: np.ndarray, start: Point, goal: Point, inflate: float) -> boo
     for dy in range(-pad + 1, pad):
         for dx in range(-pad + 1, pad):
             if dx * dx + dy * dy <= inflate * inflate:
-                blocked |= padded[pad + dy:pad + dy + HEIGHT, pad + dx:pad + dx + WIDTH]
+                blocked |= padded[pad + dy : pad + dy + HEIGHT, pad + dx : pad + dx + WIDTH]
 
     def pixel(p: Point) -> tuple[int, int]:
         return HEIGHT - 1 - int(p[1]), int(p[0])
@@ -203,8 +203,9 @@ def main() -> None:
             sys.exit(f"{name}: every way from {start} to {goal} has a passage narrower than {MIN_GAP} px")
         pixels = np.where(occ, 0, 255).astype(np.uint8)
         Image.fromarray(pixels).save(OUT / f"{name}.png", optimize=True)
-        text = PROBLEM.format(name=name, sx=start[0], sy=start[1], gx=goal[0], gy=goal[1],
-                              goal_radius=GOAL_RADIUS, radius=ROBOT_RADIUS)
+        text = PROBLEM.format(
+            name=name, sx=start[0], sy=start[1], gx=goal[0], gy=goal[1], goal_radius=GOAL_RADIUS, radius=ROBOT_RADIUS
+        )
         (OUT / f"{name}.problem.yaml").write_text(text, encoding="utf-8")
         print(f"{name}: {occ.mean():.0%} obstacle, start {start}, goal {goal}")
 

@@ -116,8 +116,9 @@ def _disk_polygon_overlap(centre: np.ndarray, radius: np.ndarray | float, poly: 
     return inside | (d2 < np.asarray(radius) ** 2)
 
 
-def _raster_hits(occ: np.ndarray, res: float, origin: tuple[float, float], robot: Robot,
-                 body: np.ndarray | None, poses: np.ndarray) -> np.ndarray:
+def _raster_hits(
+    occ: np.ndarray, res: float, origin: tuple[float, float], robot: Robot, body: np.ndarray | None, poses: np.ndarray
+) -> np.ndarray:
     """Footprint overlaps an occupied pixel square; works in pixel units (y up)."""
     rows, cols = occ.shape
     u = (poses[:, 0] - origin[0]) / res
@@ -146,8 +147,15 @@ def _raster_hits(occ: np.ndarray, res: float, origin: tuple[float, float], robot
     hits = np.zeros(len(poses), dtype=bool)
     if len(s):
         x0, y0 = j[s, 0, jj].astype(np.float64), k[s, kk, 0].astype(np.float64)
-        squares = np.stack([np.stack([x0, y0], -1), np.stack([x0 + 1, y0], -1),
-                            np.stack([x0 + 1, y0 + 1], -1), np.stack([x0, y0 + 1], -1)], axis=1)
+        squares = np.stack(
+            [
+                np.stack([x0, y0], -1),
+                np.stack([x0 + 1, y0], -1),
+                np.stack([x0 + 1, y0 + 1], -1),
+                np.stack([x0, y0 + 1], -1),
+            ],
+            axis=1,
+        )
         hits[s[_sat_overlap(verts[s], squares)]] = True
     return hits
 
@@ -194,26 +202,28 @@ def collision_mask(map: MapData, robot: Robot, poses: np.ndarray) -> tuple[np.nd
     hit = np.zeros(len(poses), dtype=bool)
     out = np.zeros(len(poses), dtype=bool)
     for a in range(0, len(poses), CHUNK):
-        chunk = poses[a:a + CHUNK]
+        chunk = poses[a : a + CHUNK]
         if body is None:
             r = robot.footprint.radius
             lo, hi = chunk[:, :2] - r, chunk[:, :2] + r
         else:
             verts = _place(body, chunk)
             lo, hi = verts.min(1), verts.max(1)
-        out[a:a + CHUNK] = np.any(lo < (xmin - SLACK, ymin - SLACK), 1) | np.any(hi > (xmax + SLACK, ymax + SLACK), 1)
+        out[a : a + CHUNK] = np.any(lo < (xmin - SLACK, ymin - SLACK), 1) | np.any(hi > (xmax + SLACK, ymax + SLACK), 1)
         if map.occupancy is not None:
-            hit[a:a + CHUNK] |= _raster_hits(map.occupancy, map.resolution, map.origin, robot, body, chunk)
-        hit[a:a + CHUNK] |= _shape_hits(map, robot, body, chunk)
+            hit[a : a + CHUNK] |= _raster_hits(map.occupancy, map.resolution, map.origin, robot, body, chunk)
+        hit[a : a + CHUNK] |= _shape_hits(map, robot, body, chunk)
     return hit, out
 
 
 def _sample_counts(length: np.ndarray, turn: np.ndarray) -> np.ndarray:
-    steps = np.maximum.reduce([
-        np.full(length.shape, MIN_SAMPLES),
-        np.ceil(np.abs(length) / MAX_ARC_STEP),
-        np.ceil(np.abs(turn) / MAX_TURN_STEP),
-    ])
+    steps = np.maximum.reduce(
+        [
+            np.full(length.shape, MIN_SAMPLES),
+            np.ceil(np.abs(length) / MAX_ARC_STEP),
+            np.ceil(np.abs(turn) / MAX_TURN_STEP),
+        ]
+    )
     return steps.astype(np.int64) + 1
 
 
@@ -224,8 +234,9 @@ def _fractions(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return edge, (np.arange(counts.sum()) - first) / (counts[edge] - 1)
 
 
-def _collision_messages(map: MapData, robot: Robot, poses: np.ndarray, edge: np.ndarray,
-                        frac: np.ndarray, label: str) -> list[str]:
+def _collision_messages(
+    map: MapData, robot: Robot, poses: np.ndarray, edge: np.ndarray, frac: np.ndarray, label: str
+) -> list[str]:
     hit, out = collision_mask(map, robot, poses)
     messages = []
     for mask, what in ((hit, "collides with an obstacle"), (out, "leaves the map bounds")):
@@ -235,8 +246,9 @@ def _collision_messages(map: MapData, robot: Robot, poses: np.ndarray, edge: np.
         firsts = idx[np.unique(edge[idx], return_index=True)[1]]
         for i in firsts:
             x, y, th = poses[i]
-            messages.append(f"{label} {edge[i]}: footprint {what} at fraction {frac[i]:.4f}, "
-                            f"pose ({x:.4f}, {y:.4f}, {th:.4f})")
+            messages.append(
+                f"{label} {edge[i]}: footprint {what} at fraction {frac[i]:.4f}, pose ({x:.4f}, {y:.4f}, {th:.4f})"
+            )
     return messages
 
 
@@ -246,7 +258,7 @@ def _fmt(values: np.ndarray) -> str:
 
 def _limit_messages(robot: Robot, v: np.ndarray, omega: np.ndarray, labels: list[str]) -> list[str]:
     messages = []
-    for lab, vi, wi in zip(labels, v, omega):
+    for lab, vi, wi in zip(labels, v, omega, strict=False):
         if not robot.v_min - SLACK <= vi <= robot.v_max + SLACK:
             messages.append(f"{lab}: v = {vi:.9g} outside [v_min, v_max] = [{robot.v_min:g}, {robot.v_max:g}]")
         if abs(wi) > robot.omega_max + SLACK:
@@ -257,7 +269,7 @@ def _limit_messages(robot: Robot, v: np.ndarray, omega: np.ndarray, labels: list
 def _accel_messages(robot: Robot, before: np.ndarray, after: np.ndarray, labels: list[str]) -> list[str]:
     messages = []
     dv, dw = np.abs(after[:, 0] - before[:, 0]), np.abs(after[:, 1] - before[:, 1])
-    for lab, a, b in zip(labels, dv, dw):
+    for lab, a, b in zip(labels, dv, dw, strict=False):
         if a > robot.a_v * robot.dt + SLACK:
             messages.append(f"{lab}: |dv| = {a:.9g} exceeds a_v * dt = {robot.a_v * robot.dt:g}")
         if b > robot.a_omega * robot.dt + SLACK:
@@ -274,9 +286,17 @@ def _landing_messages(ends: np.ndarray, targets: np.ndarray, labels: list[str], 
     return messages
 
 
-def check_path(map: MapData, robot: Robot, path: np.ndarray, controls: np.ndarray, start: object, goal: object,
-               goal_radius: float, goal_heading: float | None = None,
-               goal_heading_tolerance: float | None = None) -> list[str]:
+def check_path(
+    map: MapData,
+    robot: Robot,
+    path: np.ndarray,
+    controls: np.ndarray,
+    start: object,
+    goal: object,
+    goal_radius: float,
+    goal_heading: float | None = None,
+    goal_heading_tolerance: float | None = None,
+) -> list[str]:
     """Every way `path` (N, 5) driven by `controls` (N-1, 3) breaks the problem; [] if valid."""
     path = np.asarray(path, dtype=np.float64)
     controls = np.asarray(controls, dtype=np.float64)
@@ -298,8 +318,10 @@ def check_path(map: MapData, robot: Robot, path: np.ndarray, controls: np.ndarra
         for i in np.nonzero(np.abs(controls[:, 2] - robot.dt) > SLACK)[0]:
             messages.append(f"segment {i}: duration {controls[i, 2]:.9g} != dt {robot.dt:g}")
         for i in np.nonzero(np.any(np.abs(path[1:, 3:] - controls[:, :2]) > SLACK, axis=1))[0]:
-            messages.append(f"segment {i}: path[{i + 1}] (v, omega) = {_fmt(path[i + 1, 3:])} "
-                            f"differs from the control {_fmt(controls[i, :2])}")
+            messages.append(
+                f"segment {i}: path[{i + 1}] (v, omega) = {_fmt(path[i + 1, 3:])} "
+                f"differs from the control {_fmt(controls[i, :2])}"
+            )
         messages += _accel_messages(robot, path[:-1, 3:], path[1:, 3:], labels)
         ends = arc_end(path[:-1, :3], controls[:, 0], controls[:, 1], controls[:, 2])
         messages += _landing_messages(ends, path[1:], labels, [f"path[{i + 1}]" for i in range(m)])
@@ -312,12 +334,16 @@ def check_path(map: MapData, robot: Robot, path: np.ndarray, controls: np.ndarra
     g = np.asarray(goal, dtype=np.float64)
     dist = float(np.hypot(path[-1, 0] - g[0], path[-1, 1] - g[1]))
     if dist > goal_radius + SLACK:
-        messages.append(f"goal: the path ends {dist:.6g} from the goal {_fmt(g)}, more than goal_radius {goal_radius:g}")
+        messages.append(
+            f"goal: the path ends {dist:.6g} from the goal {_fmt(g)}, more than goal_radius {goal_radius:g}"
+        )
     if goal_heading is not None:
         err = abs(float(wrap_angle(path[-1, 2] - goal_heading)))
         if err > (goal_heading_tolerance or 0.0) + SLACK:
-            messages.append(f"goal: final heading {path[-1, 2]:.6g} is {err:.6g} from goal_heading "
-                            f"{goal_heading:g}, more than the tolerance {goal_heading_tolerance}")
+            messages.append(
+                f"goal: final heading {path[-1, 2]:.6g} is {err:.6g} from goal_heading "
+                f"{goal_heading:g}, more than the tolerance {goal_heading_tolerance}"
+            )
     return messages
 
 
@@ -367,7 +393,7 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
     if not len(child):
         return messages
     par = parents[child]
-    labels = [f"edge {p}->{c}" for p, c in zip(par, child)]
+    labels = [f"edge {p}->{c}" for p, c in zip(par, child, strict=False)]
     if kind == "rooted":
         messages += _limit_messages(robot, nodes[child, 3], nodes[child, 4], labels)
         messages += _accel_messages(robot, nodes[par, 3:], nodes[child, 3:], labels)

@@ -8,10 +8,12 @@ from types import ModuleType
 
 import numpy as np
 import pytest
-from checker import collision_mask
+from PIL import Image
+
 from mtrrt.maps import load_map
 from mtrrt.problem import DEFAULT_ROBOT, load_problem
-from PIL import Image
+
+from checker import collision_mask
 
 MAPS = Path(__file__).resolve().parent.parent / "maps"
 NAMES = ("room", "clutter", "maze")
@@ -32,8 +34,9 @@ def test_bundled_map_loads_as_450_by_350(name: str) -> None:
     m = load_map(MAPS / f"{name}.png")
     assert m.occupancy.shape == (350, 450)
     assert (m.width, m.height, m.resolution, m.origin) == (450.0, 350.0, 1.0, (0.0, 0.0))
-    border = np.concatenate([m.occupancy[:2].ravel(), m.occupancy[-2:].ravel(),
-                             m.occupancy[:, :2].ravel(), m.occupancy[:, -2:].ravel()])
+    border = np.concatenate(
+        [m.occupancy[:2].ravel(), m.occupancy[-2:].ravel(), m.occupancy[:, :2].ravel(), m.occupancy[:, -2:].ravel()]
+    )
     assert border.all(), "a black border of at least 2 px"
     assert 0.03 < m.occupancy.mean() < 0.5
 

@@ -7,9 +7,11 @@ import time
 
 import numpy as np
 import pytest
-from checker import arc_end, check_path, check_tree, collision_mask, rk4_end
+
 from mtrrt.maps import MapData
 from mtrrt.problem import Footprint, Robot
+
+from checker import arc_end, check_path, check_tree, collision_mask, rk4_end
 
 ROBOT = Robot(Footprint.disk(2.0), v_min=0.0, v_max=10.0, omega_max=1.5, a_v=10.0, a_omega=3.0, dt=0.5)
 H, W = 60, 100
@@ -40,8 +42,18 @@ def drive(start: tuple[float, float, float], controls: list[tuple[float, float]]
     return np.array(states), ctrl
 
 
-VALID = [(5.0, 0.0), (10.0, 0.0), (10.0, 0.4), (10.0, 0.4), (10.0, -0.5), (10.0, -0.5), (10.0, 0.0), (10.0, 0.0),
-         (10.0, 0.0), (5.0, 0.0)]
+VALID = [
+    (5.0, 0.0),
+    (10.0, 0.0),
+    (10.0, 0.4),
+    (10.0, 0.4),
+    (10.0, -0.5),
+    (10.0, -0.5),
+    (10.0, 0.0),
+    (10.0, 0.0),
+    (10.0, 0.0),
+    (5.0, 0.0),
+]
 
 
 def test_accepts_a_valid_path() -> None:
@@ -159,15 +171,21 @@ def test_polygon_footprints_use_exact_overlap() -> None:
 
 
 def test_vector_scene_shapes() -> None:
-    m = MapData.from_shapes((0, 0, 40, 40), rectangles=[[10, 10, 12, 20]], circles=[[30, 30, 3]],
-                            polygons=([[20, 0], [24, 0], [20, 4]],))
+    m = MapData.from_shapes(
+        (0, 0, 40, 40), rectangles=[[10, 10, 12, 20]], circles=[[30, 30, 3]], polygons=([[20, 0], [24, 0], [20, 4]],)
+    )
     disk = ROBOT  # radius 2
-    poses = np.array([
-        [7.9, 15, 0], [8.1, 15, 0],  # rectangle's left edge at x = 10
-        [30, 34.9, 0], [30, 35.1, 0],  # circle reaches y = 33
-        [23.3, 3.3, 0], [24.0, 4.0, 0],  # polygon's hypotenuse x + y = 24: distances 1.84 and 2.83
-        [22.9, 3.0, 0],
-    ])
+    poses = np.array(
+        [
+            [7.9, 15, 0],
+            [8.1, 15, 0],  # rectangle's left edge at x = 10
+            [30, 34.9, 0],
+            [30, 35.1, 0],  # circle reaches y = 33
+            [23.3, 3.3, 0],
+            [24.0, 4.0, 0],  # polygon's hypotenuse x + y = 24: distances 1.84 and 2.83
+            [22.9, 3.0, 0],
+        ]
+    )
     assert collision_mask(m, disk, poses)[0].tolist() == [False, True, True, False, True, False, True]
     rect = Robot(Footprint.rectangle(4.0, 2.0), 0.0, 10.0, 1.5, 10.0, 3.0, 0.5)
     poses = np.array([[7.9, 15, 0], [8.1, 15, 0], [30, 34.1, math.pi / 2], [30, 34.9, 0], [30, 33.9, 0]])
@@ -216,8 +234,10 @@ def test_tree_edges() -> None:
     moved = nodes.copy()
     moved[0, 0] += 0.01
     out = check_tree(m, ROBOT, moved, parents, "rooted")
-    expected = (f"edge 2->0: the arc ends at ({', '.join(f'{v:.9g}' for v in nodes[0, :3])}), "
-                f"not at node 0 ({', '.join(f'{v:.9g}' for v in moved[0, :3])})")
+    expected = (
+        f"edge 2->0: the arc ends at ({', '.join(f'{v:.9g}' for v in nodes[0, :3])}), "
+        f"not at node 0 ({', '.join(f'{v:.9g}' for v in moved[0, :3])})"
+    )
     assert out == [expected]
     jerk = nodes.copy()
     jerk[0, 3] = 10.5  # too fast and too big a jump

@@ -10,22 +10,37 @@ import sys
 import time
 from pathlib import Path
 
-from checker import check_path
-from conftest import MAPS
-
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Robot
+
+from checker import check_path
+from conftest import MAPS
 
 CLI = [sys.executable, "-m", "mtrrt"]
 
 
 def test_plan_json_rechecks_without_the_planner(tmp_path: Path) -> None:
     plot = tmp_path / "maze.png"
-    out = subprocess.run([*CLI, "plan", str(MAPS / "maze.png"), "--planner", "rrt", "--json", "--plot", str(plot)],
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [*CLI, "plan", str(MAPS / "maze.png"), "--planner", "rrt", "--json", "--plot", str(plot)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     doc = json.loads(out.stdout)
-    for key in ("solved", "planner", "seed", "map", "robot", "start", "goal", "goal_radius", "path", "controls",
-                "stats"):
+    for key in (
+        "solved",
+        "planner",
+        "seed",
+        "map",
+        "robot",
+        "start",
+        "goal",
+        "goal_radius",
+        "path",
+        "controls",
+        "stats",
+    ):
         assert key in doc
     assert doc["solved"] and doc["planner"] == "rrt"
     for key in ("time_s", "trajectory_length", "invalid_connections", "iterations", "nodes", "collision_checks"):
@@ -36,16 +51,48 @@ def test_plan_json_rechecks_without_the_planner(tmp_path: Path) -> None:
     robot = Robot(Footprint.disk(fp["radius"]), **{k: v for k, v in doc["robot"].items() if k != "footprint"})
     import numpy as np
 
-    bad = check_path(load_map(doc["map"]["source"]), robot, np.array(doc["path"]), np.array(doc["controls"]),
-                     doc["start"], doc["goal"], doc["goal_radius"])
+    bad = check_path(
+        load_map(doc["map"]["source"]),
+        robot,
+        np.array(doc["path"]),
+        np.array(doc["controls"]),
+        doc["start"],
+        doc["goal"],
+        doc["goal_radius"],
+    )
     assert not bad, bad[:3]
     assert plot.stat().st_size > 10_000
 
 
 def test_overrides_and_errors(tmp_path: Path) -> None:
-    out = subprocess.run([*CLI, "plan", str(MAPS / "room.png"), "--start", "30", "30", "0", "--goal", "60", "30",
-                          "--goal-radius", "5", "--radius", "3", "--v-max", "10", "--seed", "4", "--json",
-                          "--param", "connect_radius=15"], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [
+            *CLI,
+            "plan",
+            str(MAPS / "room.png"),
+            "--start",
+            "30",
+            "30",
+            "0",
+            "--goal",
+            "60",
+            "30",
+            "--goal-radius",
+            "5",
+            "--radius",
+            "3",
+            "--v-max",
+            "10",
+            "--seed",
+            "4",
+            "--json",
+            "--param",
+            "connect_radius=15",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     doc = json.loads(out.stdout)
     assert doc["start"] == [30.0, 30.0, 0.0] and doc["goal"] == [60.0, 30.0] and doc["goal_radius"] == 5.0
     assert doc["robot"]["footprint"]["radius"] == 3.0 and doc["robot"]["v_max"] == 10.0
@@ -59,10 +106,25 @@ def test_overrides_and_errors(tmp_path: Path) -> None:
 
 def test_ctrl_c_stops_a_long_plan() -> None:
     # An unreachable goal radius would be rejected, so use a budget that would take minutes.
-    proc = subprocess.Popen([*CLI, "plan", str(MAPS / "maze.png"), "--planner", "rrt", "--goal-radius", "0.01",
-                             "--max-iterations", "1000000000000", "--time-limit", "600"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    proc = subprocess.Popen(
+        [
+            *CLI,
+            "plan",
+            str(MAPS / "maze.png"),
+            "--planner",
+            "rrt",
+            "--goal-radius",
+            "0.01",
+            "--max-iterations",
+            "1000000000000",
+            "--time-limit",
+            "600",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
     time.sleep(2.0)
     t0 = time.monotonic()
     proc.send_signal(signal.SIGINT)

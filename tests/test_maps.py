@@ -7,10 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from checker import collision_mask
+from PIL import Image
+
 from mtrrt.maps import MapData, MapError, Scenario, load_map, load_scen, scenario_to_world
 from mtrrt.problem import Footprint, Robot
-from PIL import Image
+
+from checker import collision_mask
 
 # A robot that is (almost) a point: the footprint test then reads the map cell by cell.
 POINT = Robot(Footprint.disk(1e-6), 0.0, 1.0, 1.0, 1.0, 1.0, 0.5)
@@ -159,8 +161,10 @@ def test_movingai_map(tmp_path: Path) -> None:
 
 def test_movingai_scen_and_world_coordinates(tmp_path: Path) -> None:
     m = load_map(write(tmp_path / "x.map", MOVINGAI))
-    scen = write(tmp_path / "x.map.scen", "version 1\n0\tx.map\t4\t3\t1\t2\t3\t0\t3.82842712\n\n"
-                                          "1\tx.map\t4\t3\t0\t2\t2\t0\t2.5\n")
+    scen = write(
+        tmp_path / "x.map.scen",
+        "version 1\n0\tx.map\t4\t3\t1\t2\t3\t0\t3.82842712\n\n1\tx.map\t4\t3\t0\t2\t2\t0\t2.5\n",
+    )
     scenarios = load_scen(scen)
     assert scenarios[0] == Scenario(0, "x.map", 4, 3, 1, 2, 3, 0, 3.82842712)
     assert len(scenarios) == 2
@@ -232,8 +236,11 @@ def _ros(tmp_path: Path, text: str) -> Path:
 ROS_BASE = "image: img.png\nresolution: 1.0\norigin: [0, 0, 0]\n"
 
 ERROR_CASES = {
-    "resolution": ("bad.yaml", "image: img.png\nresolution: -1\norigin: [0, 0, 0]\n",
-                   "resolution must be a finite number > 0, got -1 in "),
+    "resolution": (
+        "bad.yaml",
+        "image: img.png\nresolution: -1\norigin: [0, 0, 0]\n",
+        "resolution must be a finite number > 0, got -1 in ",
+    ),
     "resolution_nan": ("bad.yaml", "image: img.png\nresolution: .nan\norigin: [0, 0, 0]\n", "resolution"),
     "origin_inf": ("bad.yaml", "image: img.png\nresolution: 1\norigin: [0, .inf, 0]\n", "origin"),
     "origin_yaw": ("bad.yaml", "image: img.png\nresolution: 1\norigin: [0, 0, 0.5]\n", "rotated"),
@@ -256,26 +263,56 @@ ERROR_CASES = {
     "mai_height": ("bad.map", "type octile\nheight x\nwidth 1\nmap\n.\n", "height must be a non-negative integer"),
     "mai_rows": ("bad.map", "type octile\nheight 2\nwidth 1\nmap\n.\n", "has 1 rows, header says height 2"),
     "mai_row_length": ("bad.map", "type octile\nheight 2\nwidth 2\nmap\n..\n...\n", "row 1 has length 3"),
-    "mai_char": ("bad.map", "type octile\nheight 1\nwidth 3\nmap\n.x.\n", "unknown MovingAI character 'x' at row 0, column 1"),
+    "mai_char": (
+        "bad.map",
+        "type octile\nheight 1\nwidth 3\nmap\n.x.\n",
+        "unknown MovingAI character 'x' at row 0, column 1",
+    ),
     "mai_empty": ("bad.map", "type octile\nheight 0\nwidth 3\nmap\n", "empty map"),
     "vec_bounds": ("bad.yaml", "bounds: [0, 0, 0, 5]\nshapes: []\n", "empty map"),
     "vec_bounds_nan": ("bad.json", '{"bounds": [0, 0, NaN, 5], "shapes": []}', "bounds must be a list of 4 finite"),
     "vec_type": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: star}]\n", "shapes[0].type"),
-    "vec_rect": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: rectangle, min: [2, 2], max: [1, 3]}]\n",
-                 "shapes[0] (rectangle) needs max > min"),
-    "vec_circle": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: circle, center: [1, 1], radius: 0}]\n",
-                   "shapes[0].radius must be a finite number > 0, got 0"),
-    "vec_keys": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: circle, center: [1, 1]}]\n", "needs exactly the keys"),
-    "vec_nonconvex": ("bad.yaml", ("bounds: [0, 0, 5, 5]\nshapes:\n- {type: circle, center: [1, 1], radius: 1}\n"
-                                   "- {type: polygon, vertices: [[0, 0], [4, 0], [1, 1], [0, 4]]}\n"),
-                      "shapes[1] (polygon) is not convex"),
-    "vec_degenerate": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: polygon, vertices: [[0, 0], [1, 1], [2, 2]]}]\n",
-                       "shapes[0] (polygon) is degenerate"),
-    "vec_pentagram": ("bad.yaml", ("bounds: [-5, -5, 5, 5]\nshapes: [{type: polygon, vertices: "
-                                   "[[0, 1], [0.588, -0.809], [-0.951, 0.309], [0.951, 0.309], [-0.588, -0.809]]}]\n"),
-                      "self-intersecting"),
-    "vec_few": ("bad.yaml", "bounds: [0, 0, 5, 5]\nshapes: [{type: polygon, vertices: [[0, 0], [1, 1]]}]\n",
-                "vertices must be a list of >= 3"),
+    "vec_rect": (
+        "bad.yaml",
+        "bounds: [0, 0, 5, 5]\nshapes: [{type: rectangle, min: [2, 2], max: [1, 3]}]\n",
+        "shapes[0] (rectangle) needs max > min",
+    ),
+    "vec_circle": (
+        "bad.yaml",
+        "bounds: [0, 0, 5, 5]\nshapes: [{type: circle, center: [1, 1], radius: 0}]\n",
+        "shapes[0].radius must be a finite number > 0, got 0",
+    ),
+    "vec_keys": (
+        "bad.yaml",
+        "bounds: [0, 0, 5, 5]\nshapes: [{type: circle, center: [1, 1]}]\n",
+        "needs exactly the keys",
+    ),
+    "vec_nonconvex": (
+        "bad.yaml",
+        (
+            "bounds: [0, 0, 5, 5]\nshapes:\n- {type: circle, center: [1, 1], radius: 1}\n"
+            "- {type: polygon, vertices: [[0, 0], [4, 0], [1, 1], [0, 4]]}\n"
+        ),
+        "shapes[1] (polygon) is not convex",
+    ),
+    "vec_degenerate": (
+        "bad.yaml",
+        "bounds: [0, 0, 5, 5]\nshapes: [{type: polygon, vertices: [[0, 0], [1, 1], [2, 2]]}]\n",
+        "shapes[0] (polygon) is degenerate",
+    ),
+    "vec_pentagram": (
+        "bad.yaml",
+        (
+            "bounds: [-5, -5, 5, 5]\nshapes: [{type: polygon, vertices: "
+            "[[0, 1], [0.588, -0.809], [-0.951, 0.309], [0.951, 0.309], [-0.588, -0.809]]}]\n"
+        ),
+        "self-intersecting",
+    ),
+    "vec_few": (
+        "bad.yaml",
+        "bounds: [0, 0, 5, 5]\nshapes: [{type: polygon, vertices: [[0, 0], [1, 1]]}]\n",
+        "vertices must be a list of >= 3",
+    ),
 }
 
 

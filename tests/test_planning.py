@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from checker import check_path, check_tree
-from conftest import BUNDLED
 
 import mtrrt
+
+from checker import check_path, check_tree
+from conftest import BUNDLED
 
 SEEDS = range(100)
 
@@ -94,8 +95,8 @@ def test_iteration_budget_stops_the_search(bundled: dict) -> None:
 def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:
     problem = bundled["clutter"]
     robot = problem.robot.__class__(
-        mtrrt.Footprint.rectangle(10.0, 6.0), **{k: getattr(problem.robot, k)
-                                                 for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
+        mtrrt.Footprint.rectangle(10.0, 6.0),
+        **{k: getattr(problem.robot, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
     )
     problem = problem.replace(robot=robot)
     for planner in mtrrt.PLANNERS:

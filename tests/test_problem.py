@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from mtrrt.maps import MapError
 from mtrrt.problem import (
     DEFAULT_GOAL_RADIUS,
@@ -16,7 +18,6 @@ from mtrrt.problem import (
     Robot,
     load_problem,
 )
-from PIL import Image
 
 PROBLEM = """\
 map: maps/field.png
@@ -92,7 +93,12 @@ def test_map_without_problem_file_gets_defaults(field: Path) -> None:
     assert p.robot == DEFAULT_ROBOT and p.goal_radius == 10.0 and p.params == {}
     assert DEFAULT_ROBOT.to_dict() == {
         "footprint": {"type": "disk", "radius": 4.0},
-        "v_min": 0.0, "v_max": 20.0, "omega_max": 1.5, "a_v": 20.0, "a_omega": 3.0, "dt": 0.5,
+        "v_min": 0.0,
+        "v_max": 20.0,
+        "omega_max": 1.5,
+        "a_v": 20.0,
+        "a_omega": 3.0,
+        "dt": 0.5,
     }
     q = p.replace(start=(1, 2, 0), goal=[3, 4])
     assert q.start == (1.0, 2.0, 0.0) and q.goal == (3.0, 4.0) and p.start is None
@@ -122,14 +128,20 @@ BAD = {
     "goal_outside": ("goal: [40, 41]\n", "goal (40, 41) is outside the map bounds"),
     "goal_radius": ("goal_radius: 0\n", "goal_radius must be a finite number > 0, got 0"),
     "heading_alone": ("goal_heading: 1.0\n", "goal_heading and goal_heading_tolerance must be given together"),
-    "tolerance": ("goal_heading: 1.0\ngoal_heading_tolerance: -1\n", "goal_heading_tolerance must be a finite number > 0"),
+    "tolerance": (
+        "goal_heading: 1.0\ngoal_heading_tolerance: -1\n",
+        "goal_heading_tolerance must be a finite number > 0",
+    ),
     "unknown_key": ("strat: [1, 2, 0]\n", "unknown key 'strat'"),
     "robot_key": ("robot: {vmax: 3}\n", "unknown robot key 'vmax'"),
     "robot_inf": ("robot: {v_max: .inf}\n", "robot v_max must be a finite number, got inf"),
     "robot_str": ("robot: {dt: fast}\n", "robot dt must be a finite number, got 'fast'"),
     "robot_type": ("robot: 3\n", "robot must be a mapping"),
     "footprint_type": ("robot: {footprint: {type: blob}}\n", "footprint type must be disk, rectangle or polygon"),
-    "footprint_radius": ("robot: {footprint: {type: disk, radius: -1}}\n", "footprint radius must be a finite number > 0, got -1"),
+    "footprint_radius": (
+        "robot: {footprint: {type: disk, radius: -1}}\n",
+        "footprint radius must be a finite number > 0, got -1",
+    ),
     "footprint_key": ("robot: {footprint: {type: disk, radius: 1, size: 2}}\n", "unknown footprint key 'size'"),
     "planner": ("planner: [1, 2]\n", "planner must be a mapping"),
     "map_type": ("map: 3\n", "map must be a map file name, got 3"),

@@ -1,8 +1,8 @@
 """mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core.
 
-    >>> import mtrrt
-    >>> problem = mtrrt.load_problem("maps/maze.png")
-    >>> result = mtrrt.plan(problem, planner="mt-rrt", seed=1)
+>>> import mtrrt
+>>> problem = mtrrt.load_problem("maps/maze.png")
+>>> result = mtrrt.plan(problem, planner="mt-rrt", seed=1)
 """
 
 from mtrrt.maps import MapData, MapError, load_map, load_scen

@@ -30,15 +30,24 @@ def _param(text: str) -> tuple[str, float | int | str]:
 
 def _add_plan_parser(sub: Any) -> None:
     p = sub.add_parser("plan", help="plan on a map or problem file", description="Plan one query and report it.")
-    p.add_argument("map", metavar="MAP_OR_PROBLEM", help="a map (PNG/PGM, ROS YAML, MovingAI .map, vector YAML/JSON) "
-                   "or a problem file; a map uses STEM.problem.yaml beside it when there is one")
+    p.add_argument(
+        "map",
+        metavar="MAP_OR_PROBLEM",
+        help="a map (PNG/PGM, ROS YAML, MovingAI .map, vector YAML/JSON) "
+        "or a problem file; a map uses STEM.problem.yaml beside it when there is one",
+    )
     p.add_argument("--planner", default="mt-rrt", choices=PLANNERS)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--start", type=float, nargs=3, metavar=("X", "Y", "THETA"))
     p.add_argument("--goal", type=float, nargs=2, metavar=("X", "Y"))
     p.add_argument("--goal-radius", type=float, metavar="R")
-    p.add_argument("--goal-heading", type=float, nargs=2, metavar=("THETA", "TOL"),
-                   help="also require the heading within TOL of THETA at the goal")
+    p.add_argument(
+        "--goal-heading",
+        type=float,
+        nargs=2,
+        metavar=("THETA", "TOL"),
+        help="also require the heading within TOL of THETA at the goal",
+    )
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget in seconds")
     p.add_argument("--max-iterations", type=int, metavar="N", help="budget of samples")
     p.add_argument("--radius", type=float, metavar="R", help="robot disk footprint radius")
@@ -48,8 +57,14 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--a-v", type=float, help="linear acceleration limit")
     p.add_argument("--a-omega", type=float, help="angular acceleration limit")
     p.add_argument("--dt", type=float, help="time step of one edge")
-    p.add_argument("--param", type=_param, action="append", default=[], metavar="NAME=VALUE",
-                   help="any planner parameter (see `mtrrt params`), repeatable")
+    p.add_argument(
+        "--param",
+        type=_param,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="any planner parameter (see `mtrrt params`), repeatable",
+    )
     p.add_argument("--plot", metavar="FILE", help="save a Fig. 2-style PNG of the trees and path")
     p.add_argument("--json", action="store_true", help="print one JSON object with everything needed to re-check")
 
@@ -93,8 +108,10 @@ def _run_plan(args: argparse.Namespace) -> int:
         print(f"  time to first solution  {s['time_s'] * 1e3:.2f} ms")
         print(f"  trajectory length       {s['trajectory_length']:.2f}")
         print(f"  invalid connections     {int(s['invalid_connections'])}")
-        print(f"  iterations {int(s['iterations'])}, nodes {int(s['nodes'])}, "
-              f"collision checks {int(s['collision_checks'])}")
+        print(
+            f"  iterations {int(s['iterations'])}, nodes {int(s['nodes'])}, "
+            f"collision checks {int(s['collision_checks'])}"
+        )
         if args.plot:
             print(f"  plot written to {args.plot}")
     return 0 if result.solved else 1

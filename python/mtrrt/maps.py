@@ -40,9 +40,7 @@ MOVINGAI_FREE = frozenset(".GS")
 # as an obstacle, like T (trees), @ and O (out of bounds).
 MOVINGAI_BLOCKED = frozenset("@OTW")
 
-ROS_KEYS = frozenset(
-    {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode", "unknown"}
-)
+ROS_KEYS = frozenset({"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode", "unknown"})
 VECTOR_KEYS = frozenset({"bounds", "shapes"})
 
 PathLike = str | os.PathLike[str]
@@ -102,9 +100,7 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
     raise MapError(f"{field} must be a list of {n} finite numbers, got {value!r}{where}")
 
 
-def _convex_ccw(
-    vertices: object, field: str, where: str = "", error: type[ValueError] = MapError
-) -> np.ndarray:
+def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
     """Validate a convex, non-degenerate polygon and return it counter-clockwise as (K, 2).
 
     Strictly convex: collinear or repeated vertices are rejected, so every edge has a
@@ -168,7 +164,9 @@ class MapData:
             if occ.ndim != 2 or occ.size == 0:
                 raise MapError(f"occupancy must be a non-empty 2-D array, got shape {occ.shape}{where}")
             rows, cols = occ.shape
-            if not (math.isclose(self.width, cols * self.resolution) and math.isclose(self.height, rows * self.resolution)):
+            if not (
+                math.isclose(self.width, cols * self.resolution) and math.isclose(self.height, rows * self.resolution)
+            ):
                 raise MapError(
                     f"width x height must be cols x rows times the resolution, {cols * self.resolution:g} x "
                     f"{rows * self.resolution:g}, got {self.width:g} x {self.height:g}{where}"
@@ -203,8 +201,16 @@ class MapData:
             raise MapError(f"empty map: occupancy must be a non-empty 2-D array, got shape {shape}")
         rows, cols = shape
         return cls(
-            source, resolution, origin, cols * resolution, rows * resolution, occupancy,
-            np.empty((0, 4)), np.empty((0, 3)), (), rule,
+            source,
+            resolution,
+            origin,
+            cols * resolution,
+            rows * resolution,
+            occupancy,
+            np.empty((0, 4)),
+            np.empty((0, 3)),
+            (),
+            rule,
         )
 
     @classmethod
@@ -219,9 +225,16 @@ class MapData:
         """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax)."""
         xmin, ymin, xmax, ymax = bounds
         return cls(
-            source, 1.0, (xmin, ymin), xmax - xmin, ymax - ymin, None,
-            np.asarray(rectangles, dtype=np.float64), np.asarray(circles, dtype=np.float64),
-            tuple(polygons), "vector shapes (rectangles, circles, convex polygons) are obstacles",
+            source,
+            1.0,
+            (xmin, ymin),
+            xmax - xmin,
+            ymax - ymin,
+            None,
+            np.asarray(rectangles, dtype=np.float64),
+            np.asarray(circles, dtype=np.float64),
+            tuple(polygons),
+            "vector shapes (rectangles, circles, convex polygons) are obstacles",
         )
 
     @property
@@ -261,9 +274,17 @@ def load_map(path: PathLike) -> MapData:
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix in IMAGE_SUFFIXES:
-        return _load_image_map(p, str(p), negate=False, occupied_thresh=ROS_OCCUPIED_THRESH,
-                               free_thresh=ROS_FREE_THRESH, mode="trinary", unknown_free=False,
-                               resolution=1.0, origin=(0.0, 0.0))
+        return _load_image_map(
+            p,
+            str(p),
+            negate=False,
+            occupied_thresh=ROS_OCCUPIED_THRESH,
+            free_thresh=ROS_FREE_THRESH,
+            mode="trinary",
+            unknown_free=False,
+            resolution=1.0,
+            origin=(0.0, 0.0),
+        )
     if suffix == ".map":
         return _load_movingai(p)
     if suffix in (".yaml", ".yml", ".json"):
@@ -318,9 +339,17 @@ def _load_ros_yaml(path: Path, data: dict[str, Any]) -> MapData:
     if unknown not in ("obstacle", "free"):
         raise MapError(f"unknown must be obstacle or free, got {unknown!r}{where}")
     image_path = Path(image) if Path(image).is_absolute() else path.parent / image
-    return _load_image_map(image_path, str(path), negate=bool(negate), occupied_thresh=float(occ_th),
-                           free_thresh=float(free_th), mode=mode, unknown_free=unknown == "free",
-                           resolution=resolution, origin=(ox, oy))
+    return _load_image_map(
+        image_path,
+        str(path),
+        negate=bool(negate),
+        occupied_thresh=float(occ_th),
+        free_thresh=float(free_th),
+        mode=mode,
+        unknown_free=unknown == "free",
+        resolution=resolution,
+        origin=(ox, oy),
+    )
 
 
 def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
@@ -351,8 +380,16 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
 
 
 def _load_image_map(
-    image_path: Path, source: str, *, negate: bool, occupied_thresh: float, free_thresh: float,
-    mode: str, unknown_free: bool, resolution: float, origin: tuple[float, float],
+    image_path: Path,
+    source: str,
+    *,
+    negate: bool,
+    occupied_thresh: float,
+    free_thresh: float,
+    mode: str,
+    unknown_free: bool,
+    resolution: float,
+    origin: tuple[float, float],
 ) -> MapData:
     values, full = _read_gray(image_path, source)
     unknown_as = "free" if unknown_free else "obstacle"
@@ -463,8 +500,9 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
             circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
         else:
             polys.append(_convex_ccw(shape["vertices"], f"{field} (polygon)", where))
-    return MapData.from_shapes((xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)),
-                               np.reshape(circles, (-1, 3)), tuple(polys), str(path))
+    return MapData.from_shapes(
+        (xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path)
+    )
 
 
 def load_scen(path: PathLike) -> list[Scenario]:
@@ -495,8 +533,12 @@ def load_scen(path: PathLike) -> list[Scenario]:
             raise MapError(f"line {number} has a non-numeric field: {line!r}{where}") from None
         if not math.isfinite(optimal) or optimal < 0:
             raise MapError(f"optimal length must be a finite number >= 0, got {fields[8]!r} on line {number}{where}")
-        for name, value, limit in (("start x", sx, width), ("start y", sy, height),
-                                   ("goal x", gx, width), ("goal y", gy, height)):
+        for name, value, limit in (
+            ("start x", sx, width),
+            ("start y", sy, height),
+            ("goal x", gx, width),
+            ("goal y", gy, height),
+        ):
             if not 0 <= value < limit:
                 raise MapError(f"{name} must be in [0, {limit}), got {value} on line {number}{where}")
         scenarios.append(Scenario(bucket, fields[1], width, height, sx, sy, gx, gy, optimal))

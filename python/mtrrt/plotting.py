@@ -10,8 +10,10 @@ import numpy as np
 
 from mtrrt.maps import MapData
 
-# The paper's colours: rooted tree orange, heuristic (and goal) trees blue, path red.
-TREE_COLOURS = {"rooted": "#f28e2b", "heuristic": "#1f77b4", "goal": "#1f77b4"}
+# The paper's Fig. 2 colours: MT-RRT's rooted tree orange and its heuristic trees blue;
+# RRT's and B2U-RRT's trees blue; the path red, the start red, the goal green.
+ORANGE = "#f28e2b"
+BLUE = "#1f77b4"
 PATH_COLOUR = "#d62728"
 START_COLOUR = "#d62728"
 GOAL_COLOUR = "#2ca02c"
@@ -73,35 +75,51 @@ def arc_points(path: np.ndarray, controls: np.ndarray, steps: int = 8) -> np.nda
     return np.asarray(out)
 
 
-def draw_trees(ax: Any, trees: Iterable[Any], linewidth: float = 0.4) -> None:
-    """Tree edges as straight chords, coloured by role."""
+def tree_colour(kind: str, planner: str) -> str:
+    return ORANGE if kind == "rooted" and planner == "mt-rrt" else BLUE
+
+
+def draw_trees(ax: Any, trees: Iterable[Any], planner: str, linewidth: float = 0.4) -> None:
+    """Tree edges as straight chords, coloured as in the paper's Fig. 2."""
     from matplotlib.collections import LineCollection
 
     for tree in trees:
         nodes = np.asarray(tree.nodes)
         parents = np.asarray(tree.parents)
+        colour = tree_colour(tree.kind, planner)
         child = np.flatnonzero(parents >= 0)
         if len(child) == 0:
-            ax.plot(nodes[:, 0], nodes[:, 1], ".", ms=1.5, color=TREE_COLOURS.get(tree.kind, "gray"))
+            ax.plot(nodes[:, 0], nodes[:, 1], ".", ms=1.5, color=colour)
             continue
         segments = np.stack([nodes[parents[child], :2], nodes[child, :2]], axis=1)
-        ax.add_collection(LineCollection(segments, colors=TREE_COLOURS.get(tree.kind, "gray"), linewidths=linewidth))
+        ax.add_collection(LineCollection(segments, colors=colour, linewidths=linewidth, alpha=0.85))
+
+
+def draw_path(ax: Any, path: np.ndarray, controls: np.ndarray) -> None:
+    """The path along its exact arcs, in red."""
+    if len(path) > 1:
+        pts = arc_points(np.asarray(path), np.asarray(controls))
+        ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLOUR, linewidth=1.6, zorder=4)
+
+
+def draw_query(ax: Any, problem: Any) -> None:
+    """Start (red dot) and goal region (green)."""
+    from matplotlib.patches import Circle
+
+    if problem.goal is not None:
+        ax.add_patch(Circle(problem.goal, problem.goal_radius, color=GOAL_COLOUR, alpha=0.5, zorder=5))
+        ax.plot(*problem.goal, "o", color=GOAL_COLOUR, ms=5, zorder=6)
+    if problem.start is not None:
+        ax.plot(problem.start[0], problem.start[1], "o", color=START_COLOUR, ms=5, zorder=6)
 
 
 def draw_result(ax: Any, problem: Any, result: Any, title: str | None = None) -> None:
     """Map, trees, path, start and goal on one axes."""
-    from matplotlib.patches import Circle
-
     draw_map(ax, problem.map)
-    draw_trees(ax, result.trees)
+    draw_trees(ax, result.trees, result.planner)
     if result.solved:
-        pts = arc_points(result.path, result.controls)
-        ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLOUR, linewidth=1.6)
-    if problem.goal is not None:
-        ax.add_patch(Circle(problem.goal, problem.goal_radius, color=GOAL_COLOUR, alpha=0.5))
-        ax.plot(*problem.goal, "o", color=GOAL_COLOUR, ms=5)
-    if problem.start is not None:
-        ax.plot(problem.start[0], problem.start[1], "o", color=START_COLOUR, ms=5)
+        draw_path(ax, result.path, result.controls)
+    draw_query(ax, problem)
     if title:
         ax.set_title(title, fontsize=9)
 

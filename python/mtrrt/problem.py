@@ -191,8 +191,11 @@ class Problem:
             )
         if self.goal_heading is not None:
             set_(self, "goal_heading", _finite(self.goal_heading, "goal_heading"))
-            set_(self, "goal_heading_tolerance",
-                 _finite(self.goal_heading_tolerance, "goal_heading_tolerance", positive=True))
+            set_(
+                self,
+                "goal_heading_tolerance",
+                _finite(self.goal_heading_tolerance, "goal_heading_tolerance", positive=True),
+            )
         if not isinstance(self.params, Mapping) or not all(isinstance(k, str) for k in self.params):
             raise ProblemError(f"planner must be a mapping of parameter names to values, got {self.params!r}")
         set_(self, "params", dict(self.params))

@@ -1,1 +1,170 @@
-fn main() {}
+//! Criterion benches of the hot loop on the bundled maze (maps/maze.png):
+//! one full extension, nearest-neighbour query, arc check, GMM sampling,
+//! tree merging, at tree sizes 10^3 to 10^6.
+//!
+//! Run: `cargo bench -p mtrrt-core --bench hot_loop`
+
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
+use mtrrt_core::extend::{best_candidate, ControlGrid};
+use mtrrt_core::robot::propagate;
+use mtrrt_core::sampling::{uniform, Gmm};
+use mtrrt_core::tree::{Forest, KinoTree};
+use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
+
+fn maze() -> World {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/maze.png");
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).expect("maps/maze.png")));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+    let info = reader.next_frame(&mut buf).expect("a frame");
+    let channels = info.color_type.samples();
+    let (w, h) = (info.width as usize, info.height as usize);
+    // ROS rule with the defaults: occupied where (255 - v) / 255 > 0.65 or unknown.
+    let cells: Vec<bool> = (0..w * h).map(|k| (255.0 - f64::from(buf[k * channels])) / 255.0 > 0.196).collect();
+    let raster = Raster { cells: &cells, rows: h, cols: w, resolution: 1.0, origin: [0.0, 0.0] };
+    World::new([0.0, 0.0, w as f64, h as f64], Some(&raster), &Shapes::default()).expect("a world")
+}
+
+fn robot() -> Robot {
+    let l = Limits { v_min: 0.0, v_max: 20.0, omega_max: 1.5, a_v: 20.0, a_omega: 3.0, dt: 0.5 };
+    Robot::new(Footprint::Disk { radius: 4.0 }, l).expect("a robot")
+}
+
+/// Random free states with random in-limit controls.
+fn free_states(world: &World, robot: &Robot, n: usize, rng: &mut ChaCha8Rng) -> Vec<State> {
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let p = uniform(rng, world.bounds());
+        let s = State::new(p[0], p[1], rng.random_range(-3.14..3.14), rng.random_range(0.0..20.0), rng.random_range(-1.5..1.5));
+        if world.pose_free(robot, &s) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+fn tree_of(states: &[State]) -> KinoTree {
+    let mut t = KinoTree::new(states[0]);
+    for s in &states[1..] {
+        t.push(*s, 0);
+    }
+    t
+}
+
+fn benches(c: &mut Criterion) {
+    let world = maze();
+    let robot = robot();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let all = free_states(&world, &robot, *SIZES.last().unwrap(), &mut rng);
+    let grid = ControlGrid { n_v: 5, n_omega: 5, w1: 1.0, w2: 0.3 };
+    let inv_scale = 1.0 / 580.0;
+    let targets: Vec<[f64; 2]> = (0..4096).map(|_| uniform(&mut rng, world.bounds())).collect();
+
+    let mut g = c.benchmark_group("extend");
+    for &n in &SIZES {
+        let tree = tree_of(&all[..n]);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            let mut k = 0;
+            b.iter(|| {
+                // Alg. 2 without the node insertion: nearest, 5 x 5 candidates, arc check.
+                k = (k + 1) % targets.len();
+                let (near, _) = tree.nearest(targets[k]);
+                let s = tree.state(near);
+                let new = best_candidate(&robot, &s, targets[k], &grid, inv_scale);
+                black_box(world.motion_free(&robot, &s, new.v, new.omega, 0.5))
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("nearest");
+    for &n in &SIZES {
+        let tree = tree_of(&all[..n]);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            let mut k = 0;
+            b.iter(|| {
+                k = (k + 1) % targets.len();
+                black_box(tree.nearest(targets[k]))
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("insert");
+    for &n in &SIZES {
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
+            b.iter_batched(
+                || tree_of(&all[..n]),
+                |mut tree| {
+                    for s in &all[..256] {
+                        tree.push(*s, 0);
+                    }
+                    tree
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+
+    let controls: Vec<(State, f64, f64)> = all[..4096]
+        .iter()
+        .map(|s| {
+            let e = propagate(s, s.v, s.omega, 0.5);
+            (*s, e.v, e.omega)
+        })
+        .collect();
+    c.bench_function("arc_check/maze", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % controls.len();
+            let (s, v, w) = controls[k];
+            black_box(world.motion_free(&robot, &s, v, w, 0.5))
+        })
+    });
+    c.bench_function("pose_check/maze", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % all.len().min(4096);
+            black_box(world.pose_free(&robot, &all[k]))
+        })
+    });
+
+    let gmm = Gmm::new(all[..20].iter().map(|s| [s.x, s.y]).collect(), [5.0, 5.0]);
+    c.bench_function("gmm_sample/kappa20", |b| b.iter(|| black_box(gmm.sample(&mut rng))));
+
+    let mut g = c.benchmark_group("merge");
+    for &n in &SIZES[..3] {
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
+            b.iter_batched(
+                || {
+                    // Two chains of n/2 nodes: the smaller is re-rooted along its full depth.
+                    let mut f = Forest::new();
+                    let (ta, mut a) = f.new_tree([all[0].x, all[0].y]);
+                    for s in &all[1..n / 2] {
+                        a = f.add_node(ta, a, [s.x, s.y]);
+                    }
+                    let (tb, mut bn) = f.new_tree([all[n / 2].x, all[n / 2].y]);
+                    for s in &all[n / 2 + 1..n] {
+                        bn = f.add_node(tb, bn, [s.x, s.y]);
+                    }
+                    (f, a, bn)
+                },
+                |(mut f, a, bn)| {
+                    f.merge(a, bn);
+                    f
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(hot_loop, benches);
+criterion_main!(hot_loop);

@@ -1,0 +1,183 @@
+"""``mtrrt bench``: run a benchmark suite (by default the paper's experiment)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_parser", "main", "run"]
+
+DESCRIPTION = """\
+Run a benchmark suite: maps x planners x runs, in parallel, into an SQLite database in
+OMPL's benchmark schema (Planner Arena reads it), then write the statistics table
+(Markdown and CSV) and the paper's figures. With no SUITE it runs the paper's
+experiment (benches/paper.yaml). A SUITE is a YAML file or the name of one under
+benches/. Every run is committed as it finishes; --resume completes an interrupted
+bench without repeating or doubling a run."""
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``bench`` subcommand to an ``argparse`` subparsers object."""
+    p = subparsers.add_parser(
+        "bench",
+        help="run a benchmark suite (default: the paper's experiment)",
+        description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    _arguments(p)
+    p.set_defaults(func=run)
+    return p
+
+
+def _arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "suite",
+        nargs="?",
+        default=None,
+        metavar="SUITE",
+        help="suite file or name under benches/ (default: paper)",
+    )
+    p.add_argument("--runs", type=int, metavar="N", help="runs per map and planner (default: the suite's)")
+    p.add_argument("--workers", type=int, metavar="N", help="worker processes (default: all cores)")
+    p.add_argument("--db", type=Path, metavar="FILE", help="SQLite database (default: OUT/SUITE.db)")
+    p.add_argument(
+        "--log",
+        type=Path,
+        metavar="FILE",
+        help="also write OMPL benchmark log(s); several maps give FILE-stem.MAP.log",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs already in the database and run only the missing ones",
+    )
+    p.add_argument("--figures", type=Path, metavar="DIR", help="where to write fig2.png and fig3.png (default: OUT)")
+    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument(
+        "--out",
+        type=Path,
+        metavar="DIR",
+        help="output directory for database, tables and figures (default: out/bench/SUITE)",
+    )
+    p.add_argument("--time-limit", type=float, metavar="S", help="override every planner's time limit (s)")
+    p.add_argument("--max-iterations", type=int, metavar="N", help="override our planners' iteration budget")
+    p.add_argument("--no-peers", action="store_true", help="skip the OMPL peers even when ompl is installed")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument("--backend", default=None, help=argparse.SUPPRESS)  # module standing in for mtrrt (tests)
+
+
+def run(args: argparse.Namespace) -> int:
+    from .database import BenchDatabase, read_runs
+    from .figures import figure2, figure3
+    from .ompl_log import write_logs
+    from .runner import Backend, illustrate, load_problems, run_suite
+    from .stats import compute_table, peers_markdown, to_csv, to_markdown
+    from .suite import SuiteError, load_suite
+
+    err = sys.stderr
+    try:
+        suite = load_suite(args.suite)
+        if args.runs is not None:
+            suite = suite.with_runs(args.runs)
+        if args.time_limit is not None:
+            suite = suite.with_params(time_limit=args.time_limit)
+        if args.max_iterations is not None:
+            from dataclasses import replace
+
+            suite = replace(
+                suite,
+                planners=tuple(
+                    p if p.peer else replace(p, params={**p.params, "max_iterations": args.max_iterations})
+                    for p in suite.planners
+                ),
+            )
+        if args.no_peers:
+            suite = suite.without_peers()
+    except SuiteError as exc:
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print(f"mtrrt bench: --workers must be >= 1, got {args.workers}", file=err)
+        return 2
+
+    out = args.out or Path("out") / "bench" / suite.name
+    db_path = args.db or out / f"{suite.name}.db"
+    figures_dir = args.figures or out
+    backend = Backend.from_module(args.backend) if args.backend else Backend()
+
+    peers_note = f" + {len(suite.peers)} OMPL peers x {max(p.runs for p in suite.peers)} runs" if suite.peers else ""
+    print(
+        f"bench {suite.name}: {len(suite.maps)} maps x {len(suite.ours)} planners x "
+        f"{suite.runs} runs{peers_note} -> {db_path}",
+        file=err,
+    )
+    try:
+        outcome = run_suite(
+            suite, db_path, workers=args.workers, resume=args.resume, backend=backend, progress=not args.quiet
+        )
+    except KeyboardInterrupt:
+        print(
+            f"\nmtrrt bench: interrupted; every finished run is in {db_path}. Run again with --resume to complete it.",
+            file=err,
+        )
+        return 130
+    if outcome.peers_skipped:
+        print(outcome.peers_skipped, file=err)
+        suite = suite.without_peers()
+    print(
+        f"bench {suite.name}: {outcome.done} runs now, {outcome.skipped} already done, "
+        f"{len(outcome.errors)} errors, {outcome.elapsed:.1f} s",
+        file=err,
+    )
+    for e in outcome.errors[:10]:
+        print(f"  error: {e}", file=err)
+
+    with BenchDatabase(db_path) as db:
+        runs = read_runs(db.conn, outcome.ids)
+        ours = [p.label for p in suite.ours]
+        peers = [p.label for p in suite.peers]
+        maps = [m.name for m in suite.maps]
+        table = compute_table(runs, reference=suite.reference, maps=maps, planners=ours)
+        out.mkdir(parents=True, exist_ok=True)
+        md = to_markdown(table)
+        if peers:
+            md += "\n" + peers_markdown(
+                compute_table(runs, reference=suite.reference, maps=maps, planners=ours + peers), ours, peers
+            )
+        elif outcome.peers_skipped:
+            md += f"\n{outcome.peers_skipped}.\n"
+        (out / "table.md").write_text(md, encoding="utf-8")
+        to_csv(table, out / "table.csv")
+        written = [db_path, out / "table.md", out / "table.csv"]
+        if args.log is not None:
+            written += write_logs(
+                db.conn,
+                {m: outcome.ids.experiments[m] for m in maps},
+                args.log,
+                [outcome.ids.planners[p] for p in ours + peers],
+            )
+    print(md)
+
+    if not args.no_figures:
+        written.append(figure3(table, figures_dir / "fig3.png", planners=ours))
+        try:
+            problems = load_problems(suite, backend)
+            ills = illustrate(suite.without_peers(), workers=args.workers, backend=backend)
+            written.append(figure2(problems, ills, figures_dir / "fig2.png", maps=maps, planners=ours))
+        except KeyboardInterrupt:
+            print("mtrrt bench: Fig. 2 interrupted", file=err)
+            return 130
+    for w in written:
+        print(f"wrote {w}", file=err)
+    return 1 if outcome.errors else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m mtrrt.bench``: the bench subcommand on its own."""
+    p = argparse.ArgumentParser(
+        prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    _arguments(p)
+    return run(p.parse_args(argv))

@@ -1,0 +1,267 @@
+"""OMPL's control-based planners on the identical problem (the optional ``peers`` extra).
+
+The OMPL problem is built from the same :class:`mtrrt.problem.Problem`:
+
+* state space: SE(2) (bounded by the map) x R^2 for (v, omega), bounded by
+  [v_min, v_max] x [-omega_max, omega_max];
+* control space: R^2 of accelerations, bounded by +/-a_v and +/-a_omega;
+* state propagator: one step of our unicycle model, v' = clip(v + a dt),
+  omega' = clip(omega + alpha dt), then the exact constant-(v', omega') arc for the
+  step's duration; propagation step size = dt, control duration exactly one step;
+* validity: every propagated arc is checked with our ``World.motion_valid`` (the same
+  footprint-along-the-arc check our planners use) and every state with
+  ``World.state_valid`` and the bounds, so the check is at least as strict as ours.
+  OMPL's control planners only check states (``propagateWhileValid``), so the
+  propagator marks the end state of an invalid arc invalid (v = NaN) and the
+  validity checker rejects it;
+* goal: a sampleable region, position within ``goal_radius`` (and heading within the
+  tolerance when the problem has one), sampled uniformly in the disk.
+
+Works with the ``ompl`` 2.0 wheel from PyPI (nanobind bindings: ``ompl.base``,
+``ompl.control``, ``ompl.util``; a propagator and a validity checker are plain Python
+callables given to ``SimpleSetup``; goals subclass ``base.GoalSampleableRegion``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from .database import Status
+
+__all__ = ["PEER_PLANNERS", "ompl_missing", "run_peer", "solve_peer"]
+
+# Our label -> class in ompl.control. (SST and PDST have no constructor in the 2.0.1
+# bindings; the Syclop planners need a decomposition.)
+PEER_PLANNERS: dict[str, str] = {
+    "control_RRT": "RRT",
+    "control_KPIECE1": "KPIECE1",
+    "control_EST": "EST",
+}
+
+_SEEDED = False
+_QUIET_EXIT = False
+
+
+def _silence_leak_report() -> None:
+    # OMPL 2.0's nanobind bindings keep reference cycles through the Python callbacks
+    # and report them as "leaked instances" at interpreter exit. They are harmless (the
+    # process is ending); hide that report, and only in a process that used OMPL.
+    import os
+    import sys
+
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 2)
+    except (OSError, ValueError):
+        pass
+
+
+def ompl_missing() -> str | None:
+    """None when OMPL's Python bindings import, else why the peers are skipped."""
+    try:
+        from ompl import base, control, util  # noqa: F401
+    except Exception as exc:  # noqa: BLE001  (ImportError, or a broken native library)
+        return (
+            f"OMPL peers skipped: the ompl package is not importable ({exc}); "
+            "install the extra with `pip install mtrrt[peers]`"
+        )
+    return None
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)
+
+
+def run_peer(
+    problem: Any, planner: str, seed: int, params: Mapping[str, Any], world: Any, robot: Any
+) -> dict[str, Any]:
+    """Solve ``problem`` once with OMPL planner ``planner`` (a :data:`PEER_PLANNERS` key);
+    returns the run's database columns."""
+    return solve_peer(problem, planner, seed, params, world, robot)[0]
+
+
+def solve_peer(
+    problem: Any, planner: str, seed: int, params: Mapping[str, Any], world: Any, robot: Any
+) -> tuple[dict[str, Any], np.ndarray, np.ndarray]:
+    """Like :func:`run_peer`, and also the solution as our Result has it: ``path`` (N, 5)
+    [x, y, theta, v, omega] and ``controls`` (N-1, 3) [v, omega, duration] (empty when
+    not solved)."""
+    global _SEEDED, _QUIET_EXIT
+    from ompl import base as ob
+    from ompl import control as oc
+    from ompl import util as ou
+
+    if planner not in PEER_PLANNERS:
+        raise ValueError(f"planner {planner!r} is not an OMPL peer; known: {list(PEER_PLANNERS)}")
+    ou.setLogLevel(ou.LOG_ERROR)
+    if not _QUIET_EXIT:
+        import atexit
+
+        atexit.register(_silence_leak_report)
+        _QUIET_EXIT = True
+    if not _SEEDED:  # OMPL takes one global seed per process, before any sampling
+        ou.RNG.setSeed(int(seed) or 1)
+        _SEEDED = True
+    params = dict(params)
+    time_limit = float(params.pop("time_limit", problem.params.get("time_limit", 10.0)))
+    goal_bias = params.pop("goal_bias", None)
+
+    r = problem.robot
+    m = problem.map
+    dt = float(r.dt)
+    v_min, v_max, w_max = float(r.v_min), float(r.v_max), float(r.omega_max)
+    a_v, a_w = float(r.a_v), float(r.a_omega)
+    ox, oy = float(m.origin[0]), float(m.origin[1])
+
+    se2 = ob.SE2StateSpace()
+    b = ob.RealVectorBounds(2)
+    b.setLow(0, ox)
+    b.setHigh(0, ox + float(m.width))
+    b.setLow(1, oy)
+    b.setHigh(1, oy + float(m.height))
+    se2.setBounds(b)
+    vw = ob.RealVectorStateSpace(2)
+    vb = ob.RealVectorBounds(2)
+    vb.setLow(0, v_min)
+    vb.setHigh(0, v_max)
+    vb.setLow(1, -w_max)
+    vb.setHigh(1, w_max)
+    vw.setBounds(vb)
+    space = ob.CompoundStateSpace()
+    space.addSubspace(se2, 1.0)
+    space.addSubspace(vw, 0.1)
+    space.registerDefaultProjection(ob.SubspaceProjectionEvaluator(space, 0))  # (x, y), for KPIECE1
+    cspace = oc.RealVectorControlSpace(space, 2)
+    cb = ob.RealVectorBounds(2)
+    cb.setLow(0, -a_v)
+    cb.setHigh(0, a_v)
+    cb.setLow(1, -a_w)
+    cb.setHigh(1, a_w)
+    cspace.setBounds(cb)
+    ss = oc.SimpleSetup(cspace)
+    si = ss.getSpaceInformation()
+
+    counts = {"checks": 0, "invalid": 0}
+    state_valid = world.state_valid
+    motion_valid = world.motion_valid
+
+    def valid(s: Any) -> bool:
+        q, u = s[0], s[1]
+        v, w = u[0], u[1]
+        if not (math.isfinite(v) and math.isfinite(w)) or not si.satisfiesBounds(s):
+            return False
+        counts["checks"] += 1
+        return bool(state_valid(robot, q.getX(), q.getY(), q.getYaw()))
+
+    def propagate(start: Any, control: Any, duration: float, result: Any) -> None:
+        q, u = start[0], start[1]
+        x, y, th = q.getX(), q.getY(), q.getYaw()
+        v = min(v_max, max(v_min, u[0] + control[0] * duration))
+        w = min(w_max, max(-w_max, u[1] + control[1] * duration))
+        if abs(w) < 1e-12:
+            nx, ny = x + v * math.cos(th) * duration, y + v * math.sin(th) * duration
+        else:
+            nx = x + v / w * (math.sin(th + w * duration) - math.sin(th))
+            ny = y - v / w * (math.cos(th + w * duration) - math.cos(th))
+        out = result[0]
+        out.setXY(nx, ny)
+        out.setYaw(_wrap(th + w * duration))
+        result[1][0] = v
+        result[1][1] = w
+        counts["checks"] += 1
+        if not (math.isfinite(x) and math.isfinite(u[0])) or not motion_valid(robot, x, y, th, v, w, duration):
+            counts["invalid"] += 1
+            result[1][0] = math.nan  # rejected by `valid`: the arc hits an obstacle
+
+    ss.setStateValidityChecker(valid)
+    ss.setStatePropagator(propagate)
+    si.setPropagationStepSize(dt)
+    si.setMinMaxControlDuration(1, 1)
+
+    gx, gy = float(problem.goal[0]), float(problem.goal[1])
+    radius = float(problem.goal_radius)
+    heading = problem.goal_heading
+    tol = problem.goal_heading_tolerance
+    rng = ou.RNG(int(seed) & 0x7FFFFFFF)
+
+    class Goal(ob.GoalSampleableRegion):
+        def __init__(self, si_: Any) -> None:
+            super().__init__(si_)
+            self.setThreshold(radius)
+
+        def distanceGoal(self, s: Any) -> float:
+            q = s[0]
+            d = math.hypot(q.getX() - gx, q.getY() - gy)
+            if heading is not None and tol is not None:
+                err = abs(_wrap(q.getYaw() - float(heading)))
+                if err > float(tol):
+                    d = max(d, radius) + (err - float(tol))  # outside the region
+            return d
+
+        def sampleGoal(self, s: Any) -> None:
+            a = rng.uniformReal(-math.pi, math.pi)
+            rr = radius * math.sqrt(rng.uniform01())
+            s[0].setXY(gx + rr * math.cos(a), gy + rr * math.sin(a))
+            if heading is not None and tol is not None:
+                s[0].setYaw(_wrap(float(heading) + rng.uniformReal(-float(tol), float(tol))))
+            else:
+                s[0].setYaw(rng.uniformReal(-math.pi, math.pi))
+            s[1][0] = rng.uniformReal(v_min, v_max)
+            s[1][1] = rng.uniformReal(-w_max, w_max)
+
+        def maxSampleCount(self) -> int:
+            return 2**31 - 1
+
+    start = space.allocState()
+    start[0].setXY(float(problem.start[0]), float(problem.start[1]))
+    start[0].setYaw(float(problem.start[2]))
+    start[1][0] = min(v_max, max(v_min, 0.0))
+    start[1][1] = 0.0
+    goal = Goal(si)
+    ss.addStartState(start)
+    ss.setGoal(goal)
+    pl = getattr(oc, PEER_PLANNERS[planner])(si)
+    if goal_bias is not None and hasattr(pl, "setGoalBias"):
+        pl.setGoalBias(float(goal_bias))
+    if params:
+        raise ValueError(f"unknown parameter(s) for OMPL peer {planner}: {sorted(params)}")
+    ss.setPlanner(pl)
+    ss.setup()
+
+    status = ss.solve(time_limit)
+    elapsed = float(ss.getLastPlanComputationTime())
+    code = int(status)
+    exact = bool(ss.haveExactSolutionPath())
+    values: dict[str, Any] = {
+        "time": elapsed,
+        "solved": exact,
+        "approximate_solution": code == Status.APPROXIMATE,
+        "status": code,
+        "invalid_connections": counts["invalid"],
+        "collision_checks": counts["checks"],
+        "iterations": None,
+    }
+    pd = ob.PlannerData(si)
+    ss.getPlannerData(pd)
+    values["graph_states"] = int(pd.numVertices())
+    states = np.zeros((0, 5))
+    controls = np.zeros((0, 3))
+    if exact:
+        path = ss.getSolutionPath()
+        n = path.getStateCount()
+        durations = path.getControlDurations()
+        rows = []
+        for i in range(n):
+            st = path.getState(i)
+            rows.append((st[0].getX(), st[0].getY(), st[0].getYaw(), st[1][0], st[1][1]))
+        states = np.asarray(rows, float).reshape(-1, 5)
+        controls = np.c_[states[1:, 3], states[1:, 4], np.asarray(durations, float)[: n - 1]]
+        values["solution_length"] = float(np.sum(np.abs(controls[:, 0]) * controls[:, 2]))
+        values["solution_segments"] = int(path.getControlCount())
+    return values, states, controls

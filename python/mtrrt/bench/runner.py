@@ -1,0 +1,405 @@
+"""Running a suite: the job list, seeds, the worker pool and streaming into the database.
+
+* Jobs are listed in a fixed order (run index, then map, then planner) and each run's
+  seed is derived from (suite, base seed, map, planner, run index) alone, so results do
+  not depend on the number of workers or on which runs a resumed bench still has to do.
+* Workers are ``spawn``-ed processes (safe with the Rust core's threads); each loads a
+  problem once per map and keeps it.
+* Results stream back as they finish and each is committed on its own, so a killed bench
+  keeps every finished run; ``resume`` skips the runs already in the database.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import multiprocessing
+import os
+import signal
+import sys
+import time
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .database import BenchDatabase, Status, SuiteIds
+from .progress import Progress
+from .suite import Suite
+
+__all__ = [
+    "Backend",
+    "BenchOutcome",
+    "Job",
+    "derive_seed",
+    "illustrate",
+    "jobs",
+    "run_suite",
+]
+
+
+@dataclass(frozen=True)
+class Backend:
+    """Where a worker finds the functions it calls, as ``module:attribute`` strings
+    (strings, so that a spawned worker can import them)."""
+
+    load_problem: str = "mtrrt.problem:load_problem"
+    plan: str = "mtrrt:plan"
+    native_world: str = "mtrrt.planning:native_world"
+    native_robot: str = "mtrrt.planning:native_robot"
+
+    @classmethod
+    def from_module(cls, module: str) -> Backend:
+        """All four functions from one module (e.g. a stand-in for tests)."""
+        return cls(*(f"{module}:{name}" for name in ("load_problem", "plan", "native_world", "native_robot")))
+
+    def resolve(self, name: str) -> Callable[..., Any]:
+        module, _, attr = getattr(self, name).partition(":")
+        obj: Any = importlib.import_module(module)
+        for part in attr.split("."):
+            obj = getattr(obj, part)
+        return obj
+
+
+@dataclass(frozen=True)
+class Job:
+    map: str  # map name
+    map_path: str
+    planner: str  # label
+    algorithm: str  # name passed to plan / the OMPL peer
+    peer: bool
+    run: int
+    seed: int
+    params: tuple[tuple[str, Any], ...] = ()
+    keep_trees: bool = False  # return path and trees (for Fig. 2)
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return (self.map, self.planner, self.run)
+
+
+@dataclass
+class RunRecord:
+    """What a worker sends back for one job."""
+
+    job: Job
+    values: dict[str, Any]  # database columns
+    wall_time: float
+    error: str | None = None
+    illustration: dict[str, Any] | None = None
+
+
+@dataclass
+class BenchOutcome:
+    ids: SuiteIds
+    total: int  # jobs in the suite
+    skipped: int  # already in the database (resume)
+    done: int  # run now
+    errors: list[str] = field(default_factory=list)
+    peers_skipped: str | None = None
+    elapsed: float = 0.0
+
+
+def derive_seed(suite: str, base_seed: int, map_key: str, planner: str, run: int) -> int:
+    """A 32-bit seed from the run's identity only (stable across machines and versions)."""
+    text = f"mtrrt-bench\x1f{suite}\x1f{base_seed}\x1f{map_key}\x1f{planner}\x1f{run}"
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:4], "little")
+
+
+def jobs(suite: Suite) -> list[Job]:
+    """Every run of ``suite`` in the fixed order: run index, map, planner."""
+    out = []
+    most = max(p.runs for p in suite.planners)
+    for run in range(most):
+        for m in suite.maps:
+            for p in suite.planners:
+                if run < p.runs:
+                    out.append(
+                        Job(
+                            map=m.name,
+                            map_path=str(m.path),
+                            planner=p.label,
+                            algorithm=p.planner,
+                            peer=p.peer,
+                            run=run,
+                            seed=derive_seed(suite.name, suite.seed, m.key, p.label, run),
+                            params=tuple(sorted(p.params.items())),
+                        )
+                    )
+    return out
+
+
+# -- worker side -------------------------------------------------------------------
+
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(backend: Backend) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    _WORKER.clear()
+    _WORKER["backend"] = backend
+    _WORKER["problems"] = {}
+    _WORKER["natives"] = {}
+
+
+def _problem(path: str) -> Any:
+    cache = _WORKER["problems"]
+    if path not in cache:
+        cache[path] = _WORKER["backend"].resolve("load_problem")(path)
+    return cache[path]
+
+
+def _natives(path: str) -> tuple[Any, Any]:
+    cache = _WORKER["natives"]
+    if path not in cache:
+        b: Backend = _WORKER["backend"]
+        problem = _problem(path)
+        cache[path] = (b.resolve("native_world")(problem.map), b.resolve("native_robot")(problem.robot))
+    return cache[path]
+
+
+_LIBC: Any = None
+
+
+def _trim_heap() -> None:
+    """Give freed heap memory back to the OS (glibc), so the next run's peak is its own."""
+    global _LIBC
+    if _LIBC is None:
+        try:
+            import ctypes
+
+            _LIBC = ctypes.CDLL("libc.so.6")
+            _LIBC.malloc_trim.argtypes = [ctypes.c_size_t]
+        except (OSError, AttributeError):
+            _LIBC = False
+    if _LIBC:
+        _LIBC.malloc_trim(0)
+
+
+def _reset_peak_rss() -> float | None:
+    """Reset the kernel's peak-RSS mark to the current RSS (Linux >= 4.0); MB or None.
+
+    The run's ``peak memory`` is then the peak RSS during the run minus the RSS before
+    it: the memory the run itself added at its peak (0 where it reused freed memory)."""
+    _trim_heap()
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+        return _status_mb("VmRSS")
+    except OSError:
+        return None
+
+
+def _status_mb(key: str) -> float | None:
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith(key + ":"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return None
+
+
+_STAT_COLUMNS = {
+    "time_s": "time",
+    "trajectory_length": "solution_length",
+    "invalid_connections": "invalid_connections",
+    "iterations": "iterations",
+    "nodes": "graph_states",
+    "collision_checks": "collision_checks",
+}
+
+
+_INTEGER_STATS = {"invalid_connections", "iterations", "nodes", "collision_checks"}
+# mtrrt's stop reasons (Result.status) as OMPL PlannerStatus values; the OMPL enum has
+# no "iteration limit", so it is a Timeout too and `time_limit_reached` tells them apart.
+_STATUS = {
+    "solved": Status.EXACT,
+    "time limit": Status.TIMEOUT,
+    "iteration limit": Status.TIMEOUT,
+    "cancelled": Status.ABORT,
+}
+
+
+def result_values(result: Any) -> dict[str, Any]:
+    """Database columns from an ``mtrrt.plan`` Result (all numeric stats are kept)."""
+    stats: Mapping[str, Any] = getattr(result, "stats", {}) or {}
+    solved = bool(result.solved)
+    reason = str(getattr(result, "status", "solved" if solved else "iteration limit"))
+    values: dict[str, Any] = {
+        "solved": solved,
+        "approximate_solution": False,
+        "status": Status.EXACT if solved else _STATUS.get(reason, Status.UNKNOWN),
+        "time_limit_reached": reason == "time limit",
+    }
+    for key, value in stats.items():
+        if isinstance(value, (str, bytes)) or value is None:
+            continue
+        if key in _INTEGER_STATS and float(value).is_integer():
+            value = int(value)  # Result.stats holds floats
+        values[_STAT_COLUMNS.get(key, key)] = value
+    controls = getattr(result, "controls", None)
+    if solved and controls is not None:
+        values["solution_segments"] = len(controls)
+    if not solved:
+        values["solution_length"] = None
+    return values
+
+
+def _illustration(result: Any) -> dict[str, Any]:
+    import numpy as np
+
+    trees = []
+    for t in getattr(result, "trees", ()) or ():
+        get = t.get if isinstance(t, Mapping) else (lambda k, t=t: getattr(t, k))
+        trees.append(
+            {
+                "kind": str(get("kind")),
+                "nodes": np.asarray(get("nodes"), float),
+                "parents": np.asarray(get("parents"), np.int64),
+            }
+        )
+    return {
+        "solved": bool(result.solved),
+        "path": np.asarray(getattr(result, "path", np.zeros((0, 5))), float),
+        "controls": np.asarray(getattr(result, "controls", np.zeros((0, 3))), float),
+        "trees": trees,
+    }
+
+
+def _execute(job: Job) -> RunRecord:
+    params = dict(job.params)
+    t0 = time.perf_counter()
+    base_mb = None
+    try:
+        problem = _problem(job.map_path)  # loaded once per map and worker
+        if job.peer:
+            from .peers import run_peer
+
+            world, robot = _natives(job.map_path)
+            base_mb = _reset_peak_rss()
+            values = run_peer(problem, job.algorithm, job.seed, params, world, robot)
+            illustration = None
+        else:
+            plan = _WORKER["backend"].resolve("plan")
+            base_mb = _reset_peak_rss()
+            result = plan(problem, planner=job.algorithm, seed=job.seed, **params)
+            values = result_values(result)
+            illustration = _illustration(result) if job.keep_trees else None
+        error = None
+    except Exception as exc:  # noqa: BLE001  (a crashing run is recorded, the bench goes on)
+        values = {"solved": False, "approximate_solution": False, "status": Status.CRASH}
+        illustration = None
+        error = (
+            f"{job.planner} on {job.map} run {job.run} (seed {job.seed}): "
+            + "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        )
+    wall = time.perf_counter() - t0
+    peak = _status_mb("VmHWM")
+    if base_mb is not None and peak is not None and "peak_memory" not in values:
+        values["peak_memory"] = max(0.0, peak - base_mb)
+    values.setdefault("time", wall)
+    values["run_index"] = job.run
+    values["seed"] = job.seed
+    return RunRecord(job, values, wall, error, illustration)
+
+
+# -- parent side -------------------------------------------------------------------
+
+
+def _pool(workers: int, backend: Backend) -> Any:
+    ctx = multiprocessing.get_context("spawn")
+    return ctx.Pool(workers, initializer=_init_worker, initargs=(backend,))
+
+
+def default_workers() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def run_suite(
+    suite: Suite,
+    db_path: str | Path,
+    *,
+    workers: int | None = None,
+    resume: bool = False,
+    backend: Backend | None = None,
+    progress: bool | None = None,
+    on_run: Callable[[RunRecord], None] | None = None,
+    stream: Any = None,
+) -> BenchOutcome:
+    """Run every job of ``suite`` not yet in the database at ``db_path``.
+
+    ``on_run`` is called after each run is committed (an exception from it stops the
+    bench, like a kill would, with every committed run kept). ``progress``: a bar on
+    ``stream`` (stderr) when it is a TTY, a line every few runs otherwise; False: none.
+    """
+    backend = backend or Backend()
+    stream = stream if stream is not None else sys.stderr
+    peers_skipped = None
+    if suite.peers:
+        from .peers import ompl_missing
+
+        peers_skipped = ompl_missing()
+        if peers_skipped:
+            suite = suite.without_peers()
+    workers = default_workers() if workers is None else max(1, int(workers))
+    all_jobs = jobs(suite)
+    t0 = time.perf_counter()
+    with BenchDatabase(db_path) as db:
+        ids = db.begin_suite(suite, resume=resume)
+        finished = db.finished(ids) if resume else set()
+        todo = [j for j in all_jobs if j.key not in finished]
+        outcome = BenchOutcome(ids, len(all_jobs), len(all_jobs) - len(todo), 0, peers_skipped=peers_skipped)
+        bar = Progress(len(todo), stream=stream, enabled=progress)
+        try:
+            if todo:
+                with _pool(min(workers, len(todo)), backend) as pool:
+                    for rec in pool.imap_unordered(_execute, todo, chunksize=1):
+                        db.insert_run(
+                            ids.experiments[rec.job.map],
+                            ids.planners[rec.job.planner],
+                            rec.values,
+                            wall_time=rec.wall_time,
+                        )
+                        outcome.done += 1
+                        if rec.error:
+                            outcome.errors.append(rec.error)
+                            bar.note("error: " + rec.error)
+                        bar.update(rec.job.planner, rec.job.map, bool(rec.values.get("solved")))
+                        if on_run is not None:
+                            on_run(rec)
+        finally:
+            bar.close()
+            db.compute_views()
+            outcome.elapsed = time.perf_counter() - t0
+    return outcome
+
+
+def illustrate(
+    suite: Suite, *, workers: int | None = None, backend: Backend | None = None, run: int = 0
+) -> dict[tuple[str, str], dict[str, Any]]:
+    """Re-plan run ``run`` (same seed, so the same result) of each map and our planners,
+    keeping path and trees for Fig. 2. Returns {(map, planner): illustration}."""
+    backend = backend or Backend()
+    todo = [Job(**{**j.__dict__, "keep_trees": True}) for j in jobs(suite) if j.run == run and not j.peer]
+    out: dict[tuple[str, str], dict[str, Any]] = {}
+    if not todo:
+        return out
+    workers = default_workers() if workers is None else max(1, int(workers))
+    with _pool(min(workers, len(todo)), backend) as pool:
+        for rec in pool.imap_unordered(_execute, todo, chunksize=1):
+            if rec.illustration is not None:
+                out[(rec.job.map, rec.job.planner)] = rec.illustration
+    return out
+
+
+def load_problems(suite: Suite, backend: Backend | None = None) -> dict[str, Any]:
+    """The suite's problems, loaded in this process (for drawing)."""
+    backend = backend or Backend()
+    load = backend.resolve("load_problem")
+    return {m.name: load(str(m.path)) for m in suite.maps}

@@ -1,0 +1,128 @@
+"""Figures are written as real PNGs; `mtrrt bench` writes database, tables, logs and figures."""
+
+from __future__ import annotations
+
+import sqlite3
+from pathlib import Path
+
+import numpy as np
+
+from mtrrt.bench import cli
+from mtrrt.bench.figures import figure2, figure3
+from mtrrt.bench.runner import Backend
+from mtrrt.bench.stats import compute_table
+
+import bench_fake
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def _png(path: Path, min_size: tuple[int, int]) -> np.ndarray:
+    import matplotlib.image as mpimg
+
+    assert path.read_bytes()[:8] == PNG
+    img = mpimg.imread(path)
+    assert img.shape[0] >= min_size[0] and img.shape[1] >= min_size[1]
+    assert img[..., :3].std() > 0.01  # something was drawn
+    return img
+
+
+def test_figure3_png(tmp_path: Path) -> None:
+    runs = [
+        {
+            "map": m,
+            "planner": p,
+            "solved": 1,
+            "time": t * (1 + i),
+            "solution_length": 10.0 + i,
+            "invalid_connections": 3 * i + t,
+        }
+        for m in ("room", "clutter", "maze")
+        for i, p in enumerate(("rrt", "b2u-rrt", "mt-rrt"))
+        for t in (1.0, 2.0, 4.0)
+    ]
+    table = compute_table(runs, reference="rrt")
+    img = _png(figure3(table, tmp_path / "f3.png"), (600, 1200))
+    assert img.shape[1] > img.shape[0]  # 2 rows x 3 columns: wider than tall
+
+
+def test_figure2_png(tmp_path: Path) -> None:
+    problem = bench_fake.load_problem(bench_fake.make_suite(tmp_path).parent.parent / "maps" / "wall.png")
+    ills = {}
+    for p in ("rrt", "mt-rrt"):
+        res = bench_fake.plan(problem, p, seed=1)
+        ills[("wall", p)] = {
+            "solved": True,
+            "path": res.path,
+            "controls": res.controls,
+            "trees": [{"kind": t.kind, "nodes": t.nodes, "parents": t.parents} for t in res.trees],
+        }
+    img = _png(figure2({"wall": problem}, ills, tmp_path / "f2.png"), (300, 300))
+    # the path is drawn red
+    rgb = img[..., :3]
+    red = (rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.2) & (rgb[..., 2] < 0.2)
+    assert red.sum() > 50
+
+
+def test_bench_cli_writes_database_tables_logs_and_figures(tmp_path: Path, capsys) -> None:
+    suite = bench_fake.make_suite(tmp_path, runs=3)
+    out = tmp_path / "out"
+    rc = cli.main(
+        [
+            str(suite),
+            "--backend",
+            "bench_fake",
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--log",
+            str(out / "tiny.log"),
+            "--no-peers",
+            "--quiet",
+        ]
+    )
+    assert rc == 0
+    assert (out / "tiny.db").is_file()
+    with sqlite3.connect(out / "tiny.db") as conn:
+        assert conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2 * 3 * 3
+    md = (out / "table.md").read_text()
+    assert "normalized to rrt" in md and "| open | mt-rrt |" in md
+    assert (out / "table.csv").read_text().startswith("map,planner,metric,")
+    assert (out / "tiny.open.log").read_text().startswith("mtrrt version")
+    _png(out / "fig3.png", (300, 600))
+    _png(out / "fig2.png", (300, 300))
+    assert "Mean and variance normalized" in capsys.readouterr().out
+    # resuming a finished bench runs nothing and says so
+    rc = cli.main(
+        [
+            str(suite),
+            "--backend",
+            "bench_fake",
+            "--out",
+            str(out),
+            "--resume",
+            "--no-figures",
+            "--no-peers",
+            "--quiet",
+        ]
+    )
+    assert rc == 0
+    assert "0 runs now, 18 already done" in capsys.readouterr().err
+
+
+def test_bench_cli_rejects_a_bad_suite(tmp_path: Path, capsys) -> None:
+    assert cli.main([str(tmp_path / "missing.yaml")]) == 2
+    assert "not found" in capsys.readouterr().err
+
+
+def test_add_parser_registers_bench() -> None:
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="mtrrt")
+    sub = parser.add_subparsers(dest="command")
+    cli.add_parser(sub)
+    args = parser.parse_args(["bench", "paper", "--runs", "5", "--workers", "2", "--resume", "--db", "x.db"])
+    assert (args.suite, args.runs, args.workers, args.resume, args.db) == ("paper", 5, 2, True, Path("x.db"))
+    assert args.func is cli.run
+    assert Backend().plan == "mtrrt:plan"
