@@ -18,20 +18,42 @@ const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 
 fn maze() -> World {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/maze.png");
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).expect("maps/maze.png")));
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).expect("maps/maze.png"),
+    ));
     let mut reader = decoder.read_info().expect("a PNG");
     let mut buf = vec![0; reader.output_buffer_size().expect("size")];
     let info = reader.next_frame(&mut buf).expect("a frame");
     let channels = info.color_type.samples();
     let (w, h) = (info.width as usize, info.height as usize);
     // ROS rule with the defaults: occupied where (255 - v) / 255 > 0.65 or unknown.
-    let cells: Vec<bool> = (0..w * h).map(|k| (255.0 - f64::from(buf[k * channels])) / 255.0 > 0.196).collect();
-    let raster = Raster { cells: &cells, rows: h, cols: w, resolution: 1.0, origin: [0.0, 0.0] };
-    World::new([0.0, 0.0, w as f64, h as f64], Some(&raster), &Shapes::default()).expect("a world")
+    let cells: Vec<bool> = (0..w * h)
+        .map(|k| (255.0 - f64::from(buf[k * channels])) / 255.0 > 0.196)
+        .collect();
+    let raster = Raster {
+        cells: &cells,
+        rows: h,
+        cols: w,
+        resolution: 1.0,
+        origin: [0.0, 0.0],
+    };
+    World::new(
+        [0.0, 0.0, w as f64, h as f64],
+        Some(&raster),
+        &Shapes::default(),
+    )
+    .expect("a world")
 }
 
 fn robot() -> Robot {
-    let l = Limits { v_min: 0.0, v_max: 20.0, omega_max: 1.5, a_v: 20.0, a_omega: 3.0, dt: 0.5 };
+    let l = Limits {
+        v_min: 0.0,
+        v_max: 20.0,
+        omega_max: 1.5,
+        a_v: 20.0,
+        a_omega: 3.0,
+        dt: 0.5,
+    };
     Robot::new(Footprint::Disk { radius: 4.0 }, l).expect("a robot")
 }
 
@@ -40,7 +62,13 @@ fn free_states(world: &World, robot: &Robot, n: usize, rng: &mut ChaCha8Rng) -> 
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
         let p = uniform(rng, world.bounds());
-        let s = State::new(p[0], p[1], rng.random_range(-3.14..3.14), rng.random_range(0.0..20.0), rng.random_range(-1.5..1.5));
+        let s = State::new(
+            p[0],
+            p[1],
+            rng.random_range(-3.14..3.14),
+            rng.random_range(0.0..20.0),
+            rng.random_range(-1.5..1.5),
+        );
         if world.pose_free(robot, &s) {
             out.push(s);
         }
@@ -61,9 +89,16 @@ fn benches(c: &mut Criterion) {
     let robot = robot();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let all = free_states(&world, &robot, *SIZES.last().unwrap(), &mut rng);
-    let grid = ControlGrid { n_v: 5, n_omega: 5, w1: 1.0, w2: 0.3 };
+    let grid = ControlGrid {
+        n_v: 5,
+        n_omega: 5,
+        w1: 1.0,
+        w2: 0.3,
+    };
     let inv_scale = 1.0 / 580.0;
-    let targets: Vec<[f64; 2]> = (0..4096).map(|_| uniform(&mut rng, world.bounds())).collect();
+    let targets: Vec<[f64; 2]> = (0..4096)
+        .map(|_| uniform(&mut rng, world.bounds()))
+        .collect();
 
     let mut g = c.benchmark_group("extend");
     for &n in &SIZES {
@@ -136,7 +171,9 @@ fn benches(c: &mut Criterion) {
     });
 
     let gmm = Gmm::new(all[..20].iter().map(|s| [s.x, s.y]).collect(), [5.0, 5.0]);
-    c.bench_function("gmm_sample/kappa20", |b| b.iter(|| black_box(gmm.sample(&mut rng))));
+    c.bench_function("gmm_sample/kappa20", |b| {
+        b.iter(|| black_box(gmm.sample(&mut rng)))
+    });
 
     let mut g = c.benchmark_group("merge");
     for &n in &SIZES[..3] {

@@ -328,14 +328,12 @@ mod tests {
             t.push(State::new(1.0, 1.0, 1.0 + 0.01 * k as f64, 0.0, 0.5), 0);
         }
         t.push(State::new(5.0, 1.0, 0.0, 0.0, 0.0), 0);
-        // The sample sits straight "up" from (1, 1): the node facing pi/2 wins among the 201.
-        let (n, d) = t.nearest([1.0, 3.0]);
+        // The sample sits at bearing 2.8 from (1, 1): among the 32 most recent headings
+        // there (2.68 ..= 2.99) the one nearest 2.8 wins.
+        let (n, d) = t.nearest([1.0 + 2.0 * 2.8f64.cos(), 1.0 + 2.0 * 2.8f64.sin()]);
         assert!((d - 2.0).abs() < 1e-12);
-        assert!(
-            (t.theta[n as usize] - 1.57).abs() < 0.006,
-            "{}",
-            t.theta[n as usize]
-        );
+        let theta = t.theta[n as usize];
+        assert!((theta - 2.8).abs() < 0.006, "{theta}");
         assert_eq!(t.nearest([4.0, 1.0]).0, 201);
     }
 
