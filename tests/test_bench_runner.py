@@ -21,7 +21,6 @@ import bench_fake
 
 FAKE = Backend.from_module("bench_fake")
 TESTS = Path(__file__).resolve().parent
-PYTHON = TESTS.parent / "python"
 # Columns that depend only on (problem, planner, seed, budget), not on timing.
 DETERMINISTIC = (
     "seed",
@@ -96,7 +95,8 @@ def test_killed_bench_resumes_with_nothing_lost_or_doubled(tmp_path: Path) -> No
     db = tmp_path / "killed.db"
     env = {
         **os.environ,
-        "PYTHONPATH": os.pathsep.join([str(TESTS), str(PYTHON), os.environ.get("PYTHONPATH", "")]),
+        # tests/ for the fake backend; mtrrt itself comes from the installed package.
+        "PYTHONPATH": os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]),
     }
     proc = subprocess.Popen(
         [
