@@ -16,7 +16,8 @@ use std::hint::black_box;
 
 const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 
-fn maze() -> World {
+/// The maze's occupancy, row 0 at the top, as (cells, rows, cols).
+fn maze_cells() -> (Vec<bool>, usize, usize) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/maze.png");
     let decoder = png::Decoder::new(std::io::BufReader::new(
         std::fs::File::open(path).expect("maps/maze.png"),
@@ -30,6 +31,11 @@ fn maze() -> World {
     let cells: Vec<bool> = (0..w * h)
         .map(|k| (255.0 - f64::from(buf[k * channels])) / 255.0 > 0.196)
         .collect();
+    (cells, h, w)
+}
+
+fn maze() -> World {
+    let (cells, h, w) = maze_cells();
     let raster = Raster {
         cells: &cells,
         rows: h,
@@ -43,6 +49,61 @@ fn maze() -> World {
         &Shapes::default(),
     )
     .expect("a world")
+}
+
+/// The question: parry `Voxels` or merged rectangles in a `Compound` for a
+/// raster? Voxels answer intersection tests but (parry 0.25) no distance queries, so
+/// both are timed on the one query they share: a disk at a pose against the map.
+fn raster_shapes(c: &mut Criterion, poses: &[State]) {
+    use nalgebra::{Isometry2, Point2, Vector2};
+    use parry2d::query::intersection_test;
+    use parry2d::shape::{Ball, Compound, SharedShape, Voxels};
+
+    let (cells, rows, cols) = maze_cells();
+    let raster = Raster {
+        cells: &cells,
+        rows,
+        cols,
+        resolution: 1.0,
+        origin: [0.0, 0.0],
+    };
+    let parts = mtrrt_core::world::merge_occupied_cells(&raster)
+        .into_iter()
+        .map(|r| {
+            let iso = Isometry2::translation(0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]));
+            (
+                iso,
+                SharedShape::cuboid(0.5 * (r[2] - r[0]), 0.5 * (r[3] - r[1])),
+            )
+        })
+        .collect();
+    let compound = Compound::new(parts);
+    let voxel_points: Vec<Point2<i32>> = (0..rows * cols)
+        .filter(|&k| cells[k])
+        .map(|k| Point2::new((k % cols) as i32, (rows - 1 - k / cols) as i32))
+        .collect();
+    let voxels = Voxels::new(Vector2::new(1.0, 1.0), &voxel_points);
+    let ball = Ball::new(4.0);
+    let id = Isometry2::identity();
+    let mut g = c.benchmark_group("raster_shape_intersection");
+    g.bench_function("merged_rectangles", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            let p = Isometry2::translation(poses[k].x, poses[k].y);
+            black_box(intersection_test(&p, &ball, &id, &compound).unwrap_or(true))
+        })
+    });
+    g.bench_function("voxels", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            // Voxel centres sit at integer coordinates: shift by half a pixel.
+            let p = Isometry2::translation(poses[k].x - 0.5, poses[k].y - 0.5);
+            black_box(intersection_test(&p, &ball, &id, &voxels).unwrap_or(true))
+        })
+    });
+    g.finish();
 }
 
 fn robot() -> Robot {
@@ -174,6 +235,13 @@ fn benches(c: &mut Criterion) {
     c.bench_function("gmm_sample/kappa20", |b| {
         b.iter(|| black_box(gmm.sample(&mut rng)))
     });
+
+    // Uniform poses: free and colliding as they come.
+    let uniform_poses: Vec<State> = targets
+        .iter()
+        .map(|t| State::new(t[0], t[1], 0.0, 0.0, 0.0))
+        .collect();
+    raster_shapes(c, &uniform_poses);
 
     let mut g = c.benchmark_group("merge");
     for &n in &SIZES[..3] {

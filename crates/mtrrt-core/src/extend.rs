@@ -37,7 +37,7 @@ pub fn cost(candidate: &State, target: [f64; 2], inv_scale: f64, w1: f64, w2: f6
     let (s, c) = candidate.theta.sin_cos();
     // atan2(h x d, h . d) is the wrapped angle between the heading h and d.
     let bearing = (c * dy - s * dx).atan2(c * dx + s * dy);
-    w1 * dx.hypot(dy) * inv_scale + w2 * bearing.abs()
+    w1 * (dx * dx + dy * dy).sqrt() * inv_scale + w2 * bearing.abs()
 }
 
 /// The cheapest candidate from `near` toward `target`, with its control (v, omega).
@@ -76,8 +76,22 @@ pub fn best_candidate(
             let y = near.y + chord * mid_s;
             let dx = target[0] - x;
             let dy = target[1] - y;
-            let bearing = (end_c * dy - end_s * dx).atan2(end_c * dx + end_s * dy);
-            let c = grid.w1 * dx.hypot(dy) * inv_scale + grid.w2 * bearing.abs();
+            let dist = (dx * dx + dy * dy).sqrt();
+            let distance_cost = grid.w1 * dist * inv_scale;
+            let (cross, dot) = (end_c * dy - end_s * dx, end_c * dx + end_s * dy);
+            // A cheap lower bound of |bearing| (|angle| >= |sin angle|, and >= pi/2 when the
+            // sample is behind) skips the atan2 of candidates that cannot win.
+            let sin_bound = if dist > 0.0 { cross.abs() / dist } else { 0.0 };
+            let bound = if dot < 0.0 {
+                sin_bound.max(std::f64::consts::FRAC_PI_2)
+            } else {
+                sin_bound
+            };
+            if distance_cost + grid.w2 * bound >= best_cost {
+                continue;
+            }
+            let bearing = cross.atan2(dot);
+            let c = distance_cost + grid.w2 * bearing.abs();
             if c < best_cost {
                 best_cost = c;
                 best = State::new(x, y, theta, v, omega);

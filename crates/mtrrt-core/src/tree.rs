@@ -12,13 +12,20 @@ use std::collections::HashMap;
 
 type Kd = KdTree<f64, u64, 2, 32, u32>;
 
-/// Nearest-neighbour index over 2-D points, each carrying node ids.
+/// Marks the end of a site's node list, and a node without a parent.
+pub const NONE: u32 = u32::MAX;
+
+/// Nearest-neighbour index over 2-D points, each carrying node ids (dense, from 0).
+///
+/// Nodes on one site form a list, most recent first, threaded through `next`: no
+/// allocation per node.
 #[derive(Debug, Clone, Default)]
 pub struct PointIndex {
     kd: Kd,
     site_of: HashMap<[u64; 2], u32>,
-    positions: Vec<[f64; 2]>,
-    members: Vec<Vec<u32>>,
+    head: Vec<u32>,
+    count: Vec<u32>,
+    next: Vec<u32>,
 }
 
 impl PointIndex {
@@ -35,31 +42,48 @@ impl PointIndex {
     }
 
     pub fn insert(&mut self, p: [f64; 2], node: u32) {
-        let key = Self::key(p);
-        if let Some(&site) = self.site_of.get(&key) {
-            if self.members[site as usize].is_empty() {
-                self.kd.add(&p, u64::from(site));
-            }
-            self.members[site as usize].push(node);
-            return;
+        if self.next.len() <= node as usize {
+            self.next.resize(node as usize + 1, NONE);
         }
-        let site = self.positions.len() as u32;
-        self.site_of.insert(key, site);
-        self.positions.push(p);
-        self.members.push(vec![node]);
-        self.kd.add(&p, u64::from(site));
+        let next_site = self.head.len() as u32;
+        let site = *self.site_of.entry(Self::key(p)).or_insert(next_site);
+        if site == next_site {
+            self.head.push(NONE);
+            self.count.push(0);
+        }
+        let s = site as usize;
+        if self.count[s] == 0 {
+            self.kd.add(&p, u64::from(site));
+        }
+        self.next[node as usize] = self.head[s];
+        self.head[s] = node;
+        self.count[s] += 1;
     }
 
     pub fn remove(&mut self, p: [f64; 2], node: u32) {
         let Some(&site) = self.site_of.get(&Self::key(p)) else {
             return;
         };
-        let m = &mut self.members[site as usize];
-        if let Some(k) = m.iter().position(|&n| n == node) {
-            m.swap_remove(k);
-            if m.is_empty() {
-                self.kd.remove(&p, u64::from(site));
-            }
+        let s = site as usize;
+        // Unlink `node` from the site's list.
+        let mut link = self.head[s];
+        let mut prev = NONE;
+        while link != NONE && link != node {
+            prev = link;
+            link = self.next[link as usize];
+        }
+        if link == NONE {
+            return;
+        }
+        let after = self.next[node as usize];
+        if prev == NONE {
+            self.head[s] = after;
+        } else {
+            self.next[prev as usize] = after;
+        }
+        self.count[s] -= 1;
+        if self.count[s] == 0 {
+            self.kd.remove(&p, u64::from(site));
         }
     }
 
@@ -67,13 +91,25 @@ impl PointIndex {
         self.kd.size() == 0
     }
 
-    /// The nodes at the site nearest to `p`, with the squared distance to it.
-    pub fn nearest(&self, p: [f64; 2]) -> Option<(f64, &[u32])> {
+    /// The nodes of one site, most recent first.
+    pub fn site_nodes(&self, site: u32) -> impl Iterator<Item = u32> + '_ {
+        let mut n = self.head[site as usize];
+        std::iter::from_fn(move || {
+            let here = n;
+            (here != NONE).then(|| {
+                n = self.next[here as usize];
+                here
+            })
+        })
+    }
+
+    /// The site nearest to `p` with the squared distance to it.
+    pub fn nearest_site(&self, p: [f64; 2]) -> Option<(f64, u32)> {
         if self.is_empty() {
             return None;
         }
         let nn = self.kd.nearest_one::<SquaredEuclidean>(&p);
-        Some((nn.distance, &self.members[nn.item as usize]))
+        Some((nn.distance, nn.item as u32))
     }
 
     /// Calls `f(node, squared distance)` for every node within `radius` of `p`.
@@ -85,7 +121,7 @@ impl PointIndex {
             .kd
             .within_unsorted::<SquaredEuclidean>(&p, radius * radius)
         {
-            for &node in &self.members[nn.item as usize] {
+            for node in self.site_nodes(nn.item as u32) {
                 f(node, nn.distance);
             }
         }
@@ -96,16 +132,13 @@ impl PointIndex {
 pub const SITE_SCAN: usize = 32;
 
 /// Marks a node without a parent.
-pub const NO_PARENT: u32 = u32::MAX;
+pub const NO_PARENT: u32 = NONE;
 
 /// A kinodynamic tree: states reached by constant-control arcs from their parents.
+/// States are stored whole (one cache line each): every query reads all five fields.
 #[derive(Debug, Clone)]
 pub struct KinoTree {
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub theta: Vec<f64>,
-    pub v: Vec<f64>,
-    pub omega: Vec<f64>,
+    pub states: Vec<State>,
     pub parent: Vec<u32>,
     index: PointIndex,
 }
@@ -113,11 +146,7 @@ pub struct KinoTree {
 impl KinoTree {
     pub fn new(root: State) -> Self {
         let mut t = KinoTree {
-            x: Vec::new(),
-            y: Vec::new(),
-            theta: Vec::new(),
-            v: Vec::new(),
-            omega: Vec::new(),
+            states: Vec::new(),
             parent: Vec::new(),
             index: PointIndex::new(),
         };
@@ -126,31 +155,21 @@ impl KinoTree {
     }
 
     pub fn len(&self) -> usize {
-        self.x.len()
+        self.states.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
+        self.states.is_empty()
     }
 
+    #[inline]
     pub fn state(&self, i: u32) -> State {
-        let i = i as usize;
-        State::new(
-            self.x[i],
-            self.y[i],
-            self.theta[i],
-            self.v[i],
-            self.omega[i],
-        )
+        self.states[i as usize]
     }
 
     pub fn push(&mut self, s: State, parent: u32) -> u32 {
-        let id = self.x.len() as u32;
-        self.x.push(s.x);
-        self.y.push(s.y);
-        self.theta.push(s.theta);
-        self.v.push(s.v);
-        self.omega.push(s.omega);
+        let id = self.states.len() as u32;
+        self.states.push(s);
         self.parent.push(parent);
         self.index.insert([s.x, s.y], id);
         id
@@ -159,26 +178,27 @@ impl KinoTree {
     /// Nearest node to `p` by position; among nodes on one spot, the one whose
     /// heading points most nearly at `p` (of the `SITE_SCAN` most recent there).
     pub fn nearest(&self, p: [f64; 2]) -> (u32, f64) {
-        let (d2, nodes) = self.index.nearest(p).expect("a tree always has its root");
-        let best = if nodes.len() == 1 {
-            nodes[0]
-        } else {
-            // Only the most recent few: a robot spinning on one spot can leave thousands
-            // of nodes there, and scanning them all made each query linear.
-            let recent = &nodes[nodes.len().saturating_sub(SITE_SCAN)..];
-            let mut best = recent[0];
-            let mut best_err = f64::INFINITY;
-            for &n in recent {
-                let i = n as usize;
-                let err =
-                    wrap_angle((p[1] - self.y[i]).atan2(p[0] - self.x[i]) - self.theta[i]).abs();
-                if err < best_err {
-                    best_err = err;
-                    best = n;
-                }
+        let (d2, site) = self
+            .index
+            .nearest_site(p)
+            .expect("a tree always has its root");
+        let mut nodes = self.index.site_nodes(site);
+        let first = nodes.next().expect("a site in the k-d tree has nodes");
+        if self.index.count[site as usize] == 1 {
+            return (first, d2.sqrt());
+        }
+        let mut best = first;
+        let mut best_err = f64::INFINITY;
+        // Only the most recent few: a robot spinning on one spot can leave thousands
+        // of nodes there, and weighing them all would make each query linear.
+        for n in std::iter::once(first).chain(nodes).take(SITE_SCAN) {
+            let s = &self.states[n as usize];
+            let err = wrap_angle((p[1] - s.y).atan2(p[0] - s.x) - s.theta).abs();
+            if err < best_err {
+                best_err = err;
+                best = n;
             }
-            best
-        };
+        }
         (best, d2.sqrt())
     }
 
@@ -263,9 +283,13 @@ impl Forest {
 
     /// Nearest live node to `p` with its distance.
     pub fn nearest(&self, p: [f64; 2]) -> Option<(u32, f64)> {
-        self.index
-            .nearest(p)
-            .map(|(d2, nodes)| (nodes[0], d2.sqrt()))
+        let (d2, site) = self.index.nearest_site(p)?;
+        let node = self
+            .index
+            .site_nodes(site)
+            .next()
+            .expect("a site in the k-d tree has nodes");
+        Some((node, d2.sqrt()))
     }
 
     /// Calls `f(node, distance)` for live nodes within `radius` of `p`.
@@ -332,7 +356,7 @@ mod tests {
         // there (2.68 ..= 2.99) the one nearest 2.8 wins.
         let (n, d) = t.nearest([1.0 + 2.0 * 2.8f64.cos(), 1.0 + 2.0 * 2.8f64.sin()]);
         assert!((d - 2.0).abs() < 1e-12);
-        let theta = t.theta[n as usize];
+        let theta = t.states[n as usize].theta;
         assert!((theta - 2.8).abs() < 0.006, "{theta}");
         assert_eq!(t.nearest([4.0, 1.0]).0, 201);
     }
@@ -355,7 +379,7 @@ mod tests {
             let q = [rnd(), rnd()];
             let (_, d) = t.nearest(q);
             let brute = (0..t.len())
-                .map(|i| (t.x[i] - q[0]).hypot(t.y[i] - q[1]))
+                .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
                 .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-9);
         }

@@ -10,6 +10,7 @@
 use crate::error::{check_positive, invalid, Result};
 use crate::robot::{propagate, Robot, State};
 use nalgebra::{Isometry2, Point2, Vector2};
+use parry2d::bounding_volume::Aabb;
 use parry2d::query::PointQuery;
 use parry2d::shape::{Compound, SharedShape};
 
@@ -41,50 +42,143 @@ pub struct Shapes {
     pub polygons: Vec<Vec<[f64; 2]>>,
 }
 
-/// A lower bound of the distance to the nearest obstacle on a regular grid.
-/// Off-grid it is valid through the triangle inequality: d(p) ≥ d(node) − |p − node|.
+/// Distances to the obstacles on a regular grid, two ways:
+/// - `values`: the exact distance at each cell centre, which bounds it anywhere by the
+///   triangle inequality: d(p) ≥ d(node) − |p − node|;
+/// - `candidates`: for cells near obstacles, the axis-aligned rectangles that can hold the
+///   nearest obstacle point of any p in the cell (those within d(node) + 2r of the centre,
+///   r the half-diagonal), so the exact distance there is a min over a few boxes.
 #[derive(Debug, Clone)]
 struct ClearanceField {
     x0: f64,
     y0: f64,
     spacing: f64,
+    half_diagonal: f64,
     cols: usize,
     rows: usize,
     values: Vec<f64>,
+    /// Cell k's candidates are `rects[cand_ids[cand_start[k]..cand_start[k + 1]]]`;
+    /// an empty range means "ask parry" (far from obstacles, or near a non-box shape).
+    cand_start: Vec<u32>,
+    cand_ids: Vec<u32>,
+    rects: Vec<[f64; 4]>,
+}
+
+/// Candidate lists are kept only where they stay short.
+const MAX_CANDIDATES: usize = 24;
+/// ... and only for cells this many spacings or nearer to an obstacle.
+const CANDIDATE_RANGE: f64 = 24.0;
+
+#[inline]
+fn box_distance(r: &[f64; 4], x: f64, y: f64) -> f64 {
+    let dx = (r[0] - x).max(x - r[2]).max(0.0);
+    let dy = (r[1] - y).max(y - r[3]).max(0.0);
+    (dx * dx + dy * dy).sqrt()
 }
 
 impl ClearanceField {
-    fn build(bounds: [f64; 4], spacing: f64, obstacles: &Compound) -> ClearanceField {
+    /// `rect_of[part]` is the world box of compound part `part` when it is an axis-aligned box.
+    fn build(
+        bounds: [f64; 4],
+        spacing: f64,
+        obstacles: &Compound,
+        rect_of: &[Option<[f64; 4]>],
+    ) -> ClearanceField {
         let cols = (((bounds[2] - bounds[0]) / spacing).ceil() as usize).max(1);
         let rows = (((bounds[3] - bounds[1]) / spacing).ceil() as usize).max(1);
+        let half_diagonal = spacing * std::f64::consts::FRAC_1_SQRT_2;
         let mut values = Vec::with_capacity(cols * rows);
+        let mut cand_start = Vec::with_capacity(cols * rows + 1);
+        let mut cand_ids: Vec<u32> = Vec::new();
+        let mut rect_index: Vec<Option<u32>> = vec![None; rect_of.len()];
+        let mut rects: Vec<[f64; 4]> = Vec::new();
         let id = Isometry2::identity();
+        let mut found: Vec<u32> = Vec::new();
         for j in 0..rows {
             for i in 0..cols {
-                let p = Point2::new(
+                let (x, y) = (
                     bounds[0] + (i as f64 + 0.5) * spacing,
                     bounds[1] + (j as f64 + 0.5) * spacing,
                 );
-                values.push(obstacles.distance_to_point(&id, &p, true));
+                let d = obstacles.distance_to_point(&id, &Point2::new(x, y), true);
+                values.push(d);
+                cand_start.push(cand_ids.len() as u32);
+                if d > CANDIDATE_RANGE * spacing {
+                    continue;
+                }
+                let reach = d + 2.0 * half_diagonal;
+                let query = Aabb::new(
+                    Point2::new(x - reach, y - reach),
+                    Point2::new(x + reach, y + reach),
+                );
+                found.clear();
+                let mut boxes_only = true;
+                for part in obstacles.bvh().intersect_aabb(&query) {
+                    match rect_of[part as usize] {
+                        Some(r) if box_distance(&r, x, y) <= reach => found.push(part),
+                        Some(_) => {}
+                        None => boxes_only = false,
+                    }
+                }
+                if boxes_only && !found.is_empty() && found.len() <= MAX_CANDIDATES {
+                    found.sort_unstable();
+                    for &part in &found {
+                        let k = *rect_index[part as usize].get_or_insert_with(|| {
+                            rects.push(rect_of[part as usize].expect("a box"));
+                            (rects.len() - 1) as u32
+                        });
+                        cand_ids.push(k);
+                    }
+                }
             }
         }
+        cand_start.push(cand_ids.len() as u32);
         ClearanceField {
             x0: bounds[0],
             y0: bounds[1],
             spacing,
+            half_diagonal,
             cols,
             rows,
             values,
+            cand_start,
+            cand_ids,
+            rects,
         }
+    }
+
+    /// The cell holding (x, y) (clamped to the grid) and its centre.
+    #[inline]
+    fn cell(&self, x: f64, y: f64) -> (usize, f64, f64) {
+        // Truncation is floor here: negatives clamp to 0 first.
+        let i = (((x - self.x0) / self.spacing).max(0.0) as usize).min(self.cols - 1);
+        let j = (((y - self.y0) / self.spacing).max(0.0) as usize).min(self.rows - 1);
+        let nx = self.x0 + (i as f64 + 0.5) * self.spacing;
+        let ny = self.y0 + (j as f64 + 0.5) * self.spacing;
+        (j * self.cols + i, nx, ny)
     }
 
     #[inline]
     fn lower_bound(&self, x: f64, y: f64) -> f64 {
-        let i = (((x - self.x0) / self.spacing).floor().max(0.0) as usize).min(self.cols - 1);
-        let j = (((y - self.y0) / self.spacing).floor().max(0.0) as usize).min(self.rows - 1);
-        let nx = self.x0 + (i as f64 + 0.5) * self.spacing;
-        let ny = self.y0 + (j as f64 + 0.5) * self.spacing;
-        self.values[j * self.cols + i] - (x - nx).hypot(y - ny)
+        let (k, nx, ny) = self.cell(x, y);
+        let (dx, dy) = (x - nx, y - ny);
+        self.values[k] - (dx * dx + dy * dy).sqrt()
+    }
+
+    /// The exact distance from (x, y) to the obstacles when the cell's candidates
+    /// decide it, else None.
+    #[inline]
+    fn exact(&self, x: f64, y: f64) -> Option<f64> {
+        let (k, nx, ny) = self.cell(x, y);
+        let (a, b) = (self.cand_start[k] as usize, self.cand_start[k + 1] as usize);
+        if a == b || (x - nx).abs() > 0.5 * self.spacing || (y - ny).abs() > 0.5 * self.spacing {
+            return None;
+        }
+        let d = self.cand_ids[a..b]
+            .iter()
+            .map(|&r| box_distance(&self.rects[r as usize], x, y))
+            .fold(f64::INFINITY, f64::min);
+        Some(d)
     }
 }
 
@@ -197,7 +291,16 @@ impl World {
         push_box(&mut parts, [bounds[0] - t, bounds[1], bounds[0], bounds[3]]);
         push_box(&mut parts, [bounds[2], bounds[1], bounds[2] + t, bounds[3]]);
         let obstacles = Compound::new(parts);
-        let field = ClearanceField::build(bounds, spacing, &obstacles);
+        let rect_of: Vec<Option<[f64; 4]>> = obstacles
+            .shapes()
+            .iter()
+            .map(|(iso, shape)| {
+                let c = shape.as_cuboid().filter(|_| iso.rotation.angle() == 0.0)?;
+                let (t, h) = (iso.translation.vector, c.half_extents);
+                Some([t.x - h.x, t.y - h.y, t.x + h.x, t.y + h.y])
+            })
+            .collect();
+        let field = ClearanceField::build(bounds, spacing, &obstacles, &rect_of);
         Ok(World {
             bounds,
             obstacles,
@@ -225,14 +328,22 @@ impl World {
     pub fn clearance(&self, robot: &Robot, s: &State) -> f64 {
         let id = Isometry2::identity();
         if let Some(ball) = robot.shape().as_ball() {
-            let d = self
-                .obstacles
-                .distance_to_point(&id, &Point2::new(s.x, s.y), true);
+            let d = self.field.exact(s.x, s.y).unwrap_or_else(|| {
+                self.obstacles
+                    .distance_to_point(&id, &Point2::new(s.x, s.y), true)
+            });
             return (d - ball.radius).max(0.0);
         }
         // A query parry cannot answer counts as contact: conservative.
         parry2d::query::distance(&s.isometry(), robot.shape().as_ref(), &id, &self.obstacles)
             .unwrap_or(0.0)
+    }
+
+    /// Exact distance from (x, y) to the nearest obstacle as parry computes it,
+    /// bypassing the field's candidate lists (for tests and benches).
+    pub fn parry_point_distance(&self, x: f64, y: f64) -> f64 {
+        self.obstacles
+            .distance_to_point(&Isometry2::identity(), &Point2::new(x, y), true)
     }
 
     /// True when the footprint at pose `s` touches no obstacle and stays in the map.
@@ -247,24 +358,44 @@ impl World {
     /// True when holding (v, omega) for `duration` from `s` keeps the footprint free.
     ///
     /// Conservative advancement: every footprint point moves no faster than
-    /// |v| + |omega|·R (R the footprint's bounding radius), so after a clearance d
-    /// the robot may advance d / speed in time without touching anything.
+    /// |v| + |omega|·R (R the footprint's bounding radius; |v| alone for a disk), so
+    /// after a clearance d the robot may advance d / speed in time without touching anything.
     pub fn motion_free(&self, robot: &Robot, s: &State, v: f64, omega: f64, duration: f64) -> bool {
         if !self.contains(s.x, s.y) {
             return false;
         }
+        // Most blocked arcs end inside an obstacle: one pose check rejects them at once.
+        if !self.pose_free(robot, &propagate(s, v, omega, duration)) {
+            return false;
+        }
         let radius = robot.bounding_radius();
-        let speed = v.abs() + omega.abs() * radius;
+        // A centred disk looks the same at every heading: only its centre's speed counts.
+        let turning = if robot.shape().as_ball().is_some() {
+            0.0
+        } else {
+            omega.abs() * radius
+        };
+        let speed = v.abs() + turning;
+        let (sin0, cos0) = s.theta.sin_cos();
         let mut t = 0.0;
         for _ in 0..MAX_ADVANCE_STEPS {
-            let p = if t == 0.0 {
-                *s
+            // The arc in chord form with one sin_cos per step: chord v·t·sinc(h) along theta + h.
+            let half = 0.5 * omega * t;
+            let (sh, ch) = half.sin_cos();
+            let sinc = if half.abs() < 1e-4 {
+                1.0 - half * half / 6.0
             } else {
-                propagate(s, v, omega, t)
+                sh / half
             };
-            let mut d = self.field.lower_bound(p.x, p.y) - radius;
+            let chord = v * t * sinc;
+            let (x, y) = (
+                s.x + chord * (cos0 * ch - sin0 * sh),
+                s.y + chord * (sin0 * ch + cos0 * sh),
+            );
+            let mut d = self.field.lower_bound(x, y) - radius;
             if d < self.field.spacing {
-                // Too near for the field to vouch for a useful step: ask parry.
+                // Too near for the field to vouch for a useful step: the exact distance.
+                let p = State::new(x, y, s.theta + omega * t, v, omega);
                 d = d.max(self.clearance(robot, &p));
                 if d <= CONTACT_EPS {
                     return false;
@@ -470,6 +601,38 @@ mod tests {
             }
         }
         assert!(disagreements <= 2, "{disagreements}");
+    }
+
+    #[test]
+    fn candidate_distances_equal_parry_distances() {
+        let rows = 30;
+        let cols = 40;
+        let cells: Vec<bool> = (0..rows * cols).map(|k| (k * 7919 % 23) < 3).collect();
+        let r = Raster {
+            cells: &cells,
+            rows,
+            cols,
+            resolution: 0.5,
+            origin: [2.0, -1.0],
+        };
+        let shapes = Shapes {
+            circles: vec![[8.0, 10.0, 1.0]],
+            ..Default::default()
+        };
+        for shapes in [Shapes::default(), shapes] {
+            let w = World::new([2.0, -1.0, 22.0, 14.0], Some(&r), &shapes).unwrap();
+            let mut answered = 0;
+            for k in 0..20_000 {
+                let x = 1.5 + (k % 211) as f64 * 0.1013;
+                let y = -1.5 + (k / 211) as f64 * 0.1609;
+                let parry = w.parry_point_distance(x, y);
+                if let Some(d) = w.field.exact(x, y) {
+                    answered += 1;
+                    assert!((d - parry).abs() < 1e-12, "({x}, {y}): {d} vs {parry}");
+                }
+            }
+            assert!(answered > 5_000, "{answered}");
+        }
     }
 
     #[test]

@@ -46,7 +46,7 @@ impl Planner for B2uRrt {
                     goal = Some(n);
                     break;
                 }
-                let p = [start.x[n as usize], start.y[n as usize]];
+                let p = start.state(n).position();
                 if let Some((m, d)) = goal_tree.nearest(p) {
                     if d < lambda {
                         meeting = Some(m);

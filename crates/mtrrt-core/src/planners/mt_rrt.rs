@@ -152,7 +152,7 @@ impl Run<'_, '_> {
         if self.search.in_goal(&self.root.state(n)) {
             return Some(n);
         }
-        let p = [self.root.x[n as usize], self.root.y[n as usize]];
+        let p = self.root.state(n).position();
         let mut found: Vec<u32> = Vec::new();
         let forest = &self.forest;
         forest.for_each_within(p, self.lambda, |m, _| {
