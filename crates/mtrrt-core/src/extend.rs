@@ -79,13 +79,18 @@ pub fn best_candidate(
             let dist = (dx * dx + dy * dy).sqrt();
             let distance_cost = grid.w1 * dist * inv_scale;
             let (cross, dot) = (end_c * dy - end_s * dx, end_c * dx + end_s * dy);
-            // A cheap lower bound of |bearing| (|angle| >= |sin angle|, and >= pi/2 when the
-            // sample is behind) skips the atan2 of candidates that cannot win.
-            let sin_bound = if dist > 0.0 { cross.abs() / dist } else { 0.0 };
-            let bound = if dot < 0.0 {
-                sin_bound.max(std::f64::consts::FRAC_PI_2)
+            // A cheap lower bound of |bearing| skips the atan2 of candidates that cannot win:
+            // with s = |sin bearing|, asin(s) >= s + s³/6 ahead, and pi − asin(s) >= pi − s·pi/2
+            // behind (asin is convex on [0, 1]).
+            let s = if dist > 0.0 {
+                (cross.abs() / dist).min(1.0)
             } else {
-                sin_bound
+                0.0
+            };
+            let bound = if dot < 0.0 {
+                std::f64::consts::PI - s * std::f64::consts::FRAC_PI_2
+            } else {
+                s + s * s * s / 6.0
             };
             if distance_cost + grid.w2 * bound >= best_cost {
                 continue;
