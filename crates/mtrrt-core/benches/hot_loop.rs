@@ -126,7 +126,7 @@ fn free_states(world: &World, robot: &Robot, n: usize, rng: &mut ChaCha8Rng) -> 
         let s = State::new(
             p[0],
             p[1],
-            rng.random_range(-3.14..3.14),
+            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
             rng.random_range(0.0..20.0),
             rng.random_range(-1.5..1.5),
         );
