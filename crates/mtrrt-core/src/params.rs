@@ -58,7 +58,7 @@ impl Default for PlannerParams {
             n_omega: 5,
             w1: 1.0,
             w2: 0.3,
-            connect_radius: 20.0,
+            connect_radius: 30.0,
             gmm_nodes: 20,
             gmm_sigma_x: 5.0,
             gmm_sigma_y: 5.0,
@@ -111,7 +111,7 @@ pub const PARAMS: &[(&str, &str, &str)] = &[
     (
         "connect_radius",
         "mt-rrt, b2u-rrt",
-        "lambda: distance at which a sample joins a tree and trees meet; default 20",
+        "lambda: distance at which a sample joins a tree and trees meet; default 30",
     ),
     (
         "gmm_nodes",

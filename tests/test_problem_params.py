@@ -1,0 +1,35 @@
+"""Planner parameters reach the planner from problem files, with Rust's range checks."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import mtrrt
+
+from conftest import MAPS
+
+
+def _problem_file(tmp_path: Path, planner_section: str) -> Path:
+    p = tmp_path / "room.problem.yaml"
+    p.write_text(
+        f"map: {MAPS / 'room.png'}\nstart: [30, 30, 0]\ngoal: [420, 320]\ngoal_radius: 10\nplanner:\n{planner_section}"
+    )
+    return p
+
+
+def test_problem_file_parameters_are_used(tmp_path: Path) -> None:
+    problem = mtrrt.load_problem(_problem_file(tmp_path, "  max_iterations: 25\n  connect_radius: 12.5\n"))
+    r = mtrrt.plan(problem, "mt-rrt", seed=0)
+    assert r.params["connect_radius"] == 12.5
+    assert r.stats["iterations"] <= 25 and r.status == "iteration limit"
+    # A keyword argument overrides the file.
+    r = mtrrt.plan(problem, "rrt", seed=0, max_iterations=200_000)
+    assert r.solved
+
+
+def test_problem_file_parameter_out_of_range(tmp_path: Path) -> None:
+    problem = mtrrt.load_problem(_problem_file(tmp_path, "  gmm_sigma_x: -2\n"))
+    with pytest.raises(ValueError, match=r"gmm_sigma_x.*-2"):
+        mtrrt.plan(problem, "mt-rrt")
