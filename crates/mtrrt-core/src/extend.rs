@@ -7,7 +7,7 @@
 //! x_rand − x_new) − theta_new wrapped to (−pi, pi]: the angle the candidate must
 //! still turn to face the sample.
 
-use crate::robot::{Robot, State};
+use crate::robot::{Robot, State, Turn};
 
 /// The candidate grid and the cost weights.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,24 +56,14 @@ pub fn best_candidate(
     let mut best_cost = f64::INFINITY;
     for j in 0..grid.n_omega {
         let omega = grid_value(w_lo, w_hi, j, grid.n_omega);
-        // One sin_cos per omega: the chord direction theta + omega·dt/2 and the end
-        // heading theta + omega·dt come from angle addition on (sin theta, cos theta).
-        let half = 0.5 * omega * dt;
-        let (sh, ch) = half.sin_cos();
-        let sinc = if half.abs() < 1e-4 {
-            1.0 - half * half / 6.0
-        } else {
-            sh / half
-        };
-        let (mid_c, mid_s) = (cos_t * ch - sin_t * sh, sin_t * ch + cos_t * sh);
-        let (s2, c2) = (2.0 * sh * ch, 1.0 - 2.0 * sh * sh);
-        let (end_c, end_s) = (cos_t * c2 - sin_t * s2, sin_t * c2 + cos_t * s2);
+        // One sin_cos per omega column, shared by its n_v candidates.
+        let turn = Turn::new(cos_t, sin_t, omega, dt);
+        let (end_c, end_s) = (turn.end_cos, turn.end_sin);
         let theta = crate::robot::wrap_angle(near.theta + omega * dt);
         for i in 0..grid.n_v {
             let v = grid_value(v_lo, v_hi, i, grid.n_v);
-            let chord = v * dt * sinc;
-            let x = near.x + chord * mid_c;
-            let y = near.y + chord * mid_s;
+            let (ox, oy) = turn.offset(v);
+            let (x, y) = (near.x + ox, near.y + oy);
             let dx = target[0] - x;
             let dy = target[1] - y;
             let dist = (dx * dx + dy * dy).sqrt();

@@ -47,28 +47,57 @@ pub fn wrap_angle(a: f64) -> f64 {
     r
 }
 
-/// sin(u)/u, stable near zero.
-#[inline]
-fn sinc(u: f64) -> f64 {
-    if u.abs() < 1e-4 {
-        1.0 - u * u / 6.0
-    } else {
-        u.sin() / u
+/// Turning at omega for time t from a heading given as (cos, sin): everything the
+/// exact arc needs, from one sin_cos. The arc is in chord form — length
+/// v·t·sinc(omega·t/2) along theta + omega·t/2 — exact, with no 1/omega blow-up.
+#[derive(Debug, Clone, Copy)]
+pub struct Turn {
+    /// Direction of the chord, theta + omega·t/2.
+    pub chord_cos: f64,
+    pub chord_sin: f64,
+    /// End heading, theta + omega·t.
+    pub end_cos: f64,
+    pub end_sin: f64,
+    /// t·sinc(omega·t/2): the chord length per unit of v.
+    pub chord_per_v: f64,
+}
+
+impl Turn {
+    #[inline]
+    pub fn new(cos0: f64, sin0: f64, omega: f64, t: f64) -> Turn {
+        let half = 0.5 * omega * t;
+        let (sh, ch) = half.sin_cos();
+        let sinc = if half.abs() < 1e-4 {
+            1.0 - half * half / 6.0
+        } else {
+            sh / half
+        };
+        let (s2, c2) = (2.0 * sh * ch, 1.0 - 2.0 * sh * sh);
+        Turn {
+            chord_cos: cos0 * ch - sin0 * sh,
+            chord_sin: sin0 * ch + cos0 * sh,
+            end_cos: cos0 * c2 - sin0 * s2,
+            end_sin: sin0 * c2 + cos0 * s2,
+            chord_per_v: t * sinc,
+        }
+    }
+
+    /// Displacement (dx, dy) at linear velocity v.
+    #[inline]
+    pub fn offset(&self, v: f64) -> (f64, f64) {
+        let chord = v * self.chord_per_v;
+        (chord * self.chord_cos, chord * self.chord_sin)
     }
 }
 
 /// Holds (v, omega) for time `t` from `s`: the exact arc (a line when omega = 0).
-///
-/// Uses the chord form (length v·t·sinc(omega·t/2) along theta + omega·t/2), which
-/// is exact and has no 1/omega blow-up.
 #[inline]
 pub fn propagate(s: &State, v: f64, omega: f64, t: f64) -> State {
-    let half = 0.5 * omega * t;
-    let chord = v * t * sinc(half);
-    let mid = s.theta + half;
+    let (sin0, cos0) = s.theta.sin_cos();
+    let (dx, dy) = Turn::new(cos0, sin0, omega, t).offset(v);
     State {
-        x: s.x + chord * mid.cos(),
-        y: s.y + chord * mid.sin(),
+        x: s.x + dx,
+        y: s.y + dy,
         theta: wrap_angle(s.theta + omega * t),
         v,
         omega,

@@ -8,7 +8,7 @@
 //! grazing motion blocked, but never lets a colliding one through.
 
 use crate::error::{check_positive, invalid, Result};
-use crate::robot::{propagate, Robot, State};
+use crate::robot::{propagate, Robot, State, Turn};
 use nalgebra::{Isometry2, Point2, Vector2};
 use parry2d::bounding_volume::Aabb;
 use parry2d::query::PointQuery;
@@ -377,19 +377,8 @@ impl World {
         let (sin0, cos0) = s.theta.sin_cos();
         let mut t = 0.0;
         for _ in 0..MAX_ADVANCE_STEPS {
-            // The arc in chord form with one sin_cos per step: chord v·t·sinc(h) along theta + h.
-            let half = 0.5 * omega * t;
-            let (sh, ch) = half.sin_cos();
-            let sinc = if half.abs() < 1e-4 {
-                1.0 - half * half / 6.0
-            } else {
-                sh / half
-            };
-            let chord = v * t * sinc;
-            let (x, y) = (
-                s.x + chord * (cos0 * ch - sin0 * sh),
-                s.y + chord * (sin0 * ch + cos0 * sh),
-            );
+            let (dx, dy) = Turn::new(cos0, sin0, omega, t).offset(v);
+            let (x, y) = (s.x + dx, s.y + dy);
             let mut d = self.field.lower_bound(x, y) - radius;
             if d < self.field.spacing {
                 // Too near for the field to vouch for a useful step: the exact distance.
