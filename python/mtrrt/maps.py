@@ -14,7 +14,7 @@ import re
 from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
-from typing import Any
+from typing import Any, SupportsFloat, TypeGuard
 
 import numpy as np
 import yaml
@@ -78,7 +78,7 @@ def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
     return data
 
 
-def _is_number(value: object) -> bool:
+def _is_number(value: object) -> TypeGuard[SupportsFloat]:
     """A real number that is not a bool (YAML `true` must not pass as 1)."""
     return isinstance(value, Real) and not isinstance(value, bool)
 
@@ -128,7 +128,7 @@ def _convex_ccw(vertices: object, field: str, where: str = "", error: type[Value
 
 
 def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field: str) -> np.ndarray:
-    arr = np.array(value, dtype=dtype)
+    arr: np.ndarray = np.array(value, dtype=dtype)
     if arr.size == 0 and shape_tail:
         arr = arr.reshape((0, *shape_tail))
     if arr.shape[1:] != shape_tail:
@@ -233,7 +233,7 @@ class MapData:
             None,
             np.asarray(rectangles, dtype=np.float64),
             np.asarray(circles, dtype=np.float64),
-            tuple(polygons),
+            tuple(np.asarray(p, dtype=np.float64) for p in polygons),
             "vector shapes (rectangles, circles, convex polygons) are obstacles",
         )
 

@@ -105,7 +105,7 @@ def plan(problem: Problem, planner: str = "mt-rrt", seed: int = 0, **params: flo
         native_world(problem.map),
         native_robot(problem.robot),
         list(problem.start),
-        tuple(problem.goal),
+        (problem.goal[0], problem.goal[1]),
         problem.goal_radius,
         planner,
         seed,

@@ -92,7 +92,8 @@ def draw_trees(ax: Any, trees: Iterable[Any], planner: str, linewidth: float = 0
             ax.plot(nodes[:, 0], nodes[:, 1], ".", ms=1.5, color=colour)
             continue
         segments = np.stack([nodes[parents[child], :2], nodes[child, :2]], axis=1)
-        ax.add_collection(LineCollection(segments, colors=colour, linewidths=linewidth, alpha=0.85))
+        lines: Any = segments  # an (n, 2, 2) array is a valid sequence of lines
+        ax.add_collection(LineCollection(lines, colors=colour, linewidths=linewidth, alpha=0.85))
 
 
 def draw_path(ax: Any, path: np.ndarray, controls: np.ndarray) -> None:

@@ -134,7 +134,7 @@ class Summary:
         return math.sqrt(self.variance) if not math.isnan(self.variance) else math.nan
 
 
-def summarize(values: Iterable[float], confidence: float = 0.95) -> Summary:
+def summarize(values: Iterable[float | None], confidence: float = 0.95) -> Summary:
     xs = sorted(float(v) for v in values if v is not None and not math.isnan(float(v)))
     n = len(xs)
     if n == 0:

@@ -1,0 +1,24 @@
+"""The Python sources stay ruff-clean and type-check with mypy (the dev extra installs both)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from conftest import ROOT
+
+
+def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def test_ruff() -> None:
+    out = _run("ruff", "check", "python", "tests", "maps")
+    assert out.returncode == 0, out.stdout + out.stderr
+    out = _run("ruff", "format", "--check", "python", "tests", "maps")
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_mypy() -> None:
+    out = _run("mypy", "python/mtrrt")
+    assert out.returncode == 0, out.stdout + out.stderr
