@@ -25,6 +25,9 @@ ROBOT_RADIUS = 4.0
 MIN_GAP = 25  # narrowest door, gap or corridor, in px
 GOAL_RADIUS = 10.0
 OUT = Path(__file__).resolve().parent
+# The wheel cannot reach outside python/, so the package carries a copy (tests/test_bundled_maps.py
+# checks the two are byte-identical).
+PACKAGE_COPY = OUT.parent / "python" / "mtrrt" / "data" / "maps"
 
 Point = tuple[float, float]
 
@@ -202,11 +205,13 @@ def main() -> None:
         if not reachable(occ, start, goal, MIN_GAP / 2 - 0.5):
             sys.exit(f"{name}: every way from {start} to {goal} has a passage narrower than {MIN_GAP} px")
         pixels = np.where(occ, 0, 255).astype(np.uint8)
-        Image.fromarray(pixels).save(OUT / f"{name}.png", optimize=True)
         text = PROBLEM.format(
             name=name, sx=start[0], sy=start[1], gx=goal[0], gy=goal[1], goal_radius=GOAL_RADIUS, radius=ROBOT_RADIUS
         )
-        (OUT / f"{name}.problem.yaml").write_text(text, encoding="utf-8")
+        for out in (OUT, PACKAGE_COPY):
+            out.mkdir(parents=True, exist_ok=True)
+            Image.fromarray(pixels).save(out / f"{name}.png", optimize=True)
+            (out / f"{name}.problem.yaml").write_text(text, encoding="utf-8")
         print(f"{name}: {occ.mean():.0%} obstacle, start {start}, goal {goal}")
 
 

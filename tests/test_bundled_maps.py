@@ -69,3 +69,32 @@ def test_solvability_check_detects_a_blocked_map() -> None:
     occ, start, goal = gen.room()
     occ[:, 140:160] = True  # seal the left column wall's door
     assert not gen.reachable(occ, start, goal, gen.ROBOT_RADIUS + 1)
+
+
+def test_package_copies_match_the_repository() -> None:
+    # The wheel ships python/mtrrt/data; maps/ and benches/ are the repository's copies.
+    import mtrrt.problem
+
+    data = Path(mtrrt.problem.__file__).resolve().parent / "data"
+    root = Path(__file__).resolve().parent.parent
+    for name in ("room", "clutter", "maze"):
+        for suffix in (".png", ".problem.yaml"):
+            assert (data / "maps" / f"{name}{suffix}").read_bytes() == (root / "maps" / f"{name}{suffix}").read_bytes()
+    assert (data / "benches" / "paper.yaml").read_bytes() == (root / "benches" / "paper.yaml").read_bytes()
+
+
+def test_bare_bundled_name_loads_the_package_copy(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    problem = load_problem("maze")
+    assert Path(problem.map.source).parent.name == "maps"
+    assert problem.start is not None and problem.goal is not None
+    assert problem.map.occupancy is not None and problem.map.occupancy.shape == (350, 450)
+
+
+def test_packaged_paper_suite_resolves_its_maps() -> None:
+    import mtrrt.problem
+    from mtrrt.bench.suite import load_suite
+
+    suite = load_suite(Path(mtrrt.problem.__file__).resolve().parent / "data" / "benches" / "paper.yaml")
+    assert [m.path.name for m in suite.maps] == ["room.png", "clutter.png", "maze.png"]
+    assert all(m.path.is_file() and "data" in m.path.parts for m in suite.maps)

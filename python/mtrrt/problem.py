@@ -154,6 +154,9 @@ class Robot:
         return {"footprint": self.footprint.to_dict(), **{key: getattr(self, key) for key in ROBOT_LIMITS}}
 
 
+# The bundled maps and their problem files, as shipped inside the package.
+BUNDLED_MAPS = Path(__file__).resolve().parent / "data" / "maps"
+
 # The robot of the paper's experiments, used when a map comes without a problem file.
 DEFAULT_ROBOT = Robot(Footprint.disk(4.0), v_min=0.0, v_max=20.0, omega_max=1.5, a_v=20.0, a_omega=3.0, dt=0.5)
 DEFAULT_GOAL_RADIUS = 10.0
@@ -255,8 +258,12 @@ def load_problem(path: str | os.PathLike[str]) -> Problem:
     """Load a problem file, or a map (then STEM.problem.yaml beside it, if any, supplies the rest).
 
     A map without a problem file gets DEFAULT_ROBOT, DEFAULT_GOAL_RADIUS and start = goal = None.
+    A bare name of a bundled map (`room`, `clutter`, `maze`) that is not a file here loads the
+    copy shipped inside the package, so an installed wheel needs no checkout.
     """
     p = Path(path)
+    if not p.exists() and not p.suffix and p.parent == Path(".") and (BUNDLED_MAPS / f"{p.name}.png").exists():
+        p = BUNDLED_MAPS / f"{p.name}.png"  # a bare bundled name: room, clutter, maze
     if _is_problem_file(p):
         return _parse_problem(p, None)
     map_data = load_map(p)

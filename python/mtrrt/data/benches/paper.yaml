@@ -1,0 +1,23 @@
+# The paper's experiment (Section V): RRT, B2U-RRT and MT-RRT, 50 runs each on the
+# room, clutter and maze maps (450 x 350 pixels); metrics time to first solution,
+# trajectory length and invalid connections, mean and variance normalized to RRT
+# (Fig. 3), trees and paths (Fig. 2).  Run it with `mtrrt bench` (or `mtrrt bench paper`).
+name: paper
+description: "MT-RRT paper, Section V: 3 maps x 3 planners x 50 runs"
+seed: 0
+runs: 50
+reference: rrt
+maps:
+  - maps/room.png
+  - maps/clutter.png
+  - maps/maze.png
+planners: [rrt, b2u-rrt, mt-rrt]
+params:
+  time_limit: 30.0        # seconds per run (a safety cap)
+  max_iterations: 200000  # the budget that binds, so runs are reproducible
+# OMPL's control-based planners on the identical problem (needs `pip install mtrrt[peers]`).
+peers:
+  planners: [control_RRT, control_KPIECE1]
+  runs: 10
+  params:
+    time_limit: 30.0
