@@ -52,6 +52,9 @@ def test_tree_invariants(bundled: dict, planner: str) -> None:
     rooted = r.trees[0].nodes
     for state in r.path:
         assert np.any(np.all(np.isclose(rooted, state, atol=0, rtol=0), axis=1))
+    if planner != "mt-rrt":
+        # Nothing is ever deleted: every node counted is in a returned tree.
+        assert total == r.stats["nodes"]
     if planner == "mt-rrt":
         s = r.stats
         alive = len(r.trees) - 1

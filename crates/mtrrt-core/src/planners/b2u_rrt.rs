@@ -35,6 +35,7 @@ impl Planner for B2uRrt {
         let mut start = KinoTree::new(search.problem.start);
         let mut goal_tree = Forest::new();
         let (gt, _) = goal_tree.new_tree(search.problem.goal.centre);
+        search.stats.nodes += 1; // the goal tree's root
         let mut goal = search.in_goal(&search.problem.start).then_some(0);
         let mut meeting: Option<u32> = None;
 
