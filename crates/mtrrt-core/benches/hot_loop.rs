@@ -172,7 +172,7 @@ fn benches(c: &mut Criterion) {
                 let (near, _) = tree.nearest(targets[k]);
                 let s = tree.state(near);
                 let new = best_candidate(&robot, &s, targets[k], &grid, inv_scale);
-                black_box(world.motion_free(&robot, &s, new.v, new.omega, 0.5))
+                black_box(world.arc_free(&robot, &s, &new, 0.5))
             })
         });
     }

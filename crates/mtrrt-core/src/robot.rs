@@ -38,7 +38,17 @@ impl State {
 /// Wraps an angle to (-pi, pi].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
-    let mut r = a % (2.0 * PI);
+    // Headings are mostly wrapped already or one turn out: skip fmod for those. The
+    // results equal fmod's (a ∓ 2π is exact there, by Sterbenz's lemma), up to the sign of a zero.
+    let mut r = if a > -PI && a <= PI {
+        return a;
+    } else if a > PI && a <= 3.0 * PI {
+        a - 2.0 * PI
+    } else if a <= -PI && a > -3.0 * PI {
+        a + 2.0 * PI
+    } else {
+        a % (2.0 * PI)
+    };
     if r > PI {
         r -= 2.0 * PI;
     } else if r <= -PI {
@@ -308,6 +318,27 @@ mod tests {
         let w = 1.0;
         let e = propagate(&s, 2.0, w, 2.0 * PI / w);
         assert!((e.x - 1.0).abs() < 1e-12 && (e.y - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_matches_fmod_everywhere() {
+        let fmod_wrap = |a: f64| {
+            let mut r = a % (2.0 * PI);
+            if r > PI {
+                r -= 2.0 * PI;
+            } else if r <= -PI {
+                r += 2.0 * PI;
+            }
+            r
+        };
+        for k in -200_000..200_000 {
+            let a = k as f64 * 1.2345e-4;
+            // Equal values; only the sign of a zero may differ (fmod keeps the dividend's).
+            assert_eq!(wrap_angle(a), fmod_wrap(a), "{a}");
+        }
+        for a in [PI, -PI, 3.0 * PI, -3.0 * PI, 2.0 * PI, -2.0 * PI, 1e9, -1e9] {
+            assert_eq!(wrap_angle(a), fmod_wrap(a), "{a}");
+        }
     }
 
     #[test]

@@ -359,11 +359,18 @@ impl World {
     /// |v| + |omega|·R (R the footprint's bounding radius; |v| alone for a disk), so
     /// after a clearance d the robot may advance d / speed in time without touching anything.
     pub fn motion_free(&self, robot: &Robot, s: &State, v: f64, omega: f64, duration: f64) -> bool {
+        self.arc_free(robot, s, &propagate(s, v, omega, duration), duration)
+    }
+
+    /// `motion_free` for an arc whose end `to` (= propagate(s, to.v, to.omega, duration))
+    /// the caller already has, as Extend does.
+    pub fn arc_free(&self, robot: &Robot, s: &State, to: &State, duration: f64) -> bool {
+        let (v, omega) = (to.v, to.omega);
         if !self.contains(s.x, s.y) {
             return false;
         }
         // Most blocked arcs end inside an obstacle: one pose check rejects them at once.
-        if !self.pose_free(robot, &propagate(s, v, omega, duration)) {
+        if !self.pose_free(robot, to) {
             return false;
         }
         let radius = robot.bounding_radius();

@@ -150,7 +150,7 @@ impl<'p, 'c> Search<'p, 'c> {
         if self
             .problem
             .world
-            .motion_free(self.problem.robot, &near, new.v, new.omega, dt)
+            .arc_free(self.problem.robot, &near, &new, dt)
         {
             self.stats.nodes += 1;
             Some(tree.push(new, near_id))
