@@ -420,14 +420,18 @@ def _load_image_map(
     return MapData.from_occupancy(occupancy, resolution, origin, source, rule)
 
 
-def _load_movingai(path: Path) -> MapData:
-    where = f" in {path}"
+def _read_lines(path: Path, encoding: str) -> list[str]:
     try:
-        lines = path.read_text(encoding="ascii").splitlines()
+        return path.read_text(encoding=encoding).splitlines()
     except FileNotFoundError:
         raise MapError(f"file not found: {path}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise MapError(f"cannot read {path}: {exc}") from None
+
+
+def _load_movingai(path: Path) -> MapData:
+    where = f" in {path}"
+    lines = _read_lines(path, "ascii")
     header: dict[str, str] = {}
     for number, expected in enumerate(("type", "height|width", "height|width", "map"), start=1):
         line = lines[number - 1].strip() if number <= len(lines) else ""
@@ -509,12 +513,7 @@ def load_scen(path: PathLike) -> list[Scenario]:
     """Read a MovingAI .scen file (`version 1` header, nine tab-separated fields a line)."""
     p = Path(path)
     where = f" in {p}"
-    try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise MapError(f"file not found: {p}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MapError(f"cannot read {p}: {exc}") from None
+    lines = _read_lines(p, "utf-8")
     if not lines or not re.fullmatch(r"version\s+1(\.0)?", lines[0].strip()):
         raise MapError(f"first line must be 'version 1', got {lines[0] if lines else ''!r}{where}")
     scenarios = []

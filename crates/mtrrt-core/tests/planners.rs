@@ -27,16 +27,25 @@ fn robot() -> Robot {
     Robot::new(Footprint::Disk { radius: 4.0 }, l).unwrap()
 }
 
+const GOAL: GoalRegion = GoalRegion {
+    centre: [180.0, 20.0],
+    radius: 10.0,
+    heading: None,
+};
+const START: State = State {
+    x: 20.0,
+    y: 20.0,
+    theta: 0.0,
+    v: 0.0,
+    omega: 0.0,
+};
+
 #[test]
 fn each_planner_solves_and_its_path_is_consistent() {
     let w = world();
     let r = robot();
-    let goal = GoalRegion {
-        centre: [180.0, 20.0],
-        radius: 10.0,
-        heading: None,
-    };
-    let p = Problem::new(&w, &r, State::new(20.0, 20.0, 0.0, 0.0, 0.0), goal).unwrap();
+    let goal = GOAL;
+    let p = Problem::new(&w, &r, START, goal).unwrap();
     let params = PlannerParams::default();
     for name in PLANNERS {
         let out = solve(&p, name, &params, 3, &mut || false).unwrap();
@@ -66,12 +75,8 @@ fn each_planner_solves_and_its_path_is_consistent() {
 fn budgets_and_cancel_stop_the_search() {
     let w = world();
     let r = robot();
-    let goal = GoalRegion {
-        centre: [180.0, 20.0],
-        radius: 10.0,
-        heading: None,
-    };
-    let p = Problem::new(&w, &r, State::new(20.0, 20.0, 0.0, 0.0, 0.0), goal).unwrap();
+    let goal = GOAL;
+    let p = Problem::new(&w, &r, START, goal).unwrap();
     let params = PlannerParams {
         max_iterations: 10,
         ..Default::default()
@@ -90,11 +95,7 @@ fn budgets_and_cancel_stop_the_search() {
 fn bad_problems_are_rejected_with_the_field_named() {
     let w = world();
     let r = robot();
-    let goal = GoalRegion {
-        centre: [180.0, 20.0],
-        radius: 10.0,
-        heading: None,
-    };
+    let goal = GOAL;
     let e = Problem::new(&w, &r, State::new(100.0, 20.0, 0.0, 0.0, 0.0), goal)
         .unwrap_err()
         .to_string();
@@ -107,20 +108,16 @@ fn bad_problems_are_rejected_with_the_field_named() {
         centre: [100.0, 50.0],
         ..goal
     };
-    let e = Problem::new(&w, &r, State::new(20.0, 20.0, 0.0, 0.0, 0.0), g)
-        .unwrap_err()
-        .to_string();
+    let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
     assert!(e.contains("goal") && e.contains("collision"), "{e}");
     let g = GoalRegion {
         radius: -1.0,
         ..goal
     };
-    let e = Problem::new(&w, &r, State::new(20.0, 20.0, 0.0, 0.0, 0.0), g)
-        .unwrap_err()
-        .to_string();
+    let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
     assert!(e.contains("goal_radius") && e.contains("-1"), "{e}");
     let e = solve(
-        &Problem::new(&w, &r, State::new(20.0, 20.0, 0.0, 0.0, 0.0), goal).unwrap(),
+        &Problem::new(&w, &r, START, goal).unwrap(),
         "prm",
         &PlannerParams::default(),
         0,
