@@ -1,4 +1,4 @@
-//! Trees as structure-of-arrays with a k-d tree (kiddo) over node positions.
+//! Trees (arenas of nodes with parent links) and a k-d tree (kiddo) over node positions.
 //!
 //! Nodes that share a position exactly (a robot turning in place) share one
 //! k-d tree entry, a *site*: kiddo's mutable tree cannot hold more than a
