@@ -33,3 +33,13 @@ def test_problem_file_parameter_out_of_range(tmp_path: Path) -> None:
     problem = mtrrt.load_problem(_problem_file(tmp_path, "  gmm_sigma_x: -2\n"))
     with pytest.raises(ValueError, match=r"gmm_sigma_x.*-2"):
         mtrrt.plan(problem, "mt-rrt")
+
+
+def test_default_parameters_cover_the_documented_ones() -> None:
+    from mtrrt import _core
+
+    defaults = mtrrt.default_parameters()
+    assert list(defaults) == [name for name, _, _ in _core.planner_parameters()]
+    assert isinstance(defaults["max_iterations"], int) and isinstance(defaults["n_v"], int)
+    assert isinstance(defaults["w2"], float) and defaults["w2"] == 0.3
+    assert defaults["gmm_selection"] == "random"

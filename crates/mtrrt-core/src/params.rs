@@ -15,6 +15,8 @@ pub enum GmmSelection {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ParamValue {
     Number(f64),
+    /// A count or budget, as `values` reports it (`set` takes it like a number).
+    Whole(u64),
     Text(String),
 }
 
@@ -22,6 +24,7 @@ impl std::fmt::Display for ParamValue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ParamValue::Number(x) => write!(f, "{x}"),
+            ParamValue::Whole(n) => write!(f, "{n}"),
             ParamValue::Text(s) => write!(f, "{s:?}"),
         }
     }
@@ -158,6 +161,7 @@ pub const PARAMS: &[(&str, &str, &str)] = &[
 fn number(field: &str, v: &ParamValue) -> Result<f64> {
     match v {
         ParamValue::Number(x) if x.is_finite() => Ok(*x),
+        ParamValue::Whole(n) => Ok(*n as f64),
         _ => Err(invalid(field, v, "must be a finite number")),
     }
 }
@@ -233,6 +237,33 @@ impl PlannerParams {
         Ok(())
     }
 
+    /// Every parameter's current value, by name, in `PARAMS` order.
+    pub fn values(&self) -> Vec<(&'static str, ParamValue)> {
+        use ParamValue::{Number as N, Text as T, Whole as W};
+        let selection = match self.gmm_selection {
+            GmmSelection::Random => "random",
+            GmmSelection::Farthest => "farthest",
+        };
+        vec![
+            ("max_iterations", W(self.max_iterations)),
+            ("time_limit", N(self.time_limit)),
+            ("goal_bias", N(self.goal_bias)),
+            ("n_v", W(self.n_v as u64)),
+            ("n_omega", W(self.n_omega as u64)),
+            ("w1", N(self.w1)),
+            ("w2", N(self.w2)),
+            ("connect_radius", N(self.connect_radius)),
+            ("gmm_nodes", W(self.gmm_nodes as u64)),
+            ("gmm_sigma_x", N(self.gmm_sigma_x)),
+            ("gmm_sigma_y", N(self.gmm_sigma_y)),
+            ("gmm_selection", T(selection.to_string())),
+            ("initial_trees", W(self.initial_trees as u64)),
+            ("guided_extensions", W(self.guided_extensions as u64)),
+            ("goal_tree_step", N(self.goal_tree_step)),
+            ("heuristic_probability", N(self.heuristic_probability)),
+        ]
+    }
+
     /// Defaults with the given overrides applied in order.
     pub fn from_pairs<'a>(pairs: impl IntoIterator<Item = (&'a str, ParamValue)>) -> Result<Self> {
         let mut p = PlannerParams::default();
@@ -258,6 +289,19 @@ mod tests {
             };
             p.set(name, &v).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
+    }
+
+    #[test]
+    fn values_cover_every_parameter_and_round_trip() {
+        let names: Vec<&str> = PARAMS.iter().map(|p| p.0).collect();
+        let p = PlannerParams {
+            connect_radius: 7.5,
+            gmm_selection: GmmSelection::Farthest,
+            ..Default::default()
+        };
+        let values = p.values();
+        assert_eq!(values.iter().map(|v| v.0).collect::<Vec<_>>(), names);
+        assert_eq!(PlannerParams::from_pairs(values).unwrap(), p);
     }
 
     #[test]

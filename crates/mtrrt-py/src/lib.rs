@@ -366,30 +366,14 @@ fn planner_parameters() -> Vec<(&'static str, &'static str, &'static str)> {
 /// The defaults of every planner parameter, by name.
 #[pyfunction]
 fn default_parameters(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let p = PlannerParams::default();
     let d = PyDict::new(py);
-    d.set_item("max_iterations", p.max_iterations)?;
-    d.set_item("time_limit", p.time_limit)?;
-    d.set_item("goal_bias", p.goal_bias)?;
-    d.set_item("n_v", p.n_v)?;
-    d.set_item("n_omega", p.n_omega)?;
-    d.set_item("w1", p.w1)?;
-    d.set_item("w2", p.w2)?;
-    d.set_item("connect_radius", p.connect_radius)?;
-    d.set_item("gmm_nodes", p.gmm_nodes)?;
-    d.set_item("gmm_sigma_x", p.gmm_sigma_x)?;
-    d.set_item("gmm_sigma_y", p.gmm_sigma_y)?;
-    d.set_item(
-        "gmm_selection",
-        match p.gmm_selection {
-            mtrrt_core::params::GmmSelection::Random => "random",
-            mtrrt_core::params::GmmSelection::Farthest => "farthest",
-        },
-    )?;
-    d.set_item("initial_trees", p.initial_trees)?;
-    d.set_item("guided_extensions", p.guided_extensions)?;
-    d.set_item("goal_tree_step", p.goal_tree_step)?;
-    d.set_item("heuristic_probability", p.heuristic_probability)?;
+    for (name, value) in PlannerParams::default().values() {
+        match value {
+            ParamValue::Number(x) => d.set_item(name, x)?,
+            ParamValue::Whole(n) => d.set_item(name, n)?,
+            ParamValue::Text(t) => d.set_item(name, t)?,
+        }
+    }
     Ok(d)
 }
 
