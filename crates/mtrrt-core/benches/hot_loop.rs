@@ -9,7 +9,7 @@ use mtrrt_core::extend::{best_candidate, ControlGrid};
 use mtrrt_core::robot::propagate;
 use mtrrt_core::sampling::{uniform, Gmm};
 use mtrrt_core::tree::{Forest, KinoTree};
-use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
+use mtrrt_core::{Footprint, Raster, Robot, Shapes, State, World, BUNDLED_LIMITS};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
@@ -107,15 +107,7 @@ fn raster_shapes(c: &mut Criterion, poses: &[State]) {
 }
 
 fn robot() -> Robot {
-    let l = Limits {
-        v_min: 0.0,
-        v_max: 20.0,
-        omega_max: 1.5,
-        a_v: 20.0,
-        a_omega: 3.0,
-        dt: 0.5,
-    };
-    Robot::new(Footprint::Disk { radius: 4.0 }, l).expect("a robot")
+    Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).expect("a robot")
 }
 
 /// Random free states with random in-limit controls.

@@ -99,19 +99,11 @@ pub fn best_candidate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::{propagate, Footprint, Limits};
+    use crate::robot::{propagate, Footprint, BUNDLED_LIMITS};
     use std::f64::consts::PI;
 
     fn robot() -> Robot {
-        let l = Limits {
-            v_min: 0.0,
-            v_max: 20.0,
-            omega_max: 1.5,
-            a_v: 20.0,
-            a_omega: 3.0,
-            dt: 0.5,
-        };
-        Robot::new(Footprint::Disk { radius: 4.0 }, l).unwrap()
+        Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap()
     }
 
     #[test]

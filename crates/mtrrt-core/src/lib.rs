@@ -19,5 +19,5 @@ pub use outcome::{Outcome, Stats, Status, TreeDump, TreeKind};
 pub use params::{ParamValue, PlannerParams};
 pub use planners::{planner_by_name, solve, Planner, PLANNERS};
 pub use problem::{GoalRegion, Problem};
-pub use robot::{Footprint, Limits, Robot, State};
+pub use robot::{Footprint, Limits, Robot, State, BUNDLED_LIMITS};
 pub use world::{Raster, Shapes, World};

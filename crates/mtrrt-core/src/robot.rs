@@ -142,6 +142,17 @@ pub struct Limits {
     pub dt: f64,
 }
 
+/// The limits of the bundled problems' robot (`maps/*.problem.yaml`, the Python
+/// `DEFAULT_ROBOT`): v in [0, 20], |omega| <= 1.5, a_v = 20, a_omega = 3, dt = 0.5.
+pub const BUNDLED_LIMITS: Limits = Limits {
+    v_min: 0.0,
+    v_max: 20.0,
+    omega_max: 1.5,
+    a_v: 20.0,
+    a_omega: 3.0,
+    dt: 0.5,
+};
+
 /// A unicycle robot: limits and a parry footprint that turns with the heading.
 #[derive(Clone)]
 pub struct Robot {
@@ -351,14 +362,7 @@ mod tests {
 
     #[test]
     fn window_clips_to_limits() {
-        let lim = Limits {
-            v_min: 0.0,
-            v_max: 20.0,
-            omega_max: 1.5,
-            a_v: 20.0,
-            a_omega: 3.0,
-            dt: 0.5,
-        };
+        let lim = BUNDLED_LIMITS;
         let r = Robot::new(Footprint::Disk { radius: 4.0 }, lim).unwrap();
         let (v, w) = r.control_window(5.0, 1.0);
         assert_eq!(v, [0.0, 15.0]);

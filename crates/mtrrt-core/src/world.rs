@@ -471,21 +471,10 @@ pub fn merge_occupied_cells(r: &Raster) -> Vec<[f64; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::{Footprint, Limits};
-
-    fn limits() -> Limits {
-        Limits {
-            v_min: 0.0,
-            v_max: 20.0,
-            omega_max: 1.5,
-            a_v: 20.0,
-            a_omega: 3.0,
-            dt: 0.5,
-        }
-    }
+    use crate::robot::{Footprint, BUNDLED_LIMITS};
 
     fn disk(r: f64) -> Robot {
-        Robot::new(Footprint::Disk { radius: r }, limits()).unwrap()
+        Robot::new(Footprint::Disk { radius: r }, BUNDLED_LIMITS).unwrap()
     }
 
     /// A 20 x 20 raster with one occupied pixel at column 5, row 12 (covers x in [5, 6), y in [7, 8)).
@@ -642,7 +631,7 @@ mod tests {
                 length: 6.0,
                 width: 0.2,
             },
-            limits(),
+            BUNDLED_LIMITS,
         )
         .unwrap();
         let s = State::new(5.0, 5.0, 0.0, 0.0, 0.0);

@@ -2,8 +2,8 @@
 
 use mtrrt_core::robot::propagate;
 use mtrrt_core::{
-    solve, Footprint, GoalRegion, Limits, PlannerParams, Problem, Robot, Shapes, State, World,
-    PLANNERS,
+    solve, Footprint, GoalRegion, PlannerParams, Problem, Robot, Shapes, State, World,
+    BUNDLED_LIMITS, PLANNERS,
 };
 
 fn world() -> World {
@@ -16,15 +16,7 @@ fn world() -> World {
 }
 
 fn robot() -> Robot {
-    let l = Limits {
-        v_min: 0.0,
-        v_max: 20.0,
-        omega_max: 1.5,
-        a_v: 20.0,
-        a_omega: 3.0,
-        dt: 0.5,
-    };
-    Robot::new(Footprint::Disk { radius: 4.0 }, l).unwrap()
+    Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap()
 }
 
 const GOAL: GoalRegion = GoalRegion {
