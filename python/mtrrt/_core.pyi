@@ -42,6 +42,37 @@ class Robot:
     @property
     def bounding_radius(self) -> float: ...
 
+class TreeData:
+    kind: str
+    nodes: npt.NDArray[np.float64]
+    parents: npt.NDArray[np.int64]
+    born: npt.NDArray[np.uint64]
+
+class RunStats:
+    elapsed_s: float
+    solution_time_s: float | None
+    trajectory_length: float | None
+    approximate_length: float | None
+    goal_distance: float
+    invalid_connections: int
+    rooted_invalid: int
+    extend_calls: int
+    iterations: int
+    nodes: int
+    collision_checks: int
+    cost_history: list[tuple[float, float]]
+    extras: list[tuple[str, float]]
+
+class PlanOutcome:
+    status: str
+    solved: bool
+    approximate: bool
+    path: npt.NDArray[np.float64]
+    controls: npt.NDArray[np.float64]
+    trees: list[TreeData]
+    invalid_log: npt.NDArray[np.float64]
+    stats: RunStats
+
 def plan(
     world: World,
     robot: Robot,
@@ -53,6 +84,13 @@ def plan(
     params: dict[str, float | int | str] | None = None,
     goal_heading: float | None = None,
     goal_heading_tolerance: float | None = None,
-) -> dict[str, Any]: ...
-def planner_parameters() -> list[tuple[str, str, str]]: ...
-def default_parameters() -> dict[str, float | int | str]: ...
+    goal_speed_tolerance: float | None = None,
+    goal_turn_rate_tolerance: float | None = None,
+    keep_trees: bool = True,
+    record_invalid: bool = False,
+) -> PlanOutcome: ...
+def propagate(states: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def propagate_pose(x: float, y: float, theta: float, v: float, omega: float, t: float) -> tuple[float, float, float]: ...
+def planners() -> list[dict[str, Any]]: ...
+def default_parameters(planner: str) -> dict[str, float | int | str]: ...
+def check_parameters(planner: str, params: dict[str, float | int | str] | None = None) -> None: ...

@@ -8,8 +8,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from mtrrt import _core
-from mtrrt.planning import PLANNERS, default_parameters, plan, result_to_json
+from mtrrt.planning import PLANNERS, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, load_problem
 
 
@@ -38,7 +37,13 @@ def _add_plan_parser(sub: Any) -> None:
     )
     p.add_argument("--planner", default="mt-rrt", choices=PLANNERS)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--start", type=float, nargs=3, metavar=("X", "Y", "THETA"))
+    p.add_argument(
+        "--start",
+        type=float,
+        nargs="+",
+        metavar="X Y THETA [V OMEGA]",
+        help="start pose, or the full state with its speed and turn rate",
+    )
     p.add_argument("--goal", type=float, nargs=2, metavar=("X", "Y"))
     p.add_argument("--goal-radius", type=float, metavar="R")
     p.add_argument(
@@ -48,6 +53,8 @@ def _add_plan_parser(sub: Any) -> None:
         metavar=("THETA", "TOL"),
         help="also require the heading within TOL of THETA at the goal",
     )
+    p.add_argument("--goal-speed", type=float, metavar="TOL", help="also require |v| <= TOL at the goal")
+    p.add_argument("--goal-turn-rate", type=float, metavar="TOL", help="also require |omega| <= TOL at the goal")
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget in seconds")
     p.add_argument("--max-iterations", type=int, metavar="N", help="budget of samples")
     p.add_argument("--radius", type=float, metavar="R", help="robot disk footprint radius")
@@ -67,6 +74,11 @@ def _add_plan_parser(sub: Any) -> None:
     )
     p.add_argument("--plot", metavar="FILE", help="save a Fig. 2-style PNG of the trees and path")
     p.add_argument("--json", action="store_true", help="print one JSON object with everything needed to re-check")
+    p.add_argument(
+        "--trajectory",
+        metavar="FILE",
+        help="write the time-stamped trajectory (t, x, y, theta, v, omega) as .csv or .json",
+    )
 
 
 def _run_plan(args: argparse.Namespace) -> int:
@@ -80,6 +92,8 @@ def _run_plan(args: argparse.Namespace) -> int:
         robot = robot.__class__(**{**{f: getattr(robot, f) for f in ("footprint", *limits)}, **changes})
     updates: dict[str, Any] = {"robot": robot}
     if args.start is not None:
+        if len(args.start) not in (3, 5):
+            raise ValueError(f"--start takes X Y THETA or X Y THETA V OMEGA, got {len(args.start)} numbers")
         updates["start"] = tuple(args.start)
     if args.goal is not None:
         updates["goal"] = tuple(args.goal)
@@ -87,6 +101,10 @@ def _run_plan(args: argparse.Namespace) -> int:
         updates["goal_radius"] = args.goal_radius
     if args.goal_heading is not None:
         updates["goal_heading"], updates["goal_heading_tolerance"] = args.goal_heading
+    if args.goal_speed is not None:
+        updates["goal_speed_tolerance"] = args.goal_speed
+    if args.goal_turn_rate is not None:
+        updates["goal_turn_rate_tolerance"] = args.goal_turn_rate
     problem = problem.replace(**updates)
     params: dict[str, float | int | str] = dict(args.param)
     if args.time_limit is not None:
@@ -94,6 +112,10 @@ def _run_plan(args: argparse.Namespace) -> int:
     if args.max_iterations is not None:
         params["max_iterations"] = args.max_iterations
     result = plan(problem, planner=args.planner, seed=args.seed, **params)
+    if args.trajectory:
+        from mtrrt.trajectory import write_trajectory
+
+        write_trajectory(result, args.trajectory)
     if args.plot:
         from mtrrt.plotting import plot_result
 
@@ -105,8 +127,15 @@ def _run_plan(args: argparse.Namespace) -> int:
         s = result.stats
         verdict = "solved" if result.solved else f"not solved ({result.status})"
         print(f"{result.planner} on {args.map}, seed {result.seed}: {verdict}")
-        print(f"  time to first solution  {s['time_s'] * 1e3:.2f} ms")
-        print(f"  trajectory length       {s['trajectory_length']:.2f}")
+        if result.solved:
+            print(f"  time to first solution  {float(s['solution_time_s'] or 0.0) * 1e3:.2f} ms")
+            print(f"  trajectory length       {float(s['trajectory_length'] or 0.0):.2f}")
+        else:
+            print(f"  ran for                 {float(s['elapsed_s'] or 0.0) * 1e3:.2f} ms")
+            print(
+                f"  approximate path        {len(result.path)} states, ending "
+                f"{result.goal_distance:.3f} from the goal region"
+            )
         print(f"  invalid connections     {int(s['invalid_connections'])}")
         print(
             f"  iterations {int(s['iterations'])}, nodes {int(s['nodes'])}, "
@@ -114,21 +143,30 @@ def _run_plan(args: argparse.Namespace) -> int:
         )
         if args.plot:
             print(f"  plot written to {args.plot}")
+        if args.trajectory:
+            print(f"  trajectory written to {args.trajectory}")
     return 0 if result.solved else 1
 
 
-def _run_params(_: argparse.Namespace) -> int:
-    defaults = default_parameters()
-    for name, planners, meaning in _core.planner_parameters():
-        print(f"{name:22s} {defaults[name]!s:>10s}  [{planners}] {meaning}")
+def _run_params(args: argparse.Namespace) -> int:
+    infos = planner_info()
+    if args.planner is not None:
+        infos = [i for i in infos if i["name"] == args.planner]
+    for info in infos:
+        kind = ", anytime" if info["anytime"] else ""
+        print(f"{info['name']} — {info['summary']}{kind}\n  {info['reference']}")
+        for name, doc, default, allowed in info["params"]:
+            print(f"  {name:22s} {default!s:>10s}  {doc} ({allowed})")
+        print()
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="mtrrt", description="Kinodynamic RRT, B2U-RRT and MT-RRT planning.")
+    parser = argparse.ArgumentParser(prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + ".")
     sub = parser.add_subparsers(dest="command", required=True)
     _add_plan_parser(sub)
-    sub.add_parser("params", help="list every planner parameter with its default")
+    params = sub.add_parser("params", help="list every planner with its parameters and their defaults")
+    params.add_argument("planner", nargs="?", choices=PLANNERS, help="only this planner")
     from mtrrt.bench import cli as bench_cli
 
     bench_cli.add_parser(sub)

@@ -22,16 +22,24 @@ _worlds: dict[int, _core.World] = {}
 
 @dataclass(frozen=True)
 class Tree:
-    """One search tree: `nodes` (M, 5) as [x, y, theta, v, omega], `parents` (M,) with -1 for a root."""
+    """One search tree: `nodes` (M, 5) as [x, y, theta, v, omega], `parents` (M,) with -1
+    for a root, `born` (M,) the iteration at which each node was added."""
 
     kind: str  # "rooted" | "heuristic" | "goal"
     nodes: np.ndarray
     parents: np.ndarray
+    born: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.uint64))
 
 
 @dataclass(frozen=True)
 class Result:
-    """What one planning run returns. `path` (N, 5); `controls` (N-1, 3) as [v, omega, duration]."""
+    """What one planning run returns.
+
+    `path` (N, 5) and `controls` (N-1, 3) as [v, omega, duration]. When unsolved,
+    `approximate` is True and the path leads to the state closest to the goal
+    (`goal_distance` away). `stats` holds every counter (ints), times and lengths
+    (floats, None when absent) and the planner's extra counts.
+    """
 
     solved: bool
     status: str
@@ -40,20 +48,59 @@ class Result:
     path: np.ndarray
     controls: np.ndarray
     trees: tuple[Tree, ...]
-    stats: dict[str, float]
+    stats: dict[str, float | int | None]
     params: dict[str, Any] = field(default_factory=dict)
+    approximate: bool = False
+    invalid_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
+    cost_history: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     @property
     def time_s(self) -> float:
-        return float(self.stats["time_s"])
+        """Time to the first solution; the whole run's time when unsolved."""
+        t = self.stats["solution_time_s"]
+        return float(self.stats["elapsed_s"] if t is None else t)  # type: ignore[arg-type]
 
     @property
-    def trajectory_length(self) -> float:
-        return float(self.stats["trajectory_length"])
+    def trajectory_length(self) -> float | None:
+        t = self.stats["trajectory_length"]
+        return None if t is None else float(t)
+
+    @property
+    def goal_distance(self) -> float:
+        return float(self.stats["goal_distance"])  # type: ignore[arg-type]
 
     @property
     def invalid_connections(self) -> int:
-        return int(self.stats["invalid_connections"])
+        return int(self.stats["invalid_connections"])  # type: ignore[arg-type]
+
+    def trajectory(self) -> np.ndarray:
+        """Time-stamped states at the control rate: (N, 6) as [t, x, y, theta, v, omega].
+
+        Row i is the state at t_i; the robot holds row i+1's (v, omega) from t_i to
+        t_{i+1}. This is what a trajectory-tracking controller consumes."""
+        t = np.concatenate([[0.0], np.cumsum(self.controls[:, 2])]) if len(self.controls) else np.zeros(1)
+        return np.column_stack([t[: len(self.path)], self.path]) if len(self.path) else np.zeros((0, 6))
+
+
+_COUNTERS = (
+    "invalid_connections",
+    "rooted_invalid",
+    "extend_calls",
+    "iterations",
+    "nodes",
+    "collision_checks",
+)
+_MEASURES = ("elapsed_s", "solution_time_s", "trajectory_length", "approximate_length", "goal_distance")
+
+
+def _stats(raw: _core.RunStats) -> dict[str, float | int | None]:
+    stats: dict[str, float | int | None] = {k: getattr(raw, k) for k in _MEASURES}
+    stats.update({k: int(getattr(raw, k)) for k in _COUNTERS})
+    # time_s: the bench's "time" — to the first solution, or the whole run when unsolved.
+    stats["time_s"] = raw.elapsed_s if raw.solution_time_s is None else raw.solution_time_s
+    for k, v in raw.extras:
+        stats[k] = int(v) if float(v).is_integer() and abs(v) < 2**53 else float(v)
+    return stats
 
 
 def native_world(map_data: MapData) -> _core.World:
@@ -81,14 +128,31 @@ def native_robot(robot: Robot) -> _core.Robot:
     )
 
 
-def default_parameters() -> dict[str, float | int | str]:
-    """Every planner parameter with its default."""
-    return dict(_core.default_parameters())
+def planner_info() -> list[dict[str, Any]]:
+    """Every planner the core registers: name, reference, summary, anytime, params
+    as (name, doc, default, range)."""
+    return [dict(p) for p in _core.planners()]
 
 
-def plan(problem: Problem, planner: str = "mt-rrt", seed: int = 0, **params: float | int | str) -> Result:
-    """Plans on `problem`. Keyword parameters override the problem file's `planner:` section.
+def default_parameters(planner: str = "mt-rrt") -> dict[str, float | int | str]:
+    """Every parameter `planner` reads, with its default."""
+    return dict(_core.default_parameters(planner))
 
+
+def plan(
+    problem: Problem,
+    planner: str = "mt-rrt",
+    seed: int = 0,
+    *,
+    keep_trees: bool = True,
+    record_invalid: bool = False,
+    **params: float | int | str,
+) -> Result:
+    """Plans on `problem`. Keyword parameters override the problem file's `planner:` section;
+    a parameter the planner does not read is an error naming both.
+
+    `keep_trees=False` skips copying the trees out (large runs, benches);
+    `record_invalid=True` logs every invalid connection (for animations).
     Raises ValueError (naming the field and the value) for bad input and
     KeyboardInterrupt on Ctrl-C; the GIL is released while planning.
     """
@@ -112,18 +176,26 @@ def plan(problem: Problem, planner: str = "mt-rrt", seed: int = 0, **params: flo
         merged,
         goal_heading=problem.goal_heading,
         goal_heading_tolerance=problem.goal_heading_tolerance,
+        goal_speed_tolerance=problem.goal_speed_tolerance,
+        goal_turn_rate_tolerance=problem.goal_turn_rate_tolerance,
+        keep_trees=keep_trees,
+        record_invalid=record_invalid,
     )
-    trees = tuple(Tree(t["kind"], t["nodes"], t["parents"]) for t in raw["trees"])
+    trees = tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees)
+    stats = raw.stats
     return Result(
-        solved=bool(raw["solved"]),
-        status=str(raw["status"]),
+        solved=raw.solved,
+        status=raw.status,
         planner=planner,
         seed=seed,
-        path=raw["path"],
-        controls=raw["controls"],
+        path=raw.path,
+        controls=raw.controls,
         trees=trees,
-        stats={k: float(v) for k, v in raw["stats"].items()},
+        stats=_stats(stats),
         params=merged,
+        approximate=raw.approximate,
+        invalid_log=raw.invalid_log,
+        cost_history=np.asarray(stats.cost_history, dtype=np.float64).reshape(-1, 2),
     )
 
 
@@ -133,12 +205,11 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
     def clean(x: float) -> float | None:
         return float(x) if math.isfinite(x) else None
 
-    stats = dict(result.stats)
-    for key in ("invalid_connections", "iterations", "nodes", "collision_checks"):
-        stats[key] = int(stats[key])
+    stats = {k: (clean(v) if isinstance(v, float) else v) for k, v in result.stats.items()}
     return {
         "solved": result.solved,
         "status": result.status,
+        "approximate": result.approximate,
         "planner": result.planner,
         "seed": result.seed,
         "map": problem.map.to_json_dict(),
@@ -148,8 +219,11 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
         "goal_radius": problem.goal_radius,
         "goal_heading": problem.goal_heading,
         "goal_heading_tolerance": problem.goal_heading_tolerance,
+        "goal_speed_tolerance": problem.goal_speed_tolerance,
+        "goal_turn_rate_tolerance": problem.goal_turn_rate_tolerance,
         "params": result.params,
         "path": [[clean(v) for v in row] for row in result.path.tolist()],
         "controls": [[clean(v) for v in row] for row in result.controls.tolist()],
         "stats": stats,
+        "cost_history": result.cost_history.tolist(),
     }

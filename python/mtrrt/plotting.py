@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from mtrrt import _core
 from mtrrt.maps import MapData
 
 # The paper's Fig. 2 colours: MT-RRT's rooted tree orange and its heuristic trees blue;
@@ -64,15 +65,15 @@ def arc_points(path: np.ndarray, controls: np.ndarray, steps: int = 8) -> np.nda
     """Points along each constant-(v, omega) arc of a path, for drawing."""
     if len(path) == 0:
         return np.zeros((0, 2))
-    out = [path[0, :2]]
-    for state, (v, omega, duration) in zip(path[:-1], controls, strict=True):
-        t = np.linspace(0.0, duration, steps + 1)[1:]
-        half = 0.5 * omega * t
-        sinc = np.sinc(half / np.pi)  # numpy's sinc is sin(pi x) / (pi x)
-        chord = v * t * sinc
-        mid = state[2] + half
-        out.extend(np.column_stack([state[0] + chord * np.cos(mid), state[1] + chord * np.sin(mid)]))
-    return np.asarray(out)
+    if len(controls) == 0:
+        return np.asarray(path[:1, :2], dtype=np.float64)
+    # The core's exact arc (mtrrt._core.propagate) at `steps` fractions of each segment.
+    frac = np.arange(1, steps + 1) / steps
+    starts = np.repeat(np.asarray(path[:-1, :3], dtype=np.float64), steps, axis=0)
+    c = np.repeat(np.asarray(controls, dtype=np.float64), steps, axis=0)
+    c[:, 2] *= np.tile(frac, len(controls))
+    ends = _core.propagate(np.ascontiguousarray(starts), np.ascontiguousarray(c))
+    return np.vstack([path[:1, :2], ends[:, :2]])
 
 
 def tree_colour(kind: str, planner: str) -> str:

@@ -30,7 +30,18 @@ __all__ = [
 
 PROBLEM_SUFFIXES = (".problem.yaml", ".problem.yml", ".problem.json")
 PROBLEM_KEYS = frozenset(
-    {"map", "start", "goal", "goal_radius", "goal_heading", "goal_heading_tolerance", "robot", "planner"}
+    {
+        "map",
+        "start",
+        "goal",
+        "goal_radius",
+        "goal_heading",
+        "goal_heading_tolerance",
+        "goal_speed_tolerance",
+        "goal_turn_rate_tolerance",
+        "robot",
+        "planner",
+    }
 )
 ROBOT_LIMITS = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
 
@@ -167,11 +178,15 @@ class Problem:
     """A map, a robot and a query. start/goal may be None until the caller supplies them."""
 
     map: MapData
-    start: tuple[float, float, float] | None
+    # (x, y, theta) or the full state (x, y, theta, v, omega); without v and omega the
+    # robot starts at rest (or at its slowest speed when v_min > 0).
+    start: tuple[float, ...] | None
     goal: tuple[float, float] | None
     goal_radius: float = DEFAULT_GOAL_RADIUS
     goal_heading: float | None = None
     goal_heading_tolerance: float | None = None
+    goal_speed_tolerance: float | None = None  # arrive with |v| <= this
+    goal_turn_rate_tolerance: float | None = None  # arrive with |omega| <= this
     robot: Robot = DEFAULT_ROBOT
     params: dict[str, float | int | str] = dataclasses.field(default_factory=dict)
     source: str = ""  # the problem file, "" when there is none
@@ -183,7 +198,8 @@ class Problem:
         if not isinstance(self.robot, Robot):
             raise ProblemError(f"robot must be a Robot, got {self.robot!r}")
         if self.start is not None:
-            set_(self, "start", _vector(self.start, "x, y, theta", "start"))
+            full = isinstance(self.start, (list, tuple, np.ndarray)) and len(self.start) == 5
+            set_(self, "start", _vector(self.start, "x, y, theta, v, omega" if full else "x, y, theta", "start"))
         if self.goal is not None:
             set_(self, "goal", _vector(self.goal, "x, y", "goal"))
         set_(self, "goal_radius", _finite(self.goal_radius, "goal_radius", positive=True))
@@ -199,6 +215,13 @@ class Problem:
                 "goal_heading_tolerance",
                 _finite(self.goal_heading_tolerance, "goal_heading_tolerance", positive=True),
             )
+        for name in ("goal_speed_tolerance", "goal_turn_rate_tolerance"):
+            value = getattr(self, name)
+            if value is not None:
+                tol = _finite(value, name)
+                if tol < 0:
+                    raise ProblemError(f"{name} must be a finite number >= 0, got {value!r}")
+                set_(self, name, tol)
         if not isinstance(self.params, Mapping) or not all(isinstance(k, str) for k in self.params):
             raise ProblemError(f"planner must be a mapping of parameter names to values, got {self.params!r}")
         set_(self, "params", dict(self.params))
@@ -246,6 +269,8 @@ def _parse_problem(path: Path, map_data: MapData | None) -> Problem:
             goal_radius=data.get("goal_radius", DEFAULT_GOAL_RADIUS),
             goal_heading=data.get("goal_heading"),
             goal_heading_tolerance=data.get("goal_heading_tolerance"),
+            goal_speed_tolerance=data.get("goal_speed_tolerance"),
+            goal_turn_rate_tolerance=data.get("goal_turn_rate_tolerance"),
             robot=robot,
             params=params,
             source=str(path),

@@ -5,10 +5,13 @@
 //! Run: `cargo bench -p mtrrt-core --bench hot_loop`
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
-use mtrrt_core::extend::{best_candidate, ControlGrid};
+use mtrrt_core::controls::GridControls;
+use mtrrt_core::extend::{cheapest, CostWeights};
+use mtrrt_core::model::Unicycle;
 use mtrrt_core::robot::propagate;
 use mtrrt_core::sampling::{uniform, Gmm};
 use mtrrt_core::tree::{Forest, KinoTree};
+use mtrrt_core::validity::{Validity, WorldValidity};
 use mtrrt_core::{Footprint, Raster, Robot, Shapes, State, World, BUNDLED_LIMITS};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -132,7 +135,7 @@ fn free_states(world: &World, robot: &Robot, n: usize, rng: &mut ChaCha8Rng) -> 
 fn tree_of(states: &[State]) -> KinoTree {
     let mut t = KinoTree::new(states[0]);
     for s in &states[1..] {
-        t.push(*s, 0);
+        t.push(*s, 0, 0);
     }
     t
 }
@@ -142,13 +145,20 @@ fn benches(c: &mut Criterion) {
     let robot = robot();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let all = free_states(&world, &robot, *SIZES.last().unwrap(), &mut rng);
-    let grid = ControlGrid {
-        n_v: 5,
-        n_omega: 5,
+    // The paper's Extend through the swappable pieces the planners use.
+    let mut grid = GridControls::new(5, 5, false);
+    let weights = CostWeights {
         w1: 1.0,
         w2: 0.3,
+        inv_scale: 1.0 / 580.0,
     };
-    let inv_scale = 1.0 / 580.0;
+    let model = Unicycle {
+        limits: BUNDLED_LIMITS,
+    };
+    let valid = WorldValidity {
+        world: &world,
+        robot: &robot,
+    };
     let targets: Vec<[f64; 2]> = (0..4096)
         .map(|_| uniform(&mut rng, world.bounds()))
         .collect();
@@ -163,8 +173,8 @@ fn benches(c: &mut Criterion) {
                 k = (k + 1) % targets.len();
                 let (near, _) = tree.nearest(targets[k]);
                 let s = tree.state(near);
-                let new = best_candidate(&robot, &s, targets[k], &grid, inv_scale);
-                black_box(world.arc_free(&robot, &s, &new, 0.5))
+                let new = cheapest(&model, &mut grid, &mut rng, &s, targets[k], &weights);
+                black_box(valid.arc_free(&s, &new, 0.5))
             })
         });
     }
@@ -190,7 +200,7 @@ fn benches(c: &mut Criterion) {
                 || tree_of(&all[..n]),
                 |mut tree| {
                     for s in &all[..256] {
-                        tree.push(*s, 0);
+                        tree.push(*s, 0, 0);
                     }
                     tree
                 },
@@ -242,13 +252,13 @@ fn benches(c: &mut Criterion) {
                 || {
                     // Two chains of n/2 nodes: the smaller is re-rooted along its full depth.
                     let mut f = Forest::new();
-                    let (ta, mut a) = f.new_tree([all[0].x, all[0].y]);
+                    let (ta, mut a) = f.new_tree([all[0].x, all[0].y], 0);
                     for s in &all[1..n / 2] {
-                        a = f.add_node(ta, a, [s.x, s.y]);
+                        a = f.add_node(ta, a, [s.x, s.y], 0);
                     }
-                    let (tb, mut bn) = f.new_tree([all[n / 2].x, all[n / 2].y]);
+                    let (tb, mut bn) = f.new_tree([all[n / 2].x, all[n / 2].y], 0);
                     for s in &all[n / 2 + 1..n] {
-                        bn = f.add_node(tb, bn, [s.x, s.y]);
+                        bn = f.add_node(tb, bn, [s.x, s.y], 0);
                     }
                     (f, a, bn)
                 },

@@ -20,8 +20,8 @@ pub enum Error {
         reason: String,
     },
     /// A planner name that is not one of ours.
-    #[error("planner must be one of rrt, b2u-rrt, mt-rrt, got {0:?}")]
-    UnknownPlanner(String),
+    #[error("planner must be one of {known}, got {name:?}")]
+    UnknownPlanner { name: String, known: String },
 }
 
 /// Result alias for the crate.

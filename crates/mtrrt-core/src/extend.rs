@@ -1,164 +1,204 @@
-//! The control-grid Extend (paper Alg. 2) and its Cost (Alg. 3).
+//! The control-grid Extend (paper Alg. 2) and its Cost (Alg. 3), over any model
+//! and control sampler.
 //!
-//! Text over pseudo-code: all delta_nv x delta_nomega candidates are scored, the
-//! single cheapest is collision-checked along its arc, and if it collides the
-//! expansion is invalid (the pseudo-code's early return inside the loop would
-//! check a running minimum instead). The bearing is atan2(y_rand − y_new,
-//! x_rand − x_new) − theta_new wrapped to (−pi, pi]: the angle the candidate must
-//! still turn to face the sample.
+//! Text over pseudo-code: all candidates are scored and the cheapest is
+//! collision-checked along its arc; if it collides the expansion is invalid (the
+//! pseudo-code's early return inside the loop would check a running minimum instead).
+//! The bearing is the angle between the candidate's direction of motion (its heading,
+//! or the reverse of it when v < 0) and the direction to the sample, in [0, pi].
 
-use crate::robot::{Robot, State, Turn};
+use crate::controls::ControlSampler;
+use crate::model::Propagator;
+use crate::robot::State;
+use rand::Rng;
 
-/// The candidate grid and the cost weights.
+/// The cost weights of Alg. 3 and the distance scale 1 / ‖start − goal‖.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlGrid {
-    pub n_v: usize,
-    pub n_omega: usize,
+pub struct CostWeights {
     pub w1: f64,
     pub w2: f64,
-}
-
-/// `n` evenly spaced values over [lo, hi] (the midpoint when n = 1).
-#[inline]
-fn grid_value(lo: f64, hi: f64, k: usize, n: usize) -> f64 {
-    if n == 1 {
-        0.5 * (lo + hi)
-    } else {
-        lo + (hi - lo) * k as f64 / (n - 1) as f64
-    }
+    pub inv_scale: f64,
 }
 
 /// Alg. 3: w1·‖x_new − x_rand‖ / ‖start − goal‖ + w2·|bearing error|.
-/// `inv_scale` is 1 / ‖start − goal‖.
 #[inline]
-pub fn cost(candidate: &State, target: [f64; 2], inv_scale: f64, w1: f64, w2: f64) -> f64 {
-    let dx = target[0] - candidate.x;
-    let dy = target[1] - candidate.y;
+pub fn cost(candidate: &State, target: [f64; 2], w: &CostWeights) -> f64 {
     let (s, c) = candidate.theta.sin_cos();
-    // atan2(h x d, h . d) is the wrapped angle between the heading h and d.
-    let bearing = (c * dy - s * dx).atan2(c * dx + s * dy);
-    w1 * (dx * dx + dy * dy).sqrt() * inv_scale + w2 * bearing.abs()
+    let flip = if candidate.v < 0.0 { -1.0 } else { 1.0 };
+    scored(candidate, [flip * c, flip * s], target, w, f64::INFINITY).unwrap_or(f64::INFINITY)
 }
 
-/// The cheapest candidate from `near` toward `target`, with its control (v, omega).
-/// Ties keep the first in grid order, so the choice is deterministic.
-pub fn best_candidate(
-    robot: &Robot,
+/// The cost of a candidate whose direction of motion is `dir` = (cos, sin), or None
+/// when a cheap lower bound already shows it cannot beat `best`.
+#[inline(always)]
+fn scored(e: &State, dir: [f64; 2], target: [f64; 2], w: &CostWeights, best: f64) -> Option<f64> {
+    let dx = target[0] - e.x;
+    let dy = target[1] - e.y;
+    let dist = (dx * dx + dy * dy).sqrt();
+    let distance_cost = w.w1 * dist * w.inv_scale;
+    let (cross, dot) = (dir[0] * dy - dir[1] * dx, dir[0] * dx + dir[1] * dy);
+    // A lower bound of |bearing| skips the atan2 of candidates that cannot win: with
+    // s = |sin bearing|, asin(s) >= s + s³/6 ahead, and pi − asin(s) >= pi − s·pi/2
+    // behind (asin is convex on [0, 1]).
+    let s = if dist > 0.0 {
+        (cross.abs() / dist).min(1.0)
+    } else {
+        0.0
+    };
+    let bound = if dot < 0.0 {
+        std::f64::consts::PI - s * std::f64::consts::FRAC_PI_2
+    } else {
+        s + s * s * s / 6.0
+    };
+    if distance_cost + w.w2 * bound >= best {
+        return None;
+    }
+    Some(distance_cost + w.w2 * cross.atan2(dot).abs())
+}
+
+#[inline(always)]
+fn motion_dir(e: &State, heading: [f64; 2]) -> [f64; 2] {
+    if e.v < 0.0 {
+        [-heading[0], -heading[1]]
+    } else {
+        heading
+    }
+}
+
+/// The cheapest candidate from `near` toward `target`. Ties keep the first in
+/// sampler order, so the choice is deterministic.
+#[inline]
+pub fn cheapest<P: Propagator, C: ControlSampler, R: Rng>(
+    model: &P,
+    controls: &mut C,
+    rng: &mut R,
     near: &State,
     target: [f64; 2],
-    grid: &ControlGrid,
-    inv_scale: f64,
+    w: &CostWeights,
 ) -> State {
-    let ([v_lo, v_hi], [w_lo, w_hi]) = robot.control_window(near.v, near.omega);
-    let dt = robot.limits.dt;
-    let (sin_t, cos_t) = near.theta.sin_cos();
+    let window = model.window(near);
     let mut best = *near;
     let mut best_cost = f64::INFINITY;
-    for j in 0..grid.n_omega {
-        let omega = grid_value(w_lo, w_hi, j, grid.n_omega);
-        // One sin_cos per omega column, shared by its n_v candidates.
-        let turn = Turn::new(cos_t, sin_t, omega, dt);
-        let (end_c, end_s) = (turn.end_cos, turn.end_sin);
-        let theta = crate::robot::wrap_angle(near.theta + omega * dt);
-        for i in 0..grid.n_v {
-            let v = grid_value(v_lo, v_hi, i, grid.n_v);
-            let (ox, oy) = turn.offset(v);
-            let (x, y) = (near.x + ox, near.y + oy);
-            let dx = target[0] - x;
-            let dy = target[1] - y;
-            let dist = (dx * dx + dy * dy).sqrt();
-            let distance_cost = grid.w1 * dist * inv_scale;
-            let (cross, dot) = (end_c * dy - end_s * dx, end_c * dx + end_s * dy);
-            // A cheap lower bound of |bearing| skips the atan2 of candidates that cannot win:
-            // with s = |sin bearing|, asin(s) >= s + s³/6 ahead, and pi − asin(s) >= pi − s·pi/2
-            // behind (asin is convex on [0, 1]).
-            let s = if dist > 0.0 {
-                (cross.abs() / dist).min(1.0)
-            } else {
-                0.0
-            };
-            let bound = if dot < 0.0 {
-                std::f64::consts::PI - s * std::f64::consts::FRAC_PI_2
-            } else {
-                s + s * s * s / 6.0
-            };
-            if distance_cost + grid.w2 * bound >= best_cost {
-                continue;
+    controls.columns(&window, rng, |omega, vs| {
+        model.successors(near, omega, vs, |e, heading| {
+            if let Some(c) = scored(e, motion_dir(e, heading), target, w, best_cost) {
+                if c < best_cost {
+                    best_cost = c;
+                    best = *e;
+                }
             }
-            let bearing = cross.atan2(dot);
-            let c = distance_cost + grid.w2 * bearing.abs();
-            if c < best_cost {
-                best_cost = c;
-                best = State::new(x, y, theta, v, omega);
-            }
-        }
-    }
+        });
+    });
     best
+}
+
+/// Every candidate from `near` with its cost, cheapest first (ties in sampler order).
+pub fn ranked<P: Propagator, C: ControlSampler, R: Rng>(
+    model: &P,
+    controls: &mut C,
+    rng: &mut R,
+    near: &State,
+    target: [f64; 2],
+    w: &CostWeights,
+    out: &mut Vec<(f64, State)>,
+) {
+    out.clear();
+    let window = model.window(near);
+    controls.columns(&window, rng, |omega, vs| {
+        model.successors(near, omega, vs, |e, heading| {
+            let c = scored(e, motion_dir(e, heading), target, w, f64::INFINITY)
+                .unwrap_or(f64::INFINITY);
+            out.push((c, *e));
+        });
+    });
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::{propagate, Footprint, BUNDLED_LIMITS};
+    use crate::controls::GridControls;
+    use crate::model::Unicycle;
+    use crate::robot::{propagate, BUNDLED_LIMITS};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
     use std::f64::consts::PI;
 
-    fn robot() -> Robot {
-        Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap()
+    fn weights(inv_scale: f64) -> CostWeights {
+        CostWeights {
+            w1: 1.0,
+            w2: 0.3,
+            inv_scale,
+        }
     }
 
     #[test]
     fn cost_by_hand() {
         // Candidate at the origin facing +x; sample at (3, 4): distance 5, bearing atan2(4, 3).
-        let c = State::new(0.0, 0.0, 0.0, 0.0, 0.0);
-        let got = cost(&c, [3.0, 4.0], 1.0 / 10.0, 1.0, 0.3);
+        let c = State::new(0.0, 0.0, 0.0, 1.0, 0.0);
+        let got = cost(&c, [3.0, 4.0], &weights(0.1));
         let want = 0.5 + 0.3 * (4.0f64).atan2(3.0);
         assert!((got - want).abs() < 1e-12, "{got} {want}");
         // Sample straight behind: bearing error pi, wrapped, not 0 and not 2 pi.
-        let got = cost(&c, [-2.0, 0.0], 1.0, 1.0, 0.3);
+        let got = cost(&c, [-2.0, 0.0], &weights(1.0));
         assert!((got - (2.0 + 0.3 * PI)).abs() < 1e-12);
+        // ... unless the candidate reverses toward it: then it is straight ahead.
+        let back = State::new(0.0, 0.0, 0.0, -1.0, 0.0);
+        assert!((cost(&back, [-2.0, 0.0], &weights(1.0)) - 2.0).abs() < 1e-12);
         // Heading 3 rad, sample at bearing -3 rad: the error wraps to 2 pi - 6.
         let c = State::new(0.0, 0.0, 3.0, 0.0, 0.0);
         let p = [(-3.0f64).cos(), (-3.0f64).sin()];
-        let got = cost(&c, p, 1.0, 0.0, 1.0);
-        assert!((got - (2.0 * PI - 6.0)).abs() < 1e-9, "{got}");
+        let w = CostWeights {
+            w1: 0.0,
+            w2: 1.0,
+            inv_scale: 1.0,
+        };
+        assert!((cost(&c, p, &w) - (2.0 * PI - 6.0)).abs() < 1e-9);
     }
 
     #[test]
-    fn best_candidate_is_the_brute_force_minimum_and_an_exact_arc() {
-        let r = robot();
-        let near = State::new(50.0, 40.0, 0.4, 8.0, 0.2);
-        let grid = ControlGrid {
-            n_v: 5,
-            n_omega: 5,
-            w1: 1.0,
-            w2: 0.3,
+    fn cheapest_is_the_brute_force_minimum_and_an_exact_arc() {
+        let m = Unicycle {
+            limits: BUNDLED_LIMITS,
         };
+        let near = State::new(50.0, 40.0, 0.4, 8.0, 0.2);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let w = weights(1.0 / 300.0);
         for target in [[80.0, 45.0], [20.0, 90.0], [51.0, 41.0], [50.0, 10.0]] {
-            let best = best_candidate(&r, &near, target, &grid, 1.0 / 300.0);
-            let ([vl, vh], [wl, wh]) = r.control_window(near.v, near.omega);
+            let best = cheapest(
+                &m,
+                &mut GridControls::new(5, 5, false),
+                &mut rng,
+                &near,
+                target,
+                &w,
+            );
+            let win = m.window(&near);
             let mut brute = f64::INFINITY;
             for i in 0..5 {
                 for j in 0..5 {
-                    let v = vl + (vh - vl) * i as f64 / 4.0;
-                    let w = wl + (wh - wl) * j as f64 / 4.0;
-                    brute = brute.min(cost(
-                        &propagate(&near, v, w, 0.5),
-                        target,
-                        1.0 / 300.0,
-                        1.0,
-                        0.3,
-                    ));
+                    let v = win.v[0] + (win.v[1] - win.v[0]) * i as f64 / 4.0;
+                    let om = win.omega[0] + (win.omega[1] - win.omega[0]) * j as f64 / 4.0;
+                    brute = brute.min(cost(&propagate(&near, v, om, 0.5), target, &w));
                 }
             }
-            assert!((cost(&best, target, 1.0 / 300.0, 1.0, 0.3) - brute).abs() < 1e-12);
+            assert!((cost(&best, target, &w) - brute).abs() < 1e-12);
             let again = propagate(&near, best.v, best.omega, 0.5);
             assert!((again.x - best.x).abs() < 1e-9 && (again.y - best.y).abs() < 1e-9);
             assert!((again.theta - best.theta).abs() < 1e-12);
-            assert!(r.within_limits(best.v, best.omega));
-            assert!(
-                (best.v - near.v).abs() <= 10.0 + 1e-12
-                    && (best.omega - near.omega).abs() <= 1.5 + 1e-12
+            let mut all = Vec::new();
+            ranked(
+                &m,
+                &mut GridControls::new(5, 5, false),
+                &mut rng,
+                &near,
+                target,
+                &w,
+                &mut all,
             );
+            assert_eq!(all.len(), 25);
+            assert!((all[0].0 - brute).abs() < 1e-12);
+            assert!(all.windows(2).all(|p| p[0].0 <= p[1].0));
         }
     }
 }

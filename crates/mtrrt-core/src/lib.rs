@@ -1,10 +1,13 @@
-//! mtrrt-core: kinodynamic RRT, B2U-RRT and MT-RRT for a unicycle robot in 2-D maps.
+//! mtrrt-core: kinodynamic RRT, B2U-RRT, MT-RRT, SST and KPIECE1 for a unicycle robot in 2-D maps.
 //!
-//! Data flows one way: problem → planner → (sampling, extend → world, tree) → outcome.
+//! Data flows one way: problem → planner → (sampling, controls, extend → model,
+//! validity → world, tree) → outcome.
 //! Nothing below `planners` knows which planner is running.
 
+pub mod controls;
 pub mod error;
 pub mod extend;
+pub mod model;
 pub mod outcome;
 pub mod params;
 pub mod planners;
@@ -12,12 +15,13 @@ pub mod problem;
 pub mod robot;
 pub mod sampling;
 pub mod tree;
+pub mod validity;
 pub mod world;
 
 pub use error::{Error, Result};
 pub use outcome::{Outcome, Stats, Status, TreeDump, TreeKind};
-pub use params::{ParamValue, PlannerParams};
-pub use planners::{planner_by_name, solve, Planner, PLANNERS};
+pub use params::{ParamSpec, ParamValue, Params};
+pub use planners::{names, params_for, planner, solve, Options, PlannerInfo, PLANNERS};
 pub use problem::{GoalRegion, Problem};
 pub use robot::{Footprint, Limits, Robot, State, BUNDLED_LIMITS};
 pub use world::{Raster, Shapes, World};

@@ -6,7 +6,7 @@ use crate::tree::{Forest, KinoTree, NO_PARENT};
 /// Which role a tree played.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TreeKind {
-    /// Grown from the start with Extend (RRT, MT-RRT's rooted tree, B2U's start tree).
+    /// Grown from the start with kinodynamic edges (every planner's main tree).
     Rooted,
     /// MT-RRT's geometric heuristic (info) trees.
     Heuristic,
@@ -30,11 +30,12 @@ pub struct TreeDump {
     pub kind: TreeKind,
     pub states: Vec<State>,
     pub parents: Vec<i64>,
+    /// The iteration at which each node was added.
+    pub born: Vec<u64>,
 }
 
 impl TreeDump {
     pub fn from_kino(kind: TreeKind, t: &KinoTree) -> Self {
-        let states = (0..t.len() as u32).map(|i| t.state(i)).collect();
         let parents = t
             .parent
             .iter()
@@ -42,24 +43,29 @@ impl TreeDump {
             .collect();
         TreeDump {
             kind,
-            states,
+            states: t.states.clone(),
             parents,
+            born: t.born.clone(),
         }
     }
 
-    /// Each live tree of the forest, renumbered locally.
+    /// Each live tree of the forest, renumbered locally. A node's heading is the one
+    /// its footprint faced on the edge into it (what the segment check swept).
     pub fn from_forest(kind: TreeKind, f: &Forest) -> Vec<Self> {
         f.tree_ids()
             .map(|t| {
                 let nodes = f.nodes(t);
-                let local: std::collections::HashMap<u32, i64> = nodes
+                let local: rustc_hash::FxHashMap<u32, i64> = nodes
                     .iter()
                     .enumerate()
                     .map(|(k, &n)| (n, k as i64))
                     .collect();
                 let states = nodes
                     .iter()
-                    .map(|&n| State::new(f.x[n as usize], f.y[n as usize], 0.0, 0.0, 0.0))
+                    .map(|&n| {
+                        let i = n as usize;
+                        State::new(f.x[i], f.y[i], f.theta[i], 0.0, 0.0)
+                    })
                     .collect();
                 let parents = nodes
                     .iter()
@@ -72,30 +78,45 @@ impl TreeDump {
                         }
                     })
                     .collect();
+                let born = nodes.iter().map(|&n| f.born[n as usize]).collect();
                 TreeDump {
                     kind,
                     states,
                     parents,
+                    born,
                 }
             })
             .collect()
     }
 }
 
-/// The paper's three metrics and the counts behind them.
+/// The paper's metrics and the counts behind them.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stats {
-    /// Wall time inside the planner until the first solution (or until it gave up).
-    pub time_s: f64,
-    /// Arc length of the path (0 when unsolved).
-    pub trajectory_length: f64,
-    /// Connections whose collision check failed (Extend's chosen arc, heuristic-tree edges).
+    /// Wall time of the whole run, set-up included.
+    pub elapsed_s: f64,
+    /// Wall time until the first solution; None when unsolved.
+    pub solution_time_s: Option<f64>,
+    /// Arc length Σ|v|·dt of the returned path; None when unsolved (an approximate
+    /// path's length is in `approximate_length`).
+    pub trajectory_length: Option<f64>,
+    /// Length of the approximate path returned by an unsolved run.
+    pub approximate_length: Option<f64>,
+    /// How far the returned path's end is from the goal disk (0 when solved).
+    pub goal_distance: f64,
+    /// (time, cost) each time an anytime planner's best solution improved.
+    pub cost_history: Vec<[f64; 2]>,
+    /// Connections whose collision check failed (every tree).
     pub invalid_connections: u64,
+    /// Invalid connections of the rooted tree alone (the paper's measure).
+    pub rooted_invalid: u64,
+    /// Extend calls of the rooted tree.
+    pub extend_calls: u64,
     /// Samples drawn, uniform and heuristic.
     pub iterations: u64,
     /// Nodes created over all trees.
     pub nodes: u64,
-    /// Motion and pose checks asked of the world.
+    /// Motion and pose checks asked of the validity checker.
     pub collision_checks: u64,
     /// Planner-specific counts, in a stable order.
     pub extras: Vec<(&'static str, f64)>,
@@ -107,6 +128,7 @@ pub enum Status {
     Solved,
     IterationLimit,
     TimeLimit,
+    NodeLimit,
     Cancelled,
 }
 
@@ -116,6 +138,7 @@ impl Status {
             Status::Solved => "solved",
             Status::IterationLimit => "iteration limit",
             Status::TimeLimit => "time limit",
+            Status::NodeLimit => "node limit",
             Status::Cancelled => "cancelled",
         }
     }
@@ -125,11 +148,17 @@ impl Status {
 #[derive(Debug, Clone)]
 pub struct Outcome {
     pub status: Status,
-    /// States from the start to the goal; segment i holds path[i + 1]'s (v, omega) for dt.
+    /// False when solved. True when the run ended unsolved: `path` then leads to the
+    /// state closest to the goal that the rooted tree reached.
+    pub approximate: bool,
+    /// States from the start; segment i holds path[i + 1]'s (v, omega) for dt.
     pub path: Vec<State>,
     /// (v, omega, duration) per segment.
     pub controls: Vec<[f64; 3]>,
+    /// The trees, when asked for.
     pub trees: Vec<TreeDump>,
+    /// (iteration, x0, y0, x1, y1) of each invalid connection, when asked for.
+    pub invalid_log: Vec<[f64; 5]>,
     pub stats: Stats,
 }
 

@@ -1,15 +1,7 @@
-//! Planner parameters: names, defaults, documentation and range checks in one table.
+//! Planner parameters: each is declared once (name, doc, default, range) beside the
+//! code that reads it; a planner's `Params` holds exactly the ones it reads.
 
 use crate::error::{invalid, Error, Result};
-
-/// How MT-RRT picks the kappa GMM components from a heuristic tree it meets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GmmSelection {
-    /// kappa nodes drawn uniformly without replacement.
-    Random,
-    /// the kappa nodes farthest from the contact: the part of the tree that leads on.
-    Farthest,
-}
 
 /// A parameter value as it arrives from Python, the CLI or a problem file.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,283 +22,269 @@ impl std::fmt::Display for ParamValue {
     }
 }
 
-/// Every tunable of every planner. Defaults are documented in `PARAMS`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannerParams {
-    pub max_iterations: u64,
-    pub time_limit: f64,
-    pub goal_bias: f64,
-    pub n_v: usize,
-    pub n_omega: usize,
-    pub w1: f64,
-    pub w2: f64,
-    pub connect_radius: f64,
-    pub gmm_nodes: usize,
-    pub gmm_sigma_x: f64,
-    pub gmm_sigma_y: f64,
-    pub gmm_selection: GmmSelection,
-    pub initial_trees: usize,
-    pub guided_extensions: usize,
-    pub goal_tree_step: f64,
-    pub heuristic_probability: f64,
+/// What values a parameter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Range {
+    /// A whole number in [lo, hi].
+    Whole { lo: u64, hi: u64 },
+    /// A finite number in [lo, hi], or (lo, hi] when `open_low`.
+    Real { lo: f64, hi: f64, open_low: bool },
+    /// One of the listed words.
+    Choice(&'static [&'static str]),
 }
 
-impl Default for PlannerParams {
-    fn default() -> Self {
-        PlannerParams {
-            max_iterations: 200_000,
-            time_limit: 10.0,
-            goal_bias: 0.0,
-            n_v: 5,
-            n_omega: 5,
-            w1: 1.0,
-            w2: 0.3,
-            connect_radius: 30.0,
-            gmm_nodes: 20,
-            gmm_sigma_x: 5.0,
-            gmm_sigma_y: 5.0,
-            gmm_selection: GmmSelection::Random,
-            initial_trees: 20,
-            guided_extensions: 100,
-            goal_tree_step: 0.0,
-            heuristic_probability: 0.3,
+/// A default, in a form a `const` table can hold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DefaultValue {
+    Real(f64),
+    Whole(u64),
+    Text(&'static str),
+}
+
+/// One parameter's declaration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    pub doc: &'static str,
+    pub default: DefaultValue,
+    pub range: Range,
+}
+
+const BIG: f64 = 1e12;
+
+impl ParamSpec {
+    pub const fn real(
+        name: &'static str,
+        doc: &'static str,
+        default: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Self {
+        ParamSpec {
+            name,
+            doc,
+            default: DefaultValue::Real(default),
+            range: Range::Real {
+                lo,
+                hi,
+                open_low: false,
+            },
         }
     }
-}
 
-/// (name, planners that read it, meaning) for every parameter, in a stable order.
-pub const PARAMS: &[(&str, &str, &str)] = &[
-    (
-        "max_iterations",
-        "all",
-        "budget of samples drawn (uniform and heuristic); default 200000",
-    ),
-    (
-        "time_limit",
-        "all",
-        "budget of wall time in seconds; default 10",
-    ),
-    (
-        "goal_bias",
-        "all",
-        "probability of sampling inside the goal disk; default 0 (as in the paper)",
-    ),
-    (
-        "n_v",
-        "all",
-        "delta_nv: linear-velocity candidates of the control grid; default 5",
-    ),
-    (
-        "n_omega",
-        "all",
-        "delta_nomega: angular-velocity candidates of the control grid; default 5",
-    ),
-    (
-        "w1",
-        "all",
-        "weight of the normalised distance in the Extend cost; default 1",
-    ),
-    (
-        "w2",
-        "all",
-        "weight of the bearing error in the Extend cost; default 0.3",
-    ),
-    (
-        "connect_radius",
-        "mt-rrt, b2u-rrt",
-        "lambda: distance at which a sample joins a tree and trees meet; default 30",
-    ),
-    (
-        "gmm_nodes",
-        "mt-rrt",
-        "kappa: heuristic-tree nodes that become GMM components (0 = all); default 20",
-    ),
-    (
-        "gmm_sigma_x",
-        "mt-rrt, b2u-rrt",
-        "sigma_x of every GMM component; default 5",
-    ),
-    (
-        "gmm_sigma_y",
-        "mt-rrt, b2u-rrt",
-        "sigma_y of every GMM component; default 5",
-    ),
-    (
-        "gmm_selection",
-        "mt-rrt",
-        "which kappa nodes: \"random\" or \"farthest\" from the contact; default random",
-    ),
-    (
-        "initial_trees",
-        "mt-rrt",
-        "heuristic trees planted at random free states before the search; default 20",
-    ),
-    (
-        "guided_extensions",
-        "mt-rrt",
-        "GMM-guided Extend calls a contact with a heuristic tree buys; default 100",
-    ),
-    (
-        "goal_tree_step",
-        "b2u-rrt",
-        "step of the geometric goal tree (0 = v_max * dt); default 0",
-    ),
-    (
-        "heuristic_probability",
-        "b2u-rrt",
-        "share of heuristic samples once the trees have met; default 0.3",
-    ),
-];
-
-fn number(field: &str, v: &ParamValue) -> Result<f64> {
-    match v {
-        ParamValue::Number(x) if x.is_finite() => Ok(*x),
-        ParamValue::Whole(n) => Ok(*n as f64),
-        _ => Err(invalid(field, v, "must be a finite number")),
+    /// A number > lo (and ≤ a large bound).
+    pub const fn positive(name: &'static str, doc: &'static str, default: f64) -> Self {
+        ParamSpec {
+            name,
+            doc,
+            default: DefaultValue::Real(default),
+            range: Range::Real {
+                lo: 0.0,
+                hi: BIG,
+                open_low: true,
+            },
+        }
     }
-}
 
-fn whole(field: &str, v: &ParamValue, lo: u64, hi: u64) -> Result<u64> {
-    let x = number(field, v)?;
-    if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
-        Ok(x as u64)
-    } else {
-        Err(invalid(
-            field,
-            v,
-            &format!("must be a whole number in [{lo}, {hi}]"),
-        ))
+    pub const fn whole(
+        name: &'static str,
+        doc: &'static str,
+        default: u64,
+        lo: u64,
+        hi: u64,
+    ) -> Self {
+        ParamSpec {
+            name,
+            doc,
+            default: DefaultValue::Whole(default),
+            range: Range::Whole { lo, hi },
+        }
     }
-}
 
-fn real(field: &str, v: &ParamValue, lo: f64, hi: f64, open_low: bool) -> Result<f64> {
-    let x = number(field, v)?;
-    let low_ok = if open_low { x > lo } else { x >= lo };
-    if low_ok && x <= hi {
-        Ok(x)
-    } else {
-        let lb = if open_low { "(" } else { "[" };
-        Err(invalid(
-            field,
-            v,
-            &format!("must be a number in {lb}{lo}, {hi}]"),
-        ))
+    pub const fn choice(
+        name: &'static str,
+        doc: &'static str,
+        default: &'static str,
+        words: &'static [&'static str],
+    ) -> Self {
+        ParamSpec {
+            name,
+            doc,
+            default: DefaultValue::Text(default),
+            range: Range::Choice(words),
+        }
     }
-}
 
-impl PlannerParams {
-    /// Sets one parameter by name, checking its range.
-    pub fn set(&mut self, name: &str, value: &ParamValue) -> Result<()> {
-        const BIG: f64 = 1e12;
-        match name {
-            "max_iterations" => self.max_iterations = whole(name, value, 1, 1 << 40)?,
-            "time_limit" => self.time_limit = real(name, value, 0.0, 1e7, true)?,
-            "goal_bias" => self.goal_bias = real(name, value, 0.0, 1.0, false)?,
-            "n_v" => self.n_v = whole(name, value, 1, 1000)? as usize,
-            "n_omega" => self.n_omega = whole(name, value, 1, 1000)? as usize,
-            "w1" => self.w1 = real(name, value, 0.0, BIG, false)?,
-            "w2" => self.w2 = real(name, value, 0.0, BIG, false)?,
-            "connect_radius" => self.connect_radius = real(name, value, 0.0, BIG, true)?,
-            "gmm_nodes" => self.gmm_nodes = whole(name, value, 0, 1 << 32)? as usize,
-            "gmm_sigma_x" => self.gmm_sigma_x = real(name, value, 0.0, BIG, true)?,
-            "gmm_sigma_y" => self.gmm_sigma_y = real(name, value, 0.0, BIG, true)?,
-            "gmm_selection" => {
-                self.gmm_selection = match value {
-                    ParamValue::Text(s) if s == "random" => GmmSelection::Random,
-                    ParamValue::Text(s) if s == "farthest" => GmmSelection::Farthest,
-                    _ => return Err(invalid(name, value, "must be \"random\" or \"farthest\"")),
+    /// The default as a value.
+    pub fn default_value(&self) -> ParamValue {
+        match self.default {
+            DefaultValue::Real(x) => ParamValue::Number(x),
+            DefaultValue::Whole(n) => ParamValue::Whole(n),
+            DefaultValue::Text(t) => ParamValue::Text(t.to_string()),
+        }
+    }
+
+    /// The range in words, for errors and `mtrrt params`.
+    pub fn range_text(&self) -> String {
+        match self.range {
+            Range::Whole { lo, hi } => format!("a whole number in [{lo}, {hi}]"),
+            Range::Real { lo, hi, open_low } => {
+                let lb = if open_low { "(" } else { "[" };
+                format!("a number in {lb}{lo}, {hi}]")
+            }
+            Range::Choice(words) => format!("one of {}", words.join(", ")),
+        }
+    }
+
+    /// Checks `v` against the range; returns it in its canonical form.
+    pub fn check(&self, v: &ParamValue) -> Result<ParamValue> {
+        let bad = || invalid(self.name, v, &format!("must be {}", self.range_text()));
+        let number = match v {
+            ParamValue::Number(x) if x.is_finite() => Some(*x),
+            ParamValue::Whole(n) => Some(*n as f64),
+            _ => None,
+        };
+        match self.range {
+            Range::Whole { lo, hi } => {
+                let x = number.ok_or_else(bad)?;
+                if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
+                    Ok(ParamValue::Whole(x as u64))
+                } else {
+                    Err(bad())
                 }
             }
-            "initial_trees" => self.initial_trees = whole(name, value, 0, 1 << 20)? as usize,
-            "guided_extensions" => {
-                self.guided_extensions = whole(name, value, 1, 1 << 32)? as usize
+            Range::Real { lo, hi, open_low } => {
+                let x = number.ok_or_else(bad)?;
+                let low_ok = if open_low { x > lo } else { x >= lo };
+                if low_ok && x <= hi {
+                    Ok(ParamValue::Number(x))
+                } else {
+                    Err(bad())
+                }
             }
-            "goal_tree_step" => self.goal_tree_step = real(name, value, 0.0, BIG, false)?,
-            "heuristic_probability" => {
-                self.heuristic_probability = real(name, value, 0.0, 1.0, false)?
-            }
-            _ => {
-                let names: Vec<&str> = PARAMS.iter().map(|p| p.0).collect();
-                return Err(Error::InvalidParameter {
-                    field: name.to_string(),
-                    value: value.to_string(),
-                    expected: format!("is not a planner parameter (known: {})", names.join(", ")),
-                });
-            }
+            Range::Choice(words) => match v {
+                ParamValue::Text(s) if words.contains(&s.as_str()) => Ok(v.clone()),
+                _ => Err(bad()),
+            },
         }
-        Ok(())
-    }
-
-    /// Every parameter's current value, by name, in `PARAMS` order.
-    pub fn values(&self) -> Vec<(&'static str, ParamValue)> {
-        use ParamValue::{Number as N, Text as T, Whole as W};
-        let selection = match self.gmm_selection {
-            GmmSelection::Random => "random",
-            GmmSelection::Farthest => "farthest",
-        };
-        vec![
-            ("max_iterations", W(self.max_iterations)),
-            ("time_limit", N(self.time_limit)),
-            ("goal_bias", N(self.goal_bias)),
-            ("n_v", W(self.n_v as u64)),
-            ("n_omega", W(self.n_omega as u64)),
-            ("w1", N(self.w1)),
-            ("w2", N(self.w2)),
-            ("connect_radius", N(self.connect_radius)),
-            ("gmm_nodes", W(self.gmm_nodes as u64)),
-            ("gmm_sigma_x", N(self.gmm_sigma_x)),
-            ("gmm_sigma_y", N(self.gmm_sigma_y)),
-            ("gmm_selection", T(selection.to_string())),
-            ("initial_trees", W(self.initial_trees as u64)),
-            ("guided_extensions", W(self.guided_extensions as u64)),
-            ("goal_tree_step", N(self.goal_tree_step)),
-            ("heuristic_probability", N(self.heuristic_probability)),
-        ]
-    }
-
-    /// Defaults with the given overrides applied in order.
-    pub fn from_pairs<'a>(pairs: impl IntoIterator<Item = (&'a str, ParamValue)>) -> Result<Self> {
-        let mut p = PlannerParams::default();
-        for (k, v) in pairs {
-            p.set(k, &v)?;
-        }
-        Ok(p)
     }
 }
+
+/// The parameters one planner reads, with their values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    planner: &'static str,
+    values: Vec<(&'static ParamSpec, ParamValue)>,
+}
+
+impl Params {
+    /// Defaults of every declared parameter (`specs` in order, names unique).
+    pub fn defaults(
+        planner: &'static str,
+        specs: impl IntoIterator<Item = &'static ParamSpec>,
+    ) -> Self {
+        Params {
+            planner,
+            values: specs.into_iter().map(|s| (s, s.default_value())).collect(),
+        }
+    }
+
+    pub fn planner(&self) -> &'static str {
+        self.planner
+    }
+
+    /// Sets one parameter by name, checking that this planner reads it and its range.
+    pub fn set(&mut self, name: &str, value: &ParamValue) -> Result<()> {
+        let planner = self.planner;
+        match self.values.iter_mut().find(|(s, _)| s.name == name) {
+            Some((spec, slot)) => {
+                *slot = spec.check(value)?;
+                Ok(())
+            }
+            None => Err(Error::InvalidParameter {
+                field: name.to_string(),
+                value: value.to_string(),
+                expected: format!(
+                    "is not a parameter of planner {planner} (it reads: {})",
+                    self.names().join(", ")
+                ),
+            }),
+        }
+    }
+
+    pub fn names(&self) -> Vec<&'static str> {
+        self.values.iter().map(|(s, _)| s.name).collect()
+    }
+
+    pub fn specs(&self) -> impl Iterator<Item = &'static ParamSpec> + '_ {
+        self.values.iter().map(|(s, _)| *s)
+    }
+
+    fn get(&self, name: &str) -> &ParamValue {
+        match self.values.iter().find(|(s, _)| s.name == name) {
+            Some((_, v)) => v,
+            // A planner reading a parameter it did not declare is a bug in the planner,
+            // caught by the registry's tests, never by user input.
+            None => panic!("planner {} reads undeclared parameter {name}", self.planner),
+        }
+    }
+
+    pub fn real(&self, name: &str) -> f64 {
+        match self.get(name) {
+            ParamValue::Number(x) => *x,
+            ParamValue::Whole(n) => *n as f64,
+            ParamValue::Text(_) => panic!("parameter {name} is not a number"),
+        }
+    }
+
+    pub fn whole(&self, name: &str) -> u64 {
+        match self.get(name) {
+            ParamValue::Whole(n) => *n,
+            other => panic!("parameter {name} is not whole: {other}"),
+        }
+    }
+
+    pub fn count(&self, name: &str) -> usize {
+        usize::try_from(self.whole(name)).unwrap_or(usize::MAX)
+    }
+
+    pub fn text(&self, name: &str) -> &str {
+        match self.get(name) {
+            ParamValue::Text(t) => t,
+            other => panic!("parameter {name} is not text: {other}"),
+        }
+    }
+
+    /// True when a choice parameter is set to "on".
+    pub fn on(&self, name: &str) -> bool {
+        self.text(name) == "on"
+    }
+
+    /// Every parameter's current value, by name, in declaration order.
+    pub fn values(&self) -> Vec<(&'static str, ParamValue)> {
+        self.values
+            .iter()
+            .map(|(s, v)| (s.name, v.clone()))
+            .collect()
+    }
+}
+
+/// "on" or "off": a switch.
+pub const SWITCH: &[&str] = &["on", "off"];
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn every_documented_parameter_is_settable() {
-        let mut p = PlannerParams::default();
-        for (name, _, _) in PARAMS {
-            let v = if *name == "gmm_selection" {
-                ParamValue::Text("farthest".into())
-            } else {
-                ParamValue::Number(1.0)
-            };
-            p.set(name, &v).unwrap_or_else(|e| panic!("{name}: {e}"));
-        }
-    }
+    static SPECS: [ParamSpec; 3] = [
+        ParamSpec::whole("n_v", "grid", 5, 1, 1000),
+        ParamSpec::real("goal_bias", "bias", 0.0, 0.0, 1.0),
+        ParamSpec::choice("mode", "mode", "on", SWITCH),
+    ];
 
     #[test]
-    fn values_cover_every_parameter_and_round_trip() {
-        let names: Vec<&str> = PARAMS.iter().map(|p| p.0).collect();
-        let p = PlannerParams {
-            connect_radius: 7.5,
-            gmm_selection: GmmSelection::Farthest,
-            ..Default::default()
-        };
-        let values = p.values();
-        assert_eq!(values.iter().map(|v| v.0).collect::<Vec<_>>(), names);
-        assert_eq!(PlannerParams::from_pairs(values).unwrap(), p);
-    }
-
-    #[test]
-    fn errors_name_field_and_value() {
-        let mut p = PlannerParams::default();
+    fn errors_name_field_value_and_planner() {
+        let mut p = Params::defaults("rrt", SPECS.iter());
         let e = p
             .set("n_v", &ParamValue::Number(2.5))
             .unwrap_err()
@@ -318,19 +296,35 @@ mod tests {
             .to_string();
         assert!(e.contains("goal_bias") && e.contains("1.5"), "{e}");
         let e = p
-            .set("time_limit", &ParamValue::Number(f64::INFINITY))
+            .set("goal_bias", &ParamValue::Number(f64::INFINITY))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("time_limit") && e.contains("inf"), "{e}");
+        assert!(e.contains("inf"), "{e}");
         let e = p
-            .set("lamda", &ParamValue::Number(3.0))
+            .set("gmm_nodes", &ParamValue::Number(3.0))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("lamda") && e.contains("connect_radius"), "{e}");
+        assert!(
+            e.contains("gmm_nodes") && e.contains("rrt") && e.contains("n_v"),
+            "{e}"
+        );
         let e = p
-            .set("gmm_selection", &ParamValue::Text("best".into()))
+            .set("mode", &ParamValue::Text("maybe".into()))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("gmm_selection") && e.contains("best"), "{e}");
+        assert!(e.contains("mode") && e.contains("maybe"), "{e}");
+    }
+
+    #[test]
+    fn values_round_trip_and_whole_numbers_normalise() {
+        let mut p = Params::defaults("rrt", SPECS.iter());
+        p.set("n_v", &ParamValue::Number(7.0)).unwrap();
+        assert_eq!(p.whole("n_v"), 7);
+        let mut q = Params::defaults("rrt", SPECS.iter());
+        for (k, v) in p.values() {
+            q.set(k, &v).unwrap();
+        }
+        assert_eq!(p, q);
+        assert!(p.on("mode"));
     }
 }

@@ -4,23 +4,54 @@ use crate::error::{check_positive, Error, Result};
 use crate::robot::{wrap_angle, Robot, State};
 use crate::world::World;
 
-/// Position within `radius` of `centre`, and optionally a heading within a tolerance.
+/// Position within `radius` of `centre`; optionally a heading, a speed |v| and a
+/// turn rate |omega| within tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GoalRegion {
     pub centre: [f64; 2],
     pub radius: f64,
     /// (heading, tolerance) in radians.
     pub heading: Option<(f64, f64)>,
+    /// Arrive with |v| at most this.
+    pub speed: Option<f64>,
+    /// Arrive with |omega| at most this.
+    pub turn_rate: Option<f64>,
 }
 
 impl GoalRegion {
+    /// A position goal only.
+    pub fn disk(centre: [f64; 2], radius: f64) -> Self {
+        GoalRegion {
+            centre,
+            radius,
+            heading: None,
+            speed: None,
+            turn_rate: None,
+        }
+    }
+
     #[inline]
     pub fn contains(&self, s: &State) -> bool {
-        let inside = (s.x - self.centre[0]).hypot(s.y - self.centre[1]) <= self.radius;
-        inside
-            && self
-                .heading
-                .is_none_or(|(h, tol)| wrap_angle(s.theta - h).abs() <= tol)
+        let (pos, rest) = self.excess(s);
+        pos == 0.0 && rest == 0.0
+    }
+
+    /// How far `s` is outside the region: (distance beyond the disk, and the sum of the
+    /// heading (rad), speed and turn-rate excesses). Both 0 inside.
+    #[inline]
+    pub fn excess(&self, s: &State) -> (f64, f64) {
+        let pos = ((s.x - self.centre[0]).hypot(s.y - self.centre[1]) - self.radius).max(0.0);
+        let mut rest = 0.0;
+        if let Some((h, tol)) = self.heading {
+            rest += (wrap_angle(s.theta - h).abs() - tol).max(0.0);
+        }
+        if let Some(tol) = self.speed {
+            rest += (s.v.abs() - tol).max(0.0);
+        }
+        if let Some(tol) = self.turn_rate {
+            rest += (s.omega.abs() - tol).max(0.0);
+        }
+        (pos, rest)
     }
 }
 
@@ -92,6 +123,27 @@ impl<'a> Problem<'a> {
                 return Err(crate::error::invalid("goal_heading", h, "must be finite"));
             }
             crate::error::check_range("goal_heading_tolerance", tol, 0.0, std::f64::consts::PI)?;
+        }
+        let l = &robot.limits;
+        if let Some(tol) = goal.speed {
+            crate::error::check_range("goal_speed_tolerance", tol, 0.0, 1e12)?;
+            let slowest = if l.v_min > 0.0 {
+                l.v_min
+            } else if l.v_max < 0.0 {
+                -l.v_max
+            } else {
+                0.0
+            };
+            if slowest > tol {
+                return Err(crate::error::invalid(
+                    "goal_speed_tolerance",
+                    tol,
+                    &format!("cannot be met: the robot never goes slower than |v| = {slowest}"),
+                ));
+            }
+        }
+        if let Some(tol) = goal.turn_rate {
+            crate::error::check_range("goal_turn_rate_tolerance", tol, 0.0, 1e12)?;
         }
         // The goal is reachable only if the footprint fits there at some heading.
         let headings = goal.heading.map_or(16, |_| 1);

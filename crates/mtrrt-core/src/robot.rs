@@ -244,6 +244,37 @@ impl Robot {
         self.bounding_radius
     }
 
+    /// Radius of the largest disk about the robot origin inside the footprint (0 when
+    /// the origin is outside it): where the origin cannot be this close to an
+    /// obstacle, no pose fits.
+    pub fn inscribed_radius(&self) -> f64 {
+        match &self.footprint {
+            Footprint::Disk { radius } => *radius,
+            Footprint::Rectangle { length, width } => 0.5 * length.min(*width),
+            Footprint::Polygon { vertices } => {
+                let n = vertices.len();
+                let mut r = f64::INFINITY;
+                let mut sign = 0.0f64;
+                for i in 0..n {
+                    let a = vertices[i];
+                    let b = vertices[(i + 1) % n];
+                    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                    let len = ex.hypot(ey);
+                    // Signed distance of the origin from the edge's line.
+                    let d = (ex * (-a[1]) - ey * (-a[0])) / len;
+                    if sign == 0.0 {
+                        sign = d.signum();
+                    }
+                    if d * sign <= 0.0 {
+                        return 0.0;
+                    }
+                    r = r.min(d.abs());
+                }
+                r
+            }
+        }
+    }
+
     /// True when (v, omega) lies inside the velocity limits.
     pub fn within_limits(&self, v: f64, omega: f64) -> bool {
         let l = &self.limits;

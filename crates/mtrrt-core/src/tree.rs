@@ -8,7 +8,7 @@
 use crate::robot::{wrap_angle, State};
 use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 type Kd = KdTree<f64, u64, 2, 32, u32>;
 
@@ -22,7 +22,7 @@ pub const NONE: u32 = u32::MAX;
 #[derive(Debug, Clone, Default)]
 pub struct PointIndex {
     kd: Kd,
-    site_of: HashMap<[u64; 2], u32>,
+    site_of: FxHashMap<[u64; 2], u32>,
     head: Vec<u32>,
     count: Vec<u32>,
     next: Vec<u32>,
@@ -60,9 +60,10 @@ impl PointIndex {
         self.count[s] += 1;
     }
 
-    pub fn remove(&mut self, p: [f64; 2], node: u32) {
+    /// Removes `node` at `p`; false if it was not there.
+    pub fn remove(&mut self, p: [f64; 2], node: u32) -> bool {
         let Some(&site) = self.site_of.get(&Self::key(p)) else {
-            return;
+            return false;
         };
         let s = site as usize;
         // Unlink `node` from the site's list.
@@ -73,7 +74,7 @@ impl PointIndex {
             link = self.next[link as usize];
         }
         if link == NONE {
-            return;
+            return false;
         }
         let after = self.next[node as usize];
         if prev == NONE {
@@ -85,6 +86,7 @@ impl PointIndex {
         if self.count[s] == 0 {
             self.kd.remove(&p, u64::from(site));
         }
+        true
     }
 
     pub fn is_empty(&self) -> bool {
@@ -140,7 +142,12 @@ pub const NO_PARENT: u32 = NONE;
 pub struct KinoTree {
     pub states: Vec<State>,
     pub parent: Vec<u32>,
+    /// The iteration (sample count) at which each node was added.
+    pub born: Vec<u64>,
+    /// Failed Extends from each node (saturating), for retiring nodes that keep failing.
+    pub failures: Vec<u16>,
     index: PointIndex,
+    indexed: usize,
 }
 
 impl KinoTree {
@@ -148,9 +155,12 @@ impl KinoTree {
         let mut t = KinoTree {
             states: Vec::new(),
             parent: Vec::new(),
+            born: Vec::new(),
+            failures: Vec::new(),
             index: PointIndex::new(),
+            indexed: 0,
         };
-        t.push(root, NO_PARENT);
+        t.push(root, NO_PARENT, 0);
         t
     }
 
@@ -167,12 +177,34 @@ impl KinoTree {
         self.states[i as usize]
     }
 
-    pub fn push(&mut self, s: State, parent: u32) -> u32 {
+    pub fn push(&mut self, s: State, parent: u32, born: u64) -> u32 {
         let id = self.states.len() as u32;
         self.states.push(s);
         self.parent.push(parent);
+        self.born.push(born);
+        self.failures.push(0);
         self.index.insert([s.x, s.y], id);
+        self.indexed += 1;
         id
+    }
+
+    /// Takes node `i` out of the nearest-neighbour index (it stays in the tree, so
+    /// branches through it remain); the last indexed node is never retired.
+    pub fn retire(&mut self, i: u32) -> bool {
+        if self.indexed <= 1 {
+            return false;
+        }
+        let s = self.states[i as usize];
+        if self.index.remove([s.x, s.y], i) {
+            self.indexed -= 1;
+            return true;
+        }
+        false
+    }
+
+    /// Nodes still in the nearest-neighbour index.
+    pub fn indexed(&self) -> usize {
+        self.indexed
     }
 
     /// Nearest node to `p` by position; among nodes on one spot, the one whose
@@ -224,6 +256,10 @@ pub struct Forest {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub parent: Vec<u32>,
+    /// Heading the footprint faced on the edge into each node (0 for a root).
+    pub theta: Vec<f64>,
+    /// The iteration at which each node was added.
+    pub born: Vec<u64>,
     /// Which tree each node belongs to; stale for nodes of removed trees.
     pub tree_of: Vec<u32>,
     trees: Vec<Option<Vec<u32>>>,
@@ -244,17 +280,30 @@ impl Forest {
     }
 
     /// Starts a tree rooted at `p`; returns (tree, node).
-    pub fn new_tree(&mut self, p: [f64; 2]) -> (u32, u32) {
+    pub fn new_tree(&mut self, p: [f64; 2], born: u64) -> (u32, u32) {
         let t = self.trees.len() as u32;
         self.trees.push(Some(Vec::new()));
         self.alive += 1;
-        (t, self.add_node(t, NO_PARENT, p))
+        (t, self.add_node(t, NO_PARENT, p, born))
     }
 
-    pub fn add_node(&mut self, tree: u32, parent: u32, p: [f64; 2]) -> u32 {
+    /// Direction of the edge from node `from` to `p`.
+    fn heading(&self, from: u32, p: [f64; 2]) -> f64 {
+        let q = self.position(from);
+        (p[1] - q[1]).atan2(p[0] - q[0])
+    }
+
+    pub fn add_node(&mut self, tree: u32, parent: u32, p: [f64; 2], born: u64) -> u32 {
         let n = self.x.len() as u32;
+        let theta = if parent == NO_PARENT {
+            0.0
+        } else {
+            self.heading(parent, p)
+        };
         self.x.push(p[0]);
         self.y.push(p[1]);
+        self.theta.push(theta);
+        self.born.push(born);
         self.parent.push(parent);
         self.tree_of.push(tree);
         self.trees[tree as usize]
@@ -324,6 +373,8 @@ impl Forest {
         while cur != NO_PARENT {
             let next = self.parent[cur as usize];
             self.parent[cur as usize] = prev;
+            // The edge now runs the other way: the heading faced along it is its direction.
+            self.theta[cur as usize] = self.heading(prev, self.position(cur));
             prev = cur;
             cur = next;
         }
@@ -349,9 +400,9 @@ mod tests {
     fn many_nodes_on_one_spot_do_not_break_the_index() {
         let mut t = KinoTree::new(State::new(1.0, 1.0, 0.0, 0.0, 0.0));
         for k in 0..200 {
-            t.push(State::new(1.0, 1.0, 1.0 + 0.01 * k as f64, 0.0, 0.5), 0);
+            t.push(State::new(1.0, 1.0, 1.0 + 0.01 * k as f64, 0.0, 0.5), 0, 0);
         }
-        t.push(State::new(5.0, 1.0, 0.0, 0.0, 0.0), 0);
+        t.push(State::new(5.0, 1.0, 0.0, 0.0, 0.0), 0, 0);
         // The sample sits at bearing 2.8 from (1, 1): among the 32 most recent headings
         // there (2.68 ..= 2.99) the one nearest 2.8 wins.
         let (n, d) = t.nearest([1.0 + 2.0 * 2.8f64.cos(), 1.0 + 2.0 * 2.8f64.sin()]);
@@ -373,7 +424,7 @@ mod tests {
         };
         for _ in 0..2000 {
             let (x, y) = (rnd(), rnd());
-            t.push(State::new(x, y, 0.0, 0.0, 0.0), 0);
+            t.push(State::new(x, y, 0.0, 0.0, 0.0), 0, 0);
         }
         for _ in 0..200 {
             let q = [rnd(), rnd()];
@@ -388,11 +439,11 @@ mod tests {
     #[test]
     fn merge_reroots_the_smaller_tree_and_remove_clears_the_index() {
         let mut f = Forest::new();
-        let (ta, a0) = f.new_tree([0.0, 0.0]);
-        let a1 = f.add_node(ta, a0, [1.0, 0.0]);
-        let a2 = f.add_node(ta, a1, [2.0, 0.0]);
-        let (tb, b0) = f.new_tree([10.0, 0.0]);
-        let b1 = f.add_node(tb, b0, [9.0, 0.0]);
+        let (ta, a0) = f.new_tree([0.0, 0.0], 0);
+        let a1 = f.add_node(ta, a0, [1.0, 0.0], 0);
+        let a2 = f.add_node(ta, a1, [2.0, 0.0], 0);
+        let (tb, b0) = f.new_tree([10.0, 0.0], 0);
+        let b1 = f.add_node(tb, b0, [9.0, 0.0], 0);
         f.merge(a2, b1);
         assert_eq!(f.live_trees(), 1);
         assert!(!f.is_alive(tb));
@@ -400,6 +451,10 @@ mod tests {
         // b1 now hangs from a2, and b0 from b1: one root left, no cycles.
         assert_eq!(f.parent[b1 as usize], a2);
         assert_eq!(f.parent[b0 as usize], b1);
+        // Headings follow the edges as they now run: a2 -> b1 -> b0 points +x.
+        assert_eq!(f.theta[b1 as usize], 0.0);
+        assert_eq!(f.theta[b0 as usize], 0.0);
+        assert_eq!(f.theta[a1 as usize], 0.0);
         let roots = f
             .nodes(ta)
             .iter()

@@ -337,6 +337,27 @@ impl World {
             .unwrap_or(0.0)
     }
 
+    /// A lower bound of the distance from (x, y) to the nearest obstacle (the field's).
+    #[inline]
+    pub fn distance_bound(&self, x: f64, y: f64) -> f64 {
+        self.field.lower_bound(x, y)
+    }
+
+    /// Exact distance from the point (x, y) to the nearest obstacle (0 inside one).
+    #[inline]
+    pub fn point_clearance(&self, x: f64, y: f64) -> f64 {
+        if !self.contains(x, y) {
+            return 0.0;
+        }
+        let lb = self.field.lower_bound(x, y);
+        if lb > 2.0 * self.field.spacing {
+            return lb; // a bound is enough for the callers' thresholds far from walls
+        }
+        self.field
+            .exact(x, y)
+            .unwrap_or_else(|| self.parry_point_distance(x, y))
+    }
+
     /// Exact distance from (x, y) to the nearest obstacle as parry computes it,
     /// bypassing the field's candidate lists (for tests and benches).
     pub fn parry_point_distance(&self, x: f64, y: f64) -> f64 {
@@ -406,11 +427,20 @@ impl World {
         false
     }
 
-    /// True when the footprint, facing along the segment, sweeps it freely.
+    /// True when the footprint, facing along the segment either way, sweeps it freely:
+    /// geometric trees re-root on merges, so an edge may later be read the other way.
+    /// (Disks and rectangles look the same both ways; other polygons are checked twice.)
     pub fn segment_free(&self, robot: &Robot, a: [f64; 2], b: [f64; 2]) -> bool {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let s = State::new(a[0], a[1], dy.atan2(dx), 0.0, 0.0);
-        self.motion_free(robot, &s, dx.hypot(dy), 0.0, 1.0)
+        if !self.motion_free(robot, &s, dx.hypot(dy), 0.0, 1.0) {
+            return false;
+        }
+        if matches!(robot.footprint, crate::robot::Footprint::Polygon { .. }) {
+            let back = State::new(b[0], b[1], (-dy).atan2(-dx), 0.0, 0.0);
+            return self.motion_free(robot, &back, dx.hypot(dy), 0.0, 1.0);
+        }
+        true
     }
 }
 

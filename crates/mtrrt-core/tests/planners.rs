@@ -2,8 +2,8 @@
 
 use mtrrt_core::robot::propagate;
 use mtrrt_core::{
-    solve, Footprint, GoalRegion, PlannerParams, Problem, Robot, Shapes, State, World,
-    BUNDLED_LIMITS, PLANNERS,
+    params_for, solve, Footprint, GoalRegion, Options, ParamValue, Problem, Robot, Shapes, State,
+    World, BUNDLED_LIMITS, PLANNERS,
 };
 
 fn world() -> World {
@@ -23,6 +23,8 @@ const GOAL: GoalRegion = GoalRegion {
     centre: [180.0, 20.0],
     radius: 10.0,
     heading: None,
+    speed: None,
+    turn_rate: None,
 };
 const START: State = State {
     x: 20.0,
@@ -38,9 +40,10 @@ fn each_planner_solves_and_its_path_is_consistent() {
     let r = robot();
     let goal = GOAL;
     let p = Problem::new(&w, &r, START, goal).unwrap();
-    let params = PlannerParams::default();
-    for name in PLANNERS {
-        let out = solve(&p, name, &params, 3, &mut || false).unwrap();
+    for info in PLANNERS {
+        let name = info.name;
+        let params = params_for(name, []).unwrap();
+        let out = solve(&p, &params, Options::seed(3), &mut || false).unwrap();
         assert!(out.solved(), "{name}: {:?}", out.status);
         assert_eq!(out.path.len(), out.controls.len() + 1);
         assert_eq!(out.path[0], p.start);
@@ -57,7 +60,9 @@ fn each_planner_solves_and_its_path_is_consistent() {
             );
         }
         assert!(goal.contains(out.path.last().unwrap()));
-        let again = solve(&p, name, &params, 3, &mut || false).unwrap();
+        assert!(!out.approximate);
+        assert_eq!(out.stats.goal_distance, 0.0);
+        let again = solve(&p, &params, Options::seed(3), &mut || false).unwrap();
         assert_eq!(again.path, out.path, "{name} is not reproducible");
         assert_eq!(again.stats.iterations, out.stats.iterations);
     }
@@ -69,17 +74,26 @@ fn budgets_and_cancel_stop_the_search() {
     let r = robot();
     let goal = GOAL;
     let p = Problem::new(&w, &r, START, goal).unwrap();
-    let params = PlannerParams {
-        max_iterations: 10,
-        ..Default::default()
-    };
-    for name in PLANNERS {
-        let out = solve(&p, name, &params, 1, &mut || false).unwrap();
+    for info in PLANNERS {
+        let name = info.name;
+        let params = params_for(name, [("max_iterations", ParamValue::Whole(10))]).unwrap();
+        let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert!(!out.solved());
         assert!(out.stats.iterations <= 10);
-        let params = PlannerParams::default();
-        let out = solve(&p, name, &params, 1, &mut || true).unwrap();
+        // Unsolved: an approximate path to the closest state, with its distance.
+        assert!(out.approximate && !out.path.is_empty());
+        assert_eq!(out.path[0], p.start);
+        let end = out.path.last().unwrap();
+        let d = ((end.x - 180.0).hypot(end.y - 20.0) - 10.0).max(0.0);
+        assert!((out.stats.goal_distance - d).abs() < 1e-9, "{name}");
+        assert!(out.stats.trajectory_length.is_none() && out.stats.solution_time_s.is_none());
+        let params = params_for(name, []).unwrap();
+        let out = solve(&p, &params, Options::seed(1), &mut || true).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::Cancelled, "{name}");
+        let params = params_for(name, [("max_nodes", ParamValue::Whole(50))]).unwrap();
+        let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
+        assert_eq!(out.status, mtrrt_core::Status::NodeLimit, "{name}");
+        assert!(out.stats.nodes <= 50, "{name}: {}", out.stats.nodes);
     }
 }
 
@@ -108,14 +122,80 @@ fn bad_problems_are_rejected_with_the_field_named() {
     };
     let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
     assert!(e.contains("goal_radius") && e.contains("-1"), "{e}");
-    let e = solve(
-        &Problem::new(&w, &r, START, goal).unwrap(),
-        "prm",
-        &PlannerParams::default(),
-        0,
-        &mut || false,
+    let e = params_for("prm", []).unwrap_err().to_string();
+    assert!(
+        e.contains("prm") && e.contains("mt-rrt") && e.contains("sst"),
+        "{e}"
+    );
+    let e = params_for("rrt", [("gmm_nodes", ParamValue::Whole(5))])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("gmm_nodes") && e.contains("rrt"), "{e}");
+}
+
+#[test]
+fn registry_is_consistent() {
+    use mtrrt_core::params::Range;
+    let mut names = Vec::new();
+    for info in PLANNERS {
+        assert!(!names.contains(&info.name), "{} twice", info.name);
+        names.push(info.name);
+        let params = info.defaults();
+        let mut seen = Vec::new();
+        for spec in info.all_params() {
+            assert!(
+                !seen.contains(&spec.name),
+                "{}: {} twice",
+                info.name,
+                spec.name
+            );
+            seen.push(spec.name);
+            // Every default is inside its own range.
+            spec.check(&spec.default_value())
+                .unwrap_or_else(|e| panic!("{}: {e}", info.name));
+            if let Range::Choice(words) = spec.range {
+                assert!(!words.is_empty());
+            }
+        }
+        assert_eq!(params.names(), seen);
+    }
+}
+
+#[test]
+fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
+    // A rectangle robot: heuristic (MT-RRT) and goal (B2U) tree nodes store the
+    // heading faced along the edge into them, which is what the segment check swept.
+    let w = world();
+    let r = Robot::new(
+        Footprint::Rectangle {
+            length: 8.0,
+            width: 4.0,
+        },
+        BUNDLED_LIMITS,
     )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("prm"), "{e}");
+    .unwrap();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    for name in ["mt-rrt", "b2u-rrt"] {
+        let mut edges = 0;
+        for budget in [30u64, 100, 300] {
+            let params = params_for(name, [("max_iterations", ParamValue::Whole(budget))]).unwrap();
+            let out = solve(&p, &params, Options::seed(5), &mut || false).unwrap();
+            for t in out
+                .trees
+                .iter()
+                .filter(|t| t.kind != mtrrt_core::TreeKind::Rooted)
+            {
+                for (i, &par) in t.parents.iter().enumerate() {
+                    if par < 0 {
+                        continue;
+                    }
+                    let (a, b) = (t.states[par as usize], t.states[i]);
+                    let heading = (b.y - a.y).atan2(b.x - a.x);
+                    assert!((heading - b.theta).abs() < 1e-12, "{name}: node {i}");
+                    edges += 1;
+                }
+            }
+        }
+        assert!(edges > 0, "{name}: no geometric edges to test");
+    }
 }

@@ -1,7 +1,7 @@
 //! Python bindings of mtrrt-core: conversion and errors only.
 
 use mtrrt_core::{
-    params::PARAMS, Error, Footprint, GoalRegion, Limits, Outcome, ParamValue, PlannerParams,
+    params_for, Error, Footprint, GoalRegion, Limits, Options, Outcome, ParamValue, Params,
     Problem, Raster, Robot, Shapes, State, World,
 };
 use numpy::ndarray::Array2;
@@ -216,6 +216,9 @@ fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
             "{name} must be a number, got {v}"
         )));
     }
+    if let Ok(n) = v.extract::<u64>() {
+        return Ok(ParamValue::Whole(n));
+    }
     if let Ok(x) = v.extract::<f64>() {
         return Ok(ParamValue::Number(x));
     }
@@ -227,7 +230,7 @@ fn param_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
     )))
 }
 
-fn params_from(d: Option<&Bound<'_, PyDict>>) -> PyResult<PlannerParams> {
+fn params_from(planner: &str, d: Option<&Bound<'_, PyDict>>) -> PyResult<Params> {
     let mut pairs: Vec<(String, ParamValue)> = Vec::new();
     if let Some(d) = d {
         for (k, v) in d.iter() {
@@ -238,8 +241,7 @@ fn params_from(d: Option<&Bound<'_, PyDict>>) -> PyResult<PlannerParams> {
     }
     // Sorted, so the first error reported does not depend on dict order.
     pairs.sort_by(|a, b| a.0.cmp(&b.0));
-    PlannerParams::from_pairs(pairs.iter().map(|(k, v)| (k.as_str(), v.clone())))
-        .map_err(value_error)
+    params_for(planner, pairs.iter().map(|(k, v)| (k.as_str(), v.clone()))).map_err(value_error)
 }
 
 fn states_array<'py>(py: Python<'py>, states: &[State]) -> Bound<'py, PyArray2<f64>> {
@@ -252,49 +254,119 @@ fn states_array<'py>(py: Python<'py>, states: &[State]) -> Bound<'py, PyArray2<f
         .into_pyarray(py)
 }
 
-fn outcome_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("solved", o.solved())?;
-    d.set_item("status", o.status.name())?;
-    d.set_item("path", states_array(py, &o.path))?;
-    let flat: Vec<f64> = o.controls.iter().flatten().copied().collect();
-    d.set_item(
-        "controls",
-        Array2::from_shape_vec((o.controls.len(), 3), flat)
-            .expect("3 columns")
-            .into_pyarray(py),
-    )?;
-    let trees = PyList::empty(py);
-    for t in &o.trees {
-        let td = PyDict::new(py);
-        td.set_item("kind", t.kind.name())?;
-        td.set_item("nodes", states_array(py, &t.states))?;
-        td.set_item("parents", PyArray1::from_slice(py, &t.parents))?;
-        trees.append(td)?;
-    }
-    d.set_item("trees", trees)?;
-    let s = &o.stats;
-    let stats = PyDict::new(py);
-    stats.set_item("time_s", s.time_s)?;
-    stats.set_item("trajectory_length", s.trajectory_length)?;
-    stats.set_item("invalid_connections", s.invalid_connections)?;
-    stats.set_item("iterations", s.iterations)?;
-    stats.set_item("nodes", s.nodes)?;
-    stats.set_item("collision_checks", s.collision_checks)?;
-    for (k, v) in &s.extras {
-        stats.set_item(*k, *v)?;
-    }
-    d.set_item("stats", stats)?;
-    Ok(d)
+fn rows_array<'py, const N: usize>(
+    py: Python<'py>,
+    rows: &[[f64; N]],
+) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    Array2::from_shape_vec((rows.len(), N), flat)
+        .expect("N columns")
+        .into_pyarray(py)
 }
 
-/// Plans with `planner` ("rrt", "b2u-rrt", "mt-rrt"); the GIL is released while
-/// planning and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt.
+fn value_object<'py>(py: Python<'py>, v: &ParamValue) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        ParamValue::Number(x) => x.into_pyobject(py)?.into_any(),
+        ParamValue::Whole(n) => n.into_pyobject(py)?.into_any(),
+        ParamValue::Text(t) => t.into_pyobject(py)?.into_any(),
+    })
+}
+
+/// One search tree: `nodes` (M, 5), `parents` (M,) with -1 for a root, `born` (M,)
+/// the iteration each node was added at.
+#[pyclass(name = "TreeData", module = "mtrrt._core", frozen)]
+struct PyTree {
+    #[pyo3(get)]
+    kind: &'static str,
+    #[pyo3(get)]
+    nodes: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    parents: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    born: Py<PyArray1<u64>>,
+}
+
+/// The statistics of one run, typed: counters are ints, absent values None.
+#[pyclass(name = "RunStats", module = "mtrrt._core", frozen, get_all)]
+struct PyStats {
+    elapsed_s: f64,
+    solution_time_s: Option<f64>,
+    trajectory_length: Option<f64>,
+    approximate_length: Option<f64>,
+    goal_distance: f64,
+    invalid_connections: u64,
+    rooted_invalid: u64,
+    extend_calls: u64,
+    iterations: u64,
+    nodes: u64,
+    collision_checks: u64,
+    /// (time_s, cost) each time an anytime planner improved its solution.
+    cost_history: Vec<(f64, f64)>,
+    /// Planner-specific counts.
+    extras: Vec<(&'static str, f64)>,
+}
+
+/// What one planning run returns.
+#[pyclass(name = "PlanOutcome", module = "mtrrt._core", frozen, get_all)]
+struct PyOutcome {
+    status: &'static str,
+    solved: bool,
+    approximate: bool,
+    path: Py<PyArray2<f64>>,
+    controls: Py<PyArray2<f64>>,
+    trees: Vec<Py<PyTree>>,
+    invalid_log: Py<PyArray2<f64>>,
+    stats: Py<PyStats>,
+}
+
+fn outcome_object(py: Python<'_>, o: Outcome) -> PyResult<PyOutcome> {
+    let mut trees = Vec::with_capacity(o.trees.len());
+    for t in &o.trees {
+        trees.push(Py::new(
+            py,
+            PyTree {
+                kind: t.kind.name(),
+                nodes: states_array(py, &t.states).unbind(),
+                parents: PyArray1::from_slice(py, &t.parents).unbind(),
+                born: PyArray1::from_slice(py, &t.born).unbind(),
+            },
+        )?);
+    }
+    let s = o.stats;
+    let stats = PyStats {
+        elapsed_s: s.elapsed_s,
+        solution_time_s: s.solution_time_s,
+        trajectory_length: s.trajectory_length,
+        approximate_length: s.approximate_length,
+        goal_distance: s.goal_distance,
+        invalid_connections: s.invalid_connections,
+        rooted_invalid: s.rooted_invalid,
+        extend_calls: s.extend_calls,
+        iterations: s.iterations,
+        nodes: s.nodes,
+        collision_checks: s.collision_checks,
+        cost_history: s.cost_history.iter().map(|c| (c[0], c[1])).collect(),
+        extras: s.extras,
+    };
+    Ok(PyOutcome {
+        status: o.status.name(),
+        solved: o.status == mtrrt_core::Status::Solved,
+        approximate: o.approximate,
+        path: states_array(py, &o.path).unbind(),
+        controls: rows_array(py, &o.controls).unbind(),
+        trees,
+        invalid_log: rows_array(py, &o.invalid_log).unbind(),
+        stats: Py::new(py, stats)?,
+    })
+}
+
+/// Plans with `planner` (one of `PLANNERS`); the GIL is released while planning
+/// and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (world, robot, start, goal, goal_radius, planner, seed, params=None, goal_heading=None, goal_heading_tolerance=None))]
+#[pyo3(signature = (world, robot, start, goal, goal_radius, planner, seed, params=None, goal_heading=None, goal_heading_tolerance=None, goal_speed_tolerance=None, goal_turn_rate_tolerance=None, keep_trees=true, record_invalid=false))]
 #[allow(clippy::too_many_arguments)]
-fn plan<'py>(
-    py: Python<'py>,
+fn plan(
+    py: Python<'_>,
     world: &PyWorld,
     robot: &PyRobot,
     start: Vec<f64>,
@@ -302,13 +374,19 @@ fn plan<'py>(
     goal_radius: f64,
     planner: &str,
     seed: u64,
-    params: Option<&Bound<'py, PyDict>>,
+    params: Option<&Bound<'_, PyDict>>,
     goal_heading: Option<f64>,
     goal_heading_tolerance: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let params = params_from(params)?;
+    goal_speed_tolerance: Option<f64>,
+    goal_turn_rate_tolerance: Option<f64>,
+    keep_trees: bool,
+    record_invalid: bool,
+) -> PyResult<PyOutcome> {
+    let params = params_from(planner, params)?;
+    let l = robot.inner.limits;
     let start = match start.as_slice() {
-        [x, y, th] => State::new(*x, *y, *th, 0.0, 0.0),
+        // A start without a speed stands still, or creeps at the slowest allowed speed.
+        [x, y, th] => State::new(*x, *y, *th, 0.0f64.clamp(l.v_min, l.v_max), 0.0),
         [x, y, th, v, w] => State::new(*x, *y, *th, *v, *w),
         _ => {
             return Err(PyValueError::new_err(format!(
@@ -330,9 +408,16 @@ fn plan<'py>(
         centre: [goal.0, goal.1],
         radius: goal_radius,
         heading,
+        speed: goal_speed_tolerance,
+        turn_rate: goal_turn_rate_tolerance,
     };
     let w = world.inner.clone();
     let problem = Problem::new(&w, &robot.inner, start, region).map_err(value_error)?;
+    let options = Options {
+        seed,
+        keep_trees,
+        record_invalid,
+    };
     let mut interrupt: Option<PyErr> = None;
     let result = py.allow_threads(|| {
         let mut last = Instant::now();
@@ -349,41 +434,112 @@ fn plan<'py>(
                 }
             }
         };
-        mtrrt_core::solve(&problem, planner, &params, seed, &mut cancel)
+        mtrrt_core::solve(&problem, &params, options, &mut cancel)
     });
     if let Some(e) = interrupt {
         return Err(e);
     }
-    outcome_dict(py, &result.map_err(value_error)?)
+    outcome_object(py, result.map_err(value_error)?)
 }
 
-/// (name, planners, meaning) of every planner parameter.
+/// Holds each (v, omega) for its duration from each (x, y, theta): the exact arc of
+/// the core, vectorised. `states` (N, >= 3), `controls` (N, 3) as [v, omega, duration];
+/// returns (N, 3) end poses [x, y, theta].
 #[pyfunction]
-fn planner_parameters() -> Vec<(&'static str, &'static str, &'static str)> {
-    PARAMS.to_vec()
+fn propagate<'py>(
+    py: Python<'py>,
+    states: PyReadonlyArray2<'py, f64>,
+    controls: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (s, c) = (states.as_array(), controls.as_array());
+    if s.ncols() < 3 || c.ncols() != 3 || s.nrows() != c.nrows() {
+        return Err(PyValueError::new_err(format!(
+            "states must be (N, >= 3) and controls (N, 3), got {:?} and {:?}",
+            s.shape(),
+            c.shape()
+        )));
+    }
+    let ends: Vec<[f64; 3]> = s
+        .rows()
+        .into_iter()
+        .zip(c.rows())
+        .map(|(s, c)| {
+            let e = mtrrt_core::robot::propagate(
+                &State::new(s[0], s[1], s[2], 0.0, 0.0),
+                c[0],
+                c[1],
+                c[2],
+            );
+            [e.x, e.y, e.theta]
+        })
+        .collect();
+    Ok(rows_array(py, &ends))
 }
 
-/// The defaults of every planner parameter, by name.
+/// One pose held at (v, omega) for `t`: the core's exact arc, for callbacks that
+/// step one state at a time (the OMPL peers' propagator).
 #[pyfunction]
-fn default_parameters(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let d = PyDict::new(py);
-    for (name, value) in PlannerParams::default().values() {
-        match value {
-            ParamValue::Number(x) => d.set_item(name, x)?,
-            ParamValue::Whole(n) => d.set_item(name, n)?,
-            ParamValue::Text(t) => d.set_item(name, t)?,
+fn propagate_pose(x: f64, y: f64, theta: f64, v: f64, omega: f64, t: f64) -> (f64, f64, f64) {
+    let e = mtrrt_core::robot::propagate(&State::new(x, y, theta, 0.0, 0.0), v, omega, t);
+    (e.x, e.y, e.theta)
+}
+
+/// Every planner: name, reference, summary, anytime, and its parameters as
+/// (name, doc, default, range).
+#[pyfunction]
+fn planners(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    let mut out = Vec::new();
+    for info in mtrrt_core::PLANNERS {
+        let d = PyDict::new(py);
+        d.set_item("name", info.name)?;
+        d.set_item("reference", info.reference)?;
+        d.set_item("summary", info.summary)?;
+        d.set_item("anytime", info.anytime)?;
+        let params = PyList::empty(py);
+        for spec in info.all_params() {
+            params.append((
+                spec.name,
+                spec.doc,
+                value_object(py, &spec.default_value())?,
+                spec.range_text(),
+            ))?;
         }
+        d.set_item("params", params)?;
+        out.push(d);
+    }
+    Ok(out)
+}
+
+/// The defaults of every parameter `planner` reads, by name.
+#[pyfunction]
+fn default_parameters<'py>(py: Python<'py>, planner: &str) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, value) in params_for(planner, []).map_err(value_error)?.values() {
+        d.set_item(name, value_object(py, &value)?)?;
     }
     Ok(d)
+}
+
+/// Checks `params` for `planner` without planning: a ValueError names the first bad one.
+#[pyfunction]
+#[pyo3(signature = (planner, params=None))]
+fn check_parameters(planner: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    params_from(planner, params).map(|_| ())
 }
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
     m.add_class::<PyRobot>()?;
+    m.add_class::<PyTree>()?;
+    m.add_class::<PyStats>()?;
+    m.add_class::<PyOutcome>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
-    m.add_function(wrap_pyfunction!(planner_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(propagate, m)?)?;
+    m.add_function(wrap_pyfunction!(propagate_pose, m)?)?;
+    m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(default_parameters, m)?)?;
-    m.add("PLANNERS", mtrrt_core::PLANNERS.to_vec())?;
+    m.add_function(wrap_pyfunction!(check_parameters, m)?)?;
+    m.add("PLANNERS", mtrrt_core::names())?;
     Ok(())
 }

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Self
 
+from .status import Status
 from .suite import PlannerSpec, Suite
 
 __all__ = [
@@ -74,17 +75,6 @@ STATUS_ENUM = (
     "Unknown status",
     "Unknown status",
 )
-
-
-class Status:
-    UNKNOWN = 0
-    INVALID_START = 1
-    INVALID_GOAL = 2
-    TIMEOUT = 4
-    APPROXIMATE = 5
-    EXACT = 6
-    CRASH = 7
-    ABORT = 8
 
 
 # Run properties every bench declares, in the order they are written (OMPL type names).

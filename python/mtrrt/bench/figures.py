@@ -25,7 +25,6 @@ from .stats import METRICS, Table
 __all__ = ["figure2", "figure3"]
 
 PLANNER_COLORS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860")
-PRETTY = {"rrt": "RRT", "b2u-rrt": "B2U-RRT", "mt-rrt": "MT-RRT"}
 
 
 def _pyplot() -> Any:
@@ -38,7 +37,7 @@ def _pyplot() -> Any:
 
 
 def _pretty(name: str) -> str:
-    return PRETTY.get(name, name)
+    return name.upper()  # rrt -> RRT, mt-rrt -> MT-RRT: labels come from the registry's names
 
 
 def figure3(

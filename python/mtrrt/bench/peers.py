@@ -30,7 +30,9 @@ from typing import Any
 
 import numpy as np
 
-from .database import Status
+from mtrrt._core import propagate_pose
+
+from .status import Status
 
 __all__ = ["PEER_PLANNERS", "ompl_missing", "run_peer", "solve_peer"]
 
@@ -164,14 +166,10 @@ def solve_peer(
         x, y, th = q.getX(), q.getY(), q.getYaw()
         v = min(v_max, max(v_min, u[0] + control[0] * duration))
         w = min(w_max, max(-w_max, u[1] + control[1] * duration))
-        if abs(w) < 1e-12:
-            nx, ny = x + v * math.cos(th) * duration, y + v * math.sin(th) * duration
-        else:
-            nx = x + v / w * (math.sin(th + w * duration) - math.sin(th))
-            ny = y - v / w * (math.cos(th + w * duration) - math.cos(th))
+        nx, ny, nth = propagate_pose(x, y, th, v, w, duration)
         out = result[0]
         out.setXY(nx, ny)
-        out.setYaw(_wrap(th + w * duration))
+        out.setYaw(nth)
         result[1][0] = v
         result[1][1] = w
         counts["checks"] += 1

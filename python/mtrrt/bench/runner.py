@@ -212,13 +212,14 @@ _STAT_COLUMNS = {
 }
 
 
-_INTEGER_STATS = {"invalid_connections", "iterations", "nodes", "collision_checks"}
+_INTEGER_STATS = {"invalid_connections", "iterations", "nodes", "collision_checks", "rooted_invalid", "extend_calls"}
 # mtrrt's stop reasons (Result.status) as OMPL PlannerStatus values; the OMPL enum has
 # no "iteration limit", so it is a Timeout too and `time_limit_reached` tells them apart.
 _STATUS = {
     "solved": Status.EXACT,
     "time limit": Status.TIMEOUT,
     "iteration limit": Status.TIMEOUT,
+    "node limit": Status.TIMEOUT,
     "cancelled": Status.ABORT,
 }
 
@@ -230,7 +231,7 @@ def result_values(result: Any) -> dict[str, Any]:
     reason = str(getattr(result, "status", "solved" if solved else "iteration limit"))
     values: dict[str, Any] = {
         "solved": solved,
-        "approximate_solution": False,
+        "approximate_solution": bool(getattr(result, "approximate", False)),
         "status": Status.EXACT if solved else _STATUS.get(reason, Status.UNKNOWN),
         "time_limit_reached": reason == "time limit",
     }

@@ -46,7 +46,8 @@ __all__ = [
 ]
 
 DEFAULT_SUITE = "paper"
-OUR_PLANNERS = ("rrt", "b2u-rrt", "mt-rrt")
+# The paper's three, the default planner list of a suite; any registered planner may be named.
+PAPER_PLANNERS = ("rrt", "b2u-rrt", "mt-rrt")
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.+-]+$")
 
 
@@ -247,7 +248,7 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
         raise SuiteError(f"map names must be unique: {[m.name for m in maps]}")
 
     planners: list[PlannerSpec] = []
-    raw_planners = doc.get("planners", list(OUR_PLANNERS))
+    raw_planners = doc.get("planners", list(PAPER_PLANNERS))
     if not isinstance(raw_planners, list) or not raw_planners:
         raise SuiteError("planners must be a non-empty list")
     for i, entry in enumerate(raw_planners):

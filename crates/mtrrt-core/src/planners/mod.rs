@@ -1,101 +1,358 @@
-//! Planners: each is a loop over the shared pieces (sampling, Extend, world, trees).
+//! Planners: each is one file holding its loop and its `INFO` (name, reference,
+//! parameters); `registry!` below lists them, and every list of planner names
+//! (CLI, Python, errors, `mtrrt params`, bench) derives from it.
 //!
-//! `Search` carries what every loop needs — budgets, the seeded RNG, counters and
-//! the shared Extend — so a planner module holds only its own loop.
+//! `Search` carries what every loop shares: budgets, the seeded RNG, counters, the
+//! model, the validity check and the control-grid Extend.
 
-mod b2u_rrt;
-mod mt_rrt;
-mod rrt;
-
-pub use b2u_rrt::B2uRrt;
-pub use mt_rrt::MtRrt;
-pub use rrt::Rrt;
-
+use crate::controls::GridControls;
 use crate::error::{Error, Result};
-use crate::extend::{best_candidate, ControlGrid};
+use crate::extend::{cheapest, CostWeights};
+use crate::model::{Propagator, Unicycle};
 use crate::outcome::{Outcome, Stats, Status, TreeDump};
-use crate::params::PlannerParams;
+use crate::params::{ParamSpec, ParamValue, Params, SWITCH};
 use crate::problem::Problem;
 use crate::robot::State;
 use crate::sampling;
 use crate::tree::KinoTree;
+use crate::validity::{Validity, WorldValidity};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 
-/// A motion planner: one loop over the shared pieces.
-pub trait Planner {
+/// The search every registered planner runs on: the unicycle against the world.
+pub type UnicycleSearch<'a> = Search<'a, Unicycle, WorldValidity<'a>>;
+
+/// What a planner is and how to run it.
+pub struct PlannerInfo {
     /// The name used everywhere a planner is chosen (CLI, Python, harness).
-    fn name(&self) -> &'static str;
-    /// Runs until the goal is reached or a budget runs out.
-    fn solve(&self, search: Search) -> Outcome;
+    pub name: &'static str,
+    /// Where it comes from.
+    pub reference: &'static str,
+    /// One line on what it does.
+    pub summary: &'static str,
+    /// Shared parameter groups it reads (budgets, the Extend, ...).
+    pub groups: &'static [&'static [ParamSpec]],
+    /// Its own parameters.
+    pub params: &'static [ParamSpec],
+    /// Keeps improving its solution until a budget ends.
+    pub anytime: bool,
+    pub solve: for<'a> fn(UnicycleSearch<'a>) -> Outcome,
 }
 
-/// The planners by name.
-pub fn planner_by_name(name: &str) -> Result<Box<dyn Planner>> {
-    match name {
-        "rrt" => Ok(Box::new(Rrt)),
-        "b2u-rrt" => Ok(Box::new(B2uRrt)),
-        "mt-rrt" => Ok(Box::new(MtRrt)),
-        other => Err(Error::UnknownPlanner(other.to_string())),
+impl PlannerInfo {
+    /// Every parameter it reads, groups first.
+    pub fn all_params(&self) -> impl Iterator<Item = &'static ParamSpec> {
+        self.groups
+            .iter()
+            .flat_map(|g| g.iter())
+            .chain(self.params.iter())
+    }
+
+    pub fn defaults(&self) -> Params {
+        Params::defaults(self.name, self.all_params())
     }
 }
 
-/// Names of all planners, in the paper's order.
-pub const PLANNERS: [&str; 3] = ["rrt", "b2u-rrt", "mt-rrt"];
-
-/// Runs `planner` on `problem`: reproducible from (problem, params, seed) while
-/// the iteration budget, not the clock, is what ends the run.
-pub fn solve(
-    problem: &Problem,
-    planner: &str,
-    params: &PlannerParams,
-    seed: u64,
-    cancel: &mut dyn FnMut() -> bool,
-) -> Result<Outcome> {
-    let p = planner_by_name(planner)?;
-    Ok(p.solve(Search::new(problem, params, seed, cancel)))
+macro_rules! registry {
+    ($($module:ident),* $(,)?) => {
+        $(mod $module;)*
+        /// Every planner, in the order the paper introduces them, then the peers.
+        pub static PLANNERS: &[&PlannerInfo] = &[$(&$module::INFO),*];
+    };
 }
 
+registry!(rrt, b2u_rrt, mt_rrt, sst, kpiece);
+
+/// Budgets every planner honours.
+pub static BUDGETS: &[ParamSpec] = &[
+    ParamSpec::whole(
+        "max_iterations",
+        "budget of samples drawn (uniform and heuristic)",
+        200_000,
+        1,
+        1 << 40,
+    ),
+    ParamSpec {
+        name: "time_limit",
+        doc: "budget of wall time in seconds, set-up included",
+        default: crate::params::DefaultValue::Real(10.0),
+        range: crate::params::Range::Real {
+            lo: 0.0,
+            hi: 1e7,
+            open_low: true,
+        },
+    },
+    ParamSpec::whole(
+        "max_nodes",
+        "budget of nodes over all trees (memory: ~100 bytes a node)",
+        5_000_000,
+        1,
+        1 << 32,
+    ),
+    ParamSpec::real(
+        "goal_bias",
+        "probability of sampling inside the goal disk (paper: 0)",
+        0.0,
+        0.0,
+        1.0,
+    ),
+];
+
+/// The control-grid Extend (Alg. 2–3) and the search-efficiency choices around it.
+pub static EXTEND: &[ParamSpec] = &[
+    ParamSpec::whole(
+        "n_v",
+        "delta_nv: linear-velocity candidates of the control grid",
+        5,
+        1,
+        1000,
+    ),
+    ParamSpec::whole(
+        "n_omega",
+        "delta_nomega: angular-velocity candidates of the control grid",
+        5,
+        1,
+        1000,
+    ),
+    ParamSpec::real(
+        "w1",
+        "weight of the normalised distance in the Extend cost",
+        1.0,
+        0.0,
+        1e12,
+    ),
+    ParamSpec::real(
+        "w2",
+        "weight of the bearing error in the Extend cost",
+        0.3,
+        0.0,
+        1e12,
+    ),
+    ParamSpec::choice(
+        "free_sampling",
+        "on: uniform samples where the robot's centre fits; off: anywhere in the map (paper)",
+        "on",
+        SWITCH,
+    ),
+    ParamSpec::choice(
+        "spin",
+        "on: the grid keeps turn-in-place (v = 0) candidates (paper); off: the slowest motion instead",
+        "off",
+        SWITCH,
+    ),
+    ParamSpec::whole(
+        "extend_checks",
+        "cheapest candidates collision-checked per Extend before it counts as invalid (paper: 1)",
+        3,
+        1,
+        1000,
+    ),
+    ParamSpec::whole(
+        "retire_after",
+        "failed Extends after which a node leaves the nearest-neighbour index (0 = never, paper)",
+        4,
+        0,
+        65535,
+    ),
+];
+
+/// The planner called `name`.
+pub fn planner(name: &str) -> Result<&'static PlannerInfo> {
+    PLANNERS
+        .iter()
+        .copied()
+        .find(|p| p.name == name)
+        .ok_or_else(|| Error::UnknownPlanner {
+            name: name.to_string(),
+            known: names().join(", "),
+        })
+}
+
+/// Names of all planners.
+pub fn names() -> Vec<&'static str> {
+    PLANNERS.iter().map(|p| p.name).collect()
+}
+
+/// `planner`'s defaults with the given overrides applied in order.
+pub fn params_for<'a>(
+    planner_name: &str,
+    pairs: impl IntoIterator<Item = (&'a str, ParamValue)>,
+) -> Result<Params> {
+    let info = planner(planner_name)?;
+    let mut p = info.defaults();
+    for (k, v) in pairs {
+        p.set(k, &v)?;
+    }
+    Ok(p)
+}
+
+/// How a run reports beyond its path and statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    pub seed: u64,
+    /// Copy the trees out (costs memory on large runs; the bench does not).
+    pub keep_trees: bool,
+    /// Log every invalid connection (for animations).
+    pub record_invalid: bool,
+}
+
+impl Options {
+    pub fn seed(seed: u64) -> Self {
+        Options {
+            seed,
+            keep_trees: true,
+            record_invalid: false,
+        }
+    }
+}
+
+/// Runs the planner `params` belong to on `problem`: reproducible from (problem,
+/// params, seed) while the iteration or node budget, not the clock, ends the run.
+pub fn solve(
+    problem: &Problem,
+    params: &Params,
+    options: Options,
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Outcome> {
+    let info = planner(params.planner())?;
+    let model = Unicycle {
+        limits: problem.robot.limits,
+    };
+    let valid = WorldValidity {
+        world: problem.world,
+        robot: problem.robot,
+    };
+    Ok((info.solve)(Search::new(
+        problem, model, valid, params, options, cancel,
+    )))
+}
+
+/// The closest approach to the goal so far: (excess, node of the rooted tree).
+type Closest = ((f64, f64), u32);
+
 /// The state every planner loop shares.
-pub struct Search<'p, 'c> {
-    pub problem: &'p Problem<'p>,
-    pub params: &'p PlannerParams,
+pub struct Search<'a, P, V> {
+    pub problem: &'a Problem<'a>,
+    pub model: P,
+    pub valid: V,
+    pub params: &'a Params,
     pub rng: ChaCha8Rng,
     pub stats: Stats,
-    grid: ControlGrid,
-    inv_scale: f64,
+    pub options: Options,
+    grid: GridControls,
+    weights: CostWeights,
+    extend_checks: usize,
+    retire_after: u16,
+    free_sampling: bool,
+    centre_clearance: f64,
+    max_iterations: u64,
+    max_nodes: u64,
+    goal_bias: f64,
+    ranked: Vec<(f64, State)>,
+    closest: Closest,
+    invalid_log: Vec<[f64; 5]>,
     started: Instant,
     deadline: Instant,
-    cancel: &'c mut dyn FnMut() -> bool,
+    cancel: &'a mut dyn FnMut() -> bool,
     stopped: Option<Status>,
 }
 
-impl<'p, 'c> Search<'p, 'c> {
+/// Reads the EXTEND group, falling back to the paper's Extend for planners without it.
+fn extend_settings(params: &Params) -> (GridControls, CostWeights, usize, u16, bool) {
+    let has = params.names().contains(&"n_v");
+    if !has {
+        return (
+            GridControls::new(5, 5, false),
+            CostWeights {
+                w1: 1.0,
+                w2: 0.3,
+                inv_scale: 1.0,
+            },
+            1,
+            0,
+            true,
+        );
+    }
+    (
+        GridControls::new(
+            params.count("n_v"),
+            params.count("n_omega"),
+            !params.on("spin"),
+        ),
+        CostWeights {
+            w1: params.real("w1"),
+            w2: params.real("w2"),
+            inv_scale: 1.0,
+        },
+        params.count("extend_checks"),
+        params.whole("retire_after").min(u64::from(u16::MAX)) as u16,
+        params.on("free_sampling"),
+    )
+}
+
+impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     pub fn new(
-        problem: &'p Problem<'p>,
-        params: &'p PlannerParams,
-        seed: u64,
-        cancel: &'c mut dyn FnMut() -> bool,
+        problem: &'a Problem<'a>,
+        model: P,
+        valid: V,
+        params: &'a Params,
+        options: Options,
+        cancel: &'a mut dyn FnMut() -> bool,
     ) -> Self {
         let started = Instant::now();
+        let (grid, mut weights, extend_checks, retire_after, free_sampling) =
+            extend_settings(params);
+        weights.inv_scale = 1.0 / problem.scale();
+        let start = problem.start;
         Search {
             problem,
+            model,
+            valid,
             params,
-            rng: ChaCha8Rng::seed_from_u64(seed),
+            rng: ChaCha8Rng::seed_from_u64(options.seed),
             stats: Stats::default(),
-            grid: ControlGrid {
-                n_v: params.n_v,
-                n_omega: params.n_omega,
-                w1: params.w1,
-                w2: params.w2,
-            },
-            inv_scale: 1.0 / problem.scale(),
+            options,
+            grid,
+            weights,
+            extend_checks,
+            retire_after,
+            free_sampling,
+            centre_clearance: problem.robot.inscribed_radius(),
+            max_iterations: params.whole("max_iterations"),
+            max_nodes: params.whole("max_nodes"),
+            goal_bias: params.real("goal_bias"),
+            ranked: Vec::new(),
+            closest: (problem.goal.excess(&start), 0),
+            invalid_log: Vec::new(),
             started,
-            deadline: started + Duration::from_secs_f64(params.time_limit),
+            deadline: started + Duration::from_secs_f64(params.real("time_limit")),
             cancel,
             stopped: None,
         }
+    }
+
+    /// Time since the run began.
+    pub fn elapsed(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// True once a budget has ended the run.
+    pub fn stopped(&self) -> bool {
+        self.stopped.is_some()
+    }
+
+    /// Polls the clock and the cancel hook: for set-up work outside the sample loop.
+    pub fn within_budget(&mut self) -> bool {
+        if self.stopped.is_some() {
+            return false;
+        }
+        if Instant::now() >= self.deadline {
+            self.stopped = Some(Status::TimeLimit);
+        } else if (self.cancel)() {
+            self.stopped = Some(Status::Cancelled);
+        }
+        self.stopped.is_none()
     }
 
     /// Counts one sample against the budgets; false once any budget is spent.
@@ -103,103 +360,236 @@ impl<'p, 'c> Search<'p, 'c> {
         if self.stopped.is_some() {
             return false;
         }
-        if self.stats.iterations >= self.params.max_iterations {
+        if self.stats.iterations >= self.max_iterations {
             self.stopped = Some(Status::IterationLimit);
+            return false;
+        }
+        if self.stats.nodes + 1 >= self.max_nodes {
+            self.stopped = Some(Status::NodeLimit);
             return false;
         }
         // The clock and the cancel hook are polled every 64 samples: cheap enough
         // to be invisible, frequent enough to stop within microseconds.
-        if self.stats.iterations.is_multiple_of(64) {
-            if Instant::now() >= self.deadline {
-                self.stopped = Some(Status::TimeLimit);
-                return false;
-            }
-            if (self.cancel)() {
-                self.stopped = Some(Status::Cancelled);
-                return false;
-            }
+        if self.stats.iterations.is_multiple_of(64) && !self.within_budget() {
+            return false;
         }
         self.stats.iterations += 1;
         true
     }
 
-    /// A uniform sample over the map, or with probability `goal_bias` one in the goal disk.
+    /// A uniform sample over the map (where the robot's centre fits, with
+    /// `free_sampling`), or with probability `goal_bias` one in the goal disk.
     pub fn sample(&mut self) -> [f64; 2] {
         let goal = self.problem.goal;
-        if self.params.goal_bias > 0.0 && self.rng.random::<f64>() < self.params.goal_bias {
-            sampling::in_disk(&mut self.rng, goal.centre, goal.radius)
-        } else {
-            sampling::uniform(&mut self.rng, self.problem.world.bounds())
+        if self.goal_bias > 0.0 && self.rng.random::<f64>() < self.goal_bias {
+            return sampling::in_disk(&mut self.rng, goal.centre, goal.radius);
+        }
+        let bounds = self.problem.world.bounds();
+        let mut p = sampling::uniform(&mut self.rng, bounds);
+        if self.free_sampling {
+            // Bounded rejection: a map that is nearly all wall still gets samples.
+            for _ in 0..64 {
+                if self.problem.world.point_clearance(p[0], p[1]) > self.centre_clearance {
+                    break;
+                }
+                p = sampling::uniform(&mut self.rng, bounds);
+            }
+        }
+        p
+    }
+
+    /// Adds `s` (reached from `parent` in one step) to the rooted tree `tree`.
+    pub fn add_node(&mut self, tree: &mut KinoTree, s: State, parent: u32) -> u32 {
+        self.stats.nodes += 1;
+        let n = tree.push(s, parent, self.stats.iterations);
+        let e = self.problem.goal.excess(&s);
+        if e.0 < self.closest.0 .0 || (e.0 == self.closest.0 .0 && e.1 < self.closest.0 .1) {
+            self.closest = (e, n);
+        }
+        n
+    }
+
+    /// Logs an invalid connection from `a` to `b`.
+    pub fn invalid(&mut self, a: [f64; 2], b: [f64; 2]) {
+        self.stats.invalid_connections += 1;
+        if self.options.record_invalid {
+            let it = self.stats.iterations as f64;
+            self.invalid_log.push([it, a[0], a[1], b[0], b[1]]);
         }
     }
 
-    /// Alg. 2: extends `tree` from the node nearest `target` by the cheapest control
-    /// of the grid, if its arc is free; a blocked arc counts as an invalid connection.
+    /// Alg. 2: extends the rooted `tree` from the node nearest `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
-        let (near_id, _) = tree.nearest(target);
+        let (near, _) = tree.nearest(target);
+        self.extend_from(tree, near, target)
+    }
+
+    /// Alg. 2 from node `near_id`: the cheapest control whose arc is free. The paper
+    /// checks only the cheapest; `extend_checks` > 1 tries the next ones in cost order.
+    pub fn extend_from(
+        &mut self,
+        tree: &mut KinoTree,
+        near_id: u32,
+        target: [f64; 2],
+    ) -> Option<u32> {
         let near = tree.state(near_id);
-        let new = best_candidate(
-            self.problem.robot,
-            &near,
-            target,
-            &self.grid,
-            self.inv_scale,
-        );
-        self.stats.collision_checks += 1;
-        let dt = self.problem.robot.limits.dt;
-        if self
-            .problem
-            .world
-            .arc_free(self.problem.robot, &near, &new, dt)
-        {
-            self.stats.nodes += 1;
-            Some(tree.push(new, near_id))
+        self.stats.extend_calls += 1;
+        let dt = self.model.dt();
+        let mut found = None;
+        let mut first = None;
+        if self.extend_checks <= 1 {
+            let new = cheapest(
+                &self.model,
+                &mut self.grid,
+                &mut self.rng,
+                &near,
+                target,
+                &self.weights,
+            );
+            self.stats.collision_checks += 1;
+            first = Some(new);
+            if self.valid.arc_free(&near, &new, dt) {
+                found = Some(new);
+            }
         } else {
-            self.stats.invalid_connections += 1;
-            None
+            let mut ranked = std::mem::take(&mut self.ranked);
+            crate::extend::ranked(
+                &self.model,
+                &mut self.grid,
+                &mut self.rng,
+                &near,
+                target,
+                &self.weights,
+                &mut ranked,
+            );
+            for (_, cand) in ranked.iter().take(self.extend_checks) {
+                first.get_or_insert(*cand);
+                self.stats.collision_checks += 1;
+                if self.valid.arc_free(&near, cand, dt) {
+                    found = Some(*cand);
+                    break;
+                }
+            }
+            self.ranked = ranked;
+        }
+        match found {
+            Some(new) => Some(self.add_node(tree, new, near_id)),
+            None => {
+                self.stats.rooted_invalid += 1;
+                let to = first.map_or(near.position(), |s| s.position());
+                self.invalid(near.position(), to);
+                let f = &mut tree.failures[near_id as usize];
+                *f = f.saturating_add(1);
+                if self.retire_after > 0 && *f >= self.retire_after {
+                    tree.retire(near_id);
+                }
+                None
+            }
         }
     }
 
     /// True when the footprint fits at (x, y) facing `theta`.
     pub fn position_free(&mut self, p: [f64; 2], theta: f64) -> bool {
         self.stats.collision_checks += 1;
-        self.problem
-            .world
-            .pose_free(self.problem.robot, &State::new(p[0], p[1], theta, 0.0, 0.0))
+        self.valid
+            .pose_free(&State::new(p[0], p[1], theta, 0.0, 0.0))
     }
 
     /// True when the footprint sweeps the straight segment a–b freely.
     pub fn segment_free(&mut self, a: [f64; 2], b: [f64; 2]) -> bool {
         self.stats.collision_checks += 1;
-        self.problem.world.segment_free(self.problem.robot, a, b)
+        self.valid.segment_free(a, b)
     }
 
     pub fn in_goal(&self, s: &State) -> bool {
         self.problem.goal.contains(s)
     }
 
-    /// Seals the run: the branch to `goal_node` (if any), the trees and the statistics.
+    /// Seals the run: the branch to `goal_node`, else the approximate branch to the
+    /// rooted tree's closest approach; the trees (if asked for) and the statistics.
     pub fn finish(
         mut self,
         tree: &KinoTree,
         goal_node: Option<u32>,
-        trees: Vec<TreeDump>,
+        trees: impl FnOnce() -> Vec<TreeDump>,
     ) -> Outcome {
-        let dt = self.problem.robot.limits.dt;
-        let (status, path) = match goal_node {
-            Some(n) => (Status::Solved, tree.branch(n)),
-            None => (self.stopped.unwrap_or(Status::IterationLimit), Vec::new()),
+        let dt = self.model.dt();
+        let elapsed = self.elapsed();
+        let (status, approximate, end) = match goal_node {
+            Some(n) => (Status::Solved, false, n),
+            None => (
+                self.stopped.unwrap_or(Status::IterationLimit),
+                true,
+                self.closest.1,
+            ),
         };
+        let path = tree.branch(end);
         let controls: Vec<[f64; 3]> = path.iter().skip(1).map(|s| [s.v, s.omega, dt]).collect();
-        self.stats.time_s = self.started.elapsed().as_secs_f64();
-        self.stats.trajectory_length = controls.iter().map(|c| c[0].abs() * c[2]).sum();
+        let length: f64 = controls.iter().map(|c| c[0].abs() * c[2]).sum();
+        self.stats.elapsed_s = elapsed;
+        if approximate {
+            self.stats.approximate_length = Some(length);
+            self.stats.goal_distance = self.problem.goal.excess(&tree.state(end)).0;
+        } else {
+            self.stats.trajectory_length = Some(length);
+            self.stats.solution_time_s.get_or_insert(elapsed);
+        }
         self.stats.nodes += 1; // the root
         Outcome {
             status,
+            approximate,
             path,
             controls,
-            trees,
+            trees: if self.options.keep_trees {
+                trees()
+            } else {
+                Vec::new()
+            },
+            invalid_log: std::mem::take(&mut self.invalid_log),
             stats: self.stats,
         }
+    }
+}
+
+impl<P: Propagator, V: Validity> Search<'_, P, V> {
+    /// OMPL's Monte-Carlo propagation: one control drawn by `controls` from the window
+    /// of `from`, held for a uniform 1..=`max_steps` steps; `out` gets the states of the
+    /// valid prefix, ending early at the first state in the goal. True when every
+    /// drawn step was valid.
+    pub fn random_motion<C: crate::controls::ControlSampler>(
+        &mut self,
+        controls: &mut C,
+        from: &State,
+        max_steps: usize,
+        out: &mut Vec<State>,
+    ) -> bool {
+        out.clear();
+        let window = self.model.window(from);
+        let mut control = (from.v, from.omega);
+        controls.columns(&window, &mut self.rng, |omega, vs| {
+            if let Some(&v) = vs.first() {
+                control = (v, omega);
+            }
+        });
+        let steps = self.rng.random_range(1..=max_steps.max(1));
+        // The node budget holds to the node: a motion is cut to what is left of it.
+        let room = self.max_nodes.saturating_sub(self.stats.nodes + 1) as usize;
+        let steps = steps.min(room);
+        let dt = self.model.dt();
+        let mut at = *from;
+        for _ in 0..steps {
+            let next = self.model.propagate(&at, control.0, control.1);
+            self.stats.collision_checks += 1;
+            if !self.valid.arc_free(&at, &next, dt) {
+                self.invalid(at.position(), next.position());
+                return false;
+            }
+            out.push(next);
+            if self.in_goal(&next) {
+                break;
+            }
+            at = next;
+        }
+        true
     }
 }

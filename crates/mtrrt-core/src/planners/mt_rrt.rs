@@ -9,22 +9,97 @@
 //! - else: plant a new heuristic tree there (if the footprint fits).
 //!
 //! C_Tree is incremental: each new node is checked against the other trees'
-//! indexes (radius lambda), and contacts queue up. A contact of the rooted tree
-//! with a heuristic tree turns kappa of its nodes into an equal-weight diagonal
-//! GMM (eq. 2–3); `guided_extensions` samples of it are Extended toward, then the
-//! tree is deleted. Two heuristic trees in contact are joined by the edge between
-//! the two close nodes if it is free, the smaller merged into the larger.
+//! indexes (radius lambda), and contacts queue up. With `contact = sight` a contact
+//! also needs the joining segment free (the paper tests distance only, so on a maze
+//! most contacts are through a wall). Two heuristic trees in contact are joined by the
+//! edge between the two close nodes if it is free, the smaller merged into the larger.
+//!
+//! A contact of the rooted tree with a heuristic tree guides the rooted tree:
+//! - `guidance = gmm` (paper, eq. 2–3): kappa of its nodes become an equal-weight
+//!   diagonal GMM, `guided_extensions` samples of it are Extended toward, then the
+//!   tree is deleted;
+//! - `guidance = follow`: samples are drawn around the heuristic tree's nodes in
+//!   breadth-first order from the contact, each until the rooted tree covers it
+//!   (comes within one step of it); the tree is deleted once all are covered or after
+//!   `stall_after` guided Extends in a row cover nothing.
 
-use super::{Planner, Search};
+use super::b2u_rrt::connect_radius;
+use super::{PlannerInfo, Search, BUDGETS, EXTEND};
+use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::GmmSelection;
+use crate::params::ParamSpec;
 use crate::sampling::{self, Gmm};
 use crate::tree::{Forest, KinoTree, NO_PARENT};
+use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::VecDeque;
 
-/// The paper's planner.
-pub struct MtRrt;
+pub static INFO: PlannerInfo = PlannerInfo {
+    name: "mt-rrt",
+    reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
+    summary: "a rooted tree guided by many geometric heuristic trees met on the way",
+    groups: &[BUDGETS, EXTEND],
+    params: &[
+        ParamSpec::real(
+            "connect_radius",
+            "lambda: distance at which a sample joins a tree and trees meet (0 = 3 v_max dt)",
+            0.0,
+            0.0,
+            1e12,
+        ),
+        ParamSpec::choice(
+            "contact",
+            "sight: a contact needs the joining segment free; distance: lambda alone (paper)",
+            "sight",
+            &["sight", "distance"],
+        ),
+        ParamSpec::choice(
+            "guidance",
+            "follow: chase the heuristic tree node by node from the contact; gmm: a fixed budget of GMM samples (paper)",
+            "follow",
+            &["follow", "gmm"],
+        ),
+        ParamSpec::whole(
+            "guided_extensions",
+            "gmm guidance: GMM-guided Extends a contact buys",
+            100,
+            1,
+            1 << 32,
+        ),
+        ParamSpec::whole(
+            "stall_after",
+            "follow guidance: guided Extends in a row that cover no node before the tree is dropped",
+            12,
+            1,
+            1 << 32,
+        ),
+        ParamSpec::whole(
+            "gmm_nodes",
+            "kappa: heuristic-tree nodes that become GMM components (0 = all)",
+            20,
+            0,
+            1 << 32,
+        ),
+        ParamSpec::positive("gmm_sigma_x", "sigma_x of every GMM component (map units)", 5.0),
+        ParamSpec::positive("gmm_sigma_y", "sigma_y of every GMM component (map units)", 5.0),
+        ParamSpec::choice(
+            "gmm_selection",
+            "which kappa nodes: random, or farthest from the contact",
+            "random",
+            &["random", "farthest"],
+        ),
+        ParamSpec::whole(
+            "initial_trees",
+            "heuristic trees planted at random free states before the search",
+            20,
+            0,
+            1 << 20,
+        ),
+    ],
+    anytime: false,
+    solve: |s| solve(s),
+};
 
 /// A contact found by the incremental C_Tree.
 #[derive(Debug, Clone, Copy)]
@@ -41,40 +116,72 @@ struct Counts {
     merged: u64,
     consumed: u64,
     guided: u64,
+    covered: u64,
     invalid_heuristic: u64,
+    blocked_contacts: u64,
 }
 
-struct Run<'p, 'c> {
-    search: Search<'p, 'c>,
+struct Run<'s, 'a, P, V> {
+    search: &'s mut Search<'a, P, V>,
     root: KinoTree,
     forest: Forest,
     contacts: VecDeque<Contact>,
     counts: Counts,
     lambda: f64,
+    sight: bool,
+    follow: bool,
+    /// Heuristic-tree node pairs whose joining segment was found blocked.
+    blocked: FxHashSet<(u32, u32)>,
 }
 
-impl Planner for MtRrt {
-    fn name(&self) -> &'static str {
-        "mt-rrt"
-    }
-
-    fn solve(&self, search: Search) -> Outcome {
-        let lambda = search.params.connect_radius;
-        let root = KinoTree::new(search.problem.start);
-        let mut run = Run {
-            search,
-            root,
-            forest: Forest::new(),
-            contacts: VecDeque::new(),
-            counts: Counts::default(),
-            lambda,
-        };
-        let goal = run.grow();
-        run.finish(goal)
-    }
+pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
+    let p = search.params;
+    let lambda = connect_radius(p.real("connect_radius"), &search.model);
+    let sight = p.text("contact") == "sight";
+    let follow = p.text("guidance") == "follow";
+    let mut run = Run {
+        root: KinoTree::new(search.problem.start),
+        search: &mut search,
+        forest: Forest::new(),
+        contacts: VecDeque::new(),
+        counts: Counts::default(),
+        lambda,
+        sight,
+        follow,
+        blocked: FxHashSet::default(),
+    };
+    let goal = run.grow();
+    let Run {
+        root,
+        forest,
+        counts: c,
+        ..
+    } = run;
+    debug_assert!(forest.tree_ids().all(|t| forest
+        .nodes(t)
+        .iter()
+        .filter(|&&n| forest.parent[n as usize] == NO_PARENT)
+        .count()
+        == 1));
+    search.stats.extras = vec![
+        ("info_trees_created", c.created as f64),
+        ("info_trees_merged", c.merged as f64),
+        ("info_trees_consumed", c.consumed as f64),
+        ("info_trees_alive", forest.live_trees() as f64),
+        ("guided_extensions", c.guided as f64),
+        ("guided_nodes_covered", c.covered as f64),
+        ("invalid_heuristic_connections", c.invalid_heuristic as f64),
+        ("blocked_contacts", c.blocked_contacts as f64),
+        ("rooted_nodes", root.len() as f64),
+    ];
+    search.finish(&root, goal, || {
+        let mut trees = vec![TreeDump::from_kino(TreeKind::Rooted, &root)];
+        trees.extend(TreeDump::from_forest(TreeKind::Heuristic, &forest));
+        trees
+    })
 }
 
-impl Run<'_, '_> {
+impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     fn grow(&mut self) -> Option<u32> {
         if self.search.in_goal(&self.search.problem.start) {
             return Some(0);
@@ -98,9 +205,13 @@ impl Run<'_, '_> {
     }
 
     /// RandomGenerate: heuristic trees at random free states before the search.
+    /// Set-up honours the time limit and Ctrl-C like the search does.
     fn random_generate(&mut self) {
         let bounds = self.search.problem.world.bounds();
-        for _ in 0..self.search.params.initial_trees {
+        for _ in 0..self.search.params.count("initial_trees") {
+            if !self.search.within_budget() {
+                return;
+            }
             // A few draws per tree: in a map that is mostly wall some seeds miss.
             for _ in 0..32 {
                 let p = sampling::uniform(&mut self.search.rng, bounds);
@@ -113,7 +224,7 @@ impl Run<'_, '_> {
     }
 
     fn plant(&mut self, p: [f64; 2]) {
-        let (_, n) = self.forest.new_tree(p);
+        let (_, n) = self.forest.new_tree(p, self.search.stats.iterations);
         self.counts.created += 1;
         self.search.stats.nodes += 1;
         self.detect_from_heuristic(n);
@@ -121,19 +232,22 @@ impl Run<'_, '_> {
 
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
-        let (_, d_root) = self.root.nearest(x);
+        let (near, d_root) = self.root.nearest(x);
         if d_root < self.lambda {
-            return self.extend_root(x);
+            return self.extend_root(near, x);
         }
         match self.forest.nearest(x) {
             Some((near, d)) if d < self.lambda => {
-                if self.search.segment_free(self.forest.position(near), x) {
+                let from = self.forest.position(near);
+                if self.search.segment_free(from, x) {
                     let tree = self.forest.tree_of[near as usize];
-                    let n = self.forest.add_node(tree, near, x);
+                    let n = self
+                        .forest
+                        .add_node(tree, near, x, self.search.stats.iterations);
                     self.search.stats.nodes += 1;
                     self.detect_from_heuristic(n);
                 } else {
-                    self.search.stats.invalid_connections += 1;
+                    self.search.invalid(from, x);
                     self.counts.invalid_heuristic += 1;
                 }
             }
@@ -146,23 +260,41 @@ impl Run<'_, '_> {
         None
     }
 
-    /// Extends the rooted tree toward `x`; returns the node if it reached the goal.
-    fn extend_root(&mut self, x: [f64; 2]) -> Option<u32> {
-        let n = self.search.extend(&mut self.root, x)?;
+    /// True when a contact between points a and b counts (line of sight if asked).
+    fn in_contact(&mut self, a: [f64; 2], b: [f64; 2]) -> bool {
+        if !self.sight || self.search.segment_free(a, b) {
+            return true;
+        }
+        self.counts.blocked_contacts += 1;
+        false
+    }
+
+    /// Extends the rooted tree from `near` toward `x`; returns the node if it reached the goal.
+    fn extend_root(&mut self, near: u32, x: [f64; 2]) -> Option<u32> {
+        let n = self.search.extend_from(&mut self.root, near, x)?;
         if self.search.in_goal(&self.root.state(n)) {
             return Some(n);
         }
+        if self.forest.live_trees() == 0 {
+            return None;
+        }
         let p = self.root.state(n).position();
-        let mut found: Vec<u32> = Vec::new();
+        // The nearest node of each heuristic tree within lambda.
+        let mut found: Vec<(u32, f64)> = Vec::new();
         let forest = &self.forest;
-        forest.for_each_within(p, self.lambda, |m, _| {
+        forest.for_each_within(p, self.lambda, |m, d| {
             let t = forest.tree_of[m as usize];
-            if !found.iter().any(|&f| forest.tree_of[f as usize] == t) {
-                found.push(m);
+            match found.iter_mut().find(|(f, _)| forest.tree_of[*f as usize] == t) {
+                Some(slot) if d < slot.1 => *slot = (m, d),
+                Some(_) => {}
+                None => found.push((m, d)),
             }
         });
-        for m in found {
-            self.contacts.push_back(Contact::Rooted { info_node: m });
+        found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        for (m, _) in found {
+            if self.in_contact(p, self.forest.position(m)) {
+                self.contacts.push_back(Contact::Rooted { info_node: m });
+            }
         }
         None
     }
@@ -170,11 +302,8 @@ impl Run<'_, '_> {
     /// C_Tree for a new heuristic-tree node: against the rooted tree and the other heuristic trees.
     fn detect_from_heuristic(&mut self, n: u32) {
         let p = self.forest.position(n);
-        let mut near_root = false;
-        self.root
-            .index()
-            .for_each_within(p, self.lambda, |_, _| near_root = true);
-        if near_root {
+        let (r, d) = self.root.nearest(p);
+        if d < self.lambda && self.in_contact(self.root.state(r).position(), p) {
             self.contacts.push_back(Contact::Rooted { info_node: n });
             return;
         }
@@ -210,20 +339,14 @@ impl Run<'_, '_> {
                 if !self.forest.is_alive(tree) {
                     return None;
                 }
-                let gmm = self.heuristic_gmm(tree, info_node);
-                for _ in 0..self.search.params.guided_extensions {
-                    if !self.search.next_iteration() {
-                        break;
-                    }
-                    self.counts.guided += 1;
-                    let x = gmm.sample(&mut self.search.rng);
-                    if let Some(goal) = self.extend_root(x) {
-                        return Some(goal);
-                    }
-                }
+                let goal = if self.follow {
+                    self.follow_tree(tree, info_node)
+                } else {
+                    self.gmm_guidance(tree, info_node)
+                };
                 self.forest.remove_tree(tree);
                 self.counts.consumed += 1;
-                None
+                goal
             }
             Contact::Heuristic { a, b } => {
                 let (ta, tb) = (
@@ -233,14 +356,17 @@ impl Run<'_, '_> {
                 if ta == tb || !self.forest.is_alive(ta) || !self.forest.is_alive(tb) {
                     return None;
                 }
-                if self
-                    .search
-                    .segment_free(self.forest.position(a), self.forest.position(b))
-                {
+                let key = (a.min(b), a.max(b));
+                if self.blocked.contains(&key) {
+                    return None;
+                }
+                let (pa, pb) = (self.forest.position(a), self.forest.position(b));
+                if self.search.segment_free(pa, pb) {
                     self.forest.merge(a, b);
                     self.counts.merged += 1;
                 } else {
-                    self.search.stats.invalid_connections += 1;
+                    self.blocked.insert(key);
+                    self.search.invalid(pa, pb);
                     self.counts.invalid_heuristic += 1;
                 }
                 None
@@ -248,64 +374,122 @@ impl Run<'_, '_> {
         }
     }
 
+    /// The paper's guidance: a fixed budget of Extends toward GMM samples.
+    fn gmm_guidance(&mut self, tree: u32, contact: u32) -> Option<u32> {
+        let gmm = self.heuristic_gmm(tree, contact);
+        for _ in 0..self.search.params.whole("guided_extensions") {
+            if !self.search.next_iteration() {
+                break;
+            }
+            self.counts.guided += 1;
+            let x = gmm.sample(&mut self.search.rng);
+            let (near, _) = self.root.nearest(x);
+            if let Some(goal) = self.extend_root(near, x) {
+                return Some(goal);
+            }
+        }
+        None
+    }
+
+    /// Follows the heuristic tree from the contact, node by node in breadth-first
+    /// order, until every node is covered or the rooted tree stalls.
+    fn follow_tree(&mut self, tree: u32, contact: u32) -> Option<u32> {
+        let order = self.breadth_first(tree, contact);
+        let cover = self.search.model.max_speed() * self.search.model.dt();
+        let sigma = [
+            self.search.params.real("gmm_sigma_x"),
+            self.search.params.real("gmm_sigma_y"),
+        ];
+        let stall_after = self.search.params.whole("stall_after");
+        let mut stalled = 0;
+        for &target in &order {
+            let t = self.forest.position(target);
+            if self.root.nearest(t).1 <= cover {
+                self.counts.covered += 1;
+                continue;
+            }
+            loop {
+                if stalled >= stall_after || !self.search.next_iteration() {
+                    return None;
+                }
+                self.counts.guided += 1;
+                let g = Gmm::new(vec![t], sigma);
+                let x = g.sample(&mut self.search.rng);
+                let (near, _) = self.root.nearest(x);
+                let before = self.root.len();
+                if let Some(goal) = self.extend_root(near, x) {
+                    return Some(goal);
+                }
+                if self.root.len() > before {
+                    let q = self.root.state((self.root.len() - 1) as u32).position();
+                    if (q[0] - t[0]).hypot(q[1] - t[1]) <= cover {
+                        self.counts.covered += 1;
+                        stalled = 0;
+                        break;
+                    }
+                }
+                stalled += 1;
+            }
+        }
+        None
+    }
+
+    /// The nodes of `tree` in breadth-first order from `from` (edges both ways).
+    fn breadth_first(&self, tree: u32, from: u32) -> Vec<u32> {
+        let nodes = self.forest.nodes(tree);
+        let mut adjacent: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
+        for &n in nodes {
+            let p = self.forest.parent[n as usize];
+            if p != NO_PARENT {
+                adjacent.entry(n).or_default().push(p);
+                adjacent.entry(p).or_default().push(n);
+            }
+        }
+        let mut seen: FxHashSet<u32> = FxHashSet::default();
+        let mut order = Vec::with_capacity(nodes.len());
+        let mut queue = VecDeque::from([from]);
+        seen.insert(from);
+        while let Some(n) = queue.pop_front() {
+            order.push(n);
+            for &m in adjacent.get(&n).map(Vec::as_slice).unwrap_or(&[]) {
+                if seen.insert(m) {
+                    queue.push_back(m);
+                }
+            }
+        }
+        order
+    }
+
     /// HeuristicState's distribution: kappa nodes of `tree` as equal-weight components.
     fn heuristic_gmm(&mut self, tree: u32, contact: u32) -> Gmm {
+        let params = self.search.params;
         let nodes = self.forest.nodes(tree);
-        let kappa = match self.search.params.gmm_nodes {
+        let kappa = match params.count("gmm_nodes") {
             0 => nodes.len(),
             k => k.min(nodes.len()),
         };
-        let chosen: Vec<u32> = match self.search.params.gmm_selection {
-            GmmSelection::Random => sample_indices(&mut self.search.rng, nodes.len(), kappa)
+        let chosen: Vec<u32> = if params.text("gmm_selection") == "farthest" {
+            let c = self.forest.position(contact);
+            let mut by_distance: Vec<(f64, u32)> = nodes
+                .iter()
+                .map(|&n| {
+                    let p = self.forest.position(n);
+                    ((p[0] - c[0]).hypot(p[1] - c[1]), n)
+                })
+                .collect();
+            by_distance.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            by_distance
+                .into_iter()
+                .take(kappa)
+                .map(|(_, n)| n)
+                .collect()
+        } else {
+            sample_indices(&mut self.search.rng, nodes.len(), kappa)
                 .into_iter()
                 .map(|i| nodes[i])
-                .collect(),
-            GmmSelection::Farthest => {
-                let c = self.forest.position(contact);
-                let mut by_distance: Vec<(f64, u32)> = nodes
-                    .iter()
-                    .map(|&n| {
-                        let p = self.forest.position(n);
-                        ((p[0] - c[0]).hypot(p[1] - c[1]), n)
-                    })
-                    .collect();
-                by_distance.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-                by_distance
-                    .into_iter()
-                    .take(kappa)
-                    .map(|(_, n)| n)
-                    .collect()
-            }
+                .collect()
         };
         let means = chosen.iter().map(|&n| self.forest.position(n)).collect();
-        let p = self.search.params;
-        Gmm::new(means, [p.gmm_sigma_x, p.gmm_sigma_y])
-    }
-
-    fn finish(self, goal: Option<u32>) -> Outcome {
-        let mut trees = vec![TreeDump::from_kino(TreeKind::Rooted, &self.root)];
-        trees.extend(TreeDump::from_forest(TreeKind::Heuristic, &self.forest));
-        let c = &self.counts;
-        let live = self.forest.live_trees() as f64;
-        let root_nodes = self.root.len() as f64;
-        debug_assert!(self.forest.tree_ids().all(|t| self
-            .forest
-            .nodes(t)
-            .iter()
-            .filter(|&&n| self.forest.parent[n as usize] == NO_PARENT)
-            .count()
-            == 1));
-        let extras = vec![
-            ("info_trees_created", c.created as f64),
-            ("info_trees_merged", c.merged as f64),
-            ("info_trees_consumed", c.consumed as f64),
-            ("info_trees_alive", live),
-            ("guided_extensions", c.guided as f64),
-            ("invalid_heuristic_connections", c.invalid_heuristic as f64),
-            ("rooted_nodes", root_nodes),
-        ];
-        let mut out = self.search.finish(&self.root, goal, trees);
-        out.stats.extras = extras;
-        out
+        Gmm::new(means, [params.real("gmm_sigma_x"), params.real("gmm_sigma_y")])
     }
 }

@@ -1,29 +1,33 @@
 //! RRT with the control-grid Extend (paper Alg. 1).
 
-use super::{Planner, Search};
+use super::{PlannerInfo, Search, BUDGETS, EXTEND};
+use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::tree::KinoTree;
+use crate::validity::Validity;
 
-/// The paper's RRT baseline.
-pub struct Rrt;
+pub static INFO: PlannerInfo = PlannerInfo {
+    name: "rrt",
+    reference: "MT-RRT paper, Alg. 1 (RRT with the control-grid Extend and Cost, Alg. 2-3)",
+    summary: "one tree from the start, extended toward uniform samples",
+    groups: &[BUDGETS, EXTEND],
+    params: &[],
+    anytime: false,
+    solve: |s| solve(s),
+};
 
-impl Planner for Rrt {
-    fn name(&self) -> &'static str {
-        "rrt"
-    }
-
-    fn solve(&self, mut search: Search) -> Outcome {
-        let mut tree = KinoTree::new(search.problem.start);
-        let mut goal = search.in_goal(&search.problem.start).then_some(0);
-        while goal.is_none() && search.next_iteration() {
-            let target = search.sample();
-            if let Some(n) = search.extend(&mut tree, target) {
-                if search.in_goal(&tree.state(n)) {
-                    goal = Some(n);
-                }
+pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
+    let mut tree = KinoTree::new(search.problem.start);
+    let mut goal = search.in_goal(&search.problem.start).then_some(0);
+    while goal.is_none() && search.next_iteration() {
+        let target = search.sample();
+        if let Some(n) = search.extend(&mut tree, target) {
+            if search.in_goal(&tree.state(n)) {
+                goal = Some(n);
             }
         }
-        let trees = vec![TreeDump::from_kino(TreeKind::Rooted, &tree)];
-        search.finish(&tree, goal, trees)
     }
+    search.finish(&tree, goal, || {
+        vec![TreeDump::from_kino(TreeKind::Rooted, &tree)]
+    })
 }

@@ -1,0 +1,133 @@
+//! The robot model (OMPL's StatePropagator): which controls one step allows from a
+//! state, and where holding a control for one step leads.
+//!
+//! Every model's edges are arcs of constant linear velocity v and turn rate omega
+//! held for one time step, so the validity check of `validity` applies to all of them
+//! (a bicycle at constant steering angle turns at a constant rate too). A model
+//! chooses which (v, omega) are reachable and how they are reached.
+
+use crate::robot::{propagate, Limits, State, Turn};
+
+/// The (v, omega) reachable in one step: `v` in [v[0], v[1]], `omega` in [omega[0], omega[1]].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlWindow {
+    pub v: [f64; 2],
+    pub omega: [f64; 2],
+}
+
+/// A robot model: the control window of a state and the exact one-step motion.
+pub trait Propagator {
+    /// Duration of one step (one tree edge).
+    fn dt(&self) -> f64;
+
+    /// The controls reachable in one step from `s`.
+    fn window(&self, s: &State) -> ControlWindow;
+
+    /// Holding (v, omega) for one step from `s`.
+    fn propagate(&self, s: &State, v: f64, omega: f64) -> State;
+
+    /// Calls `f(end state, (cos, sin) of its heading)` for each v in `vs` at one omega.
+    /// Models override it to share work across the column (the unicycle shares one turn).
+    #[inline]
+    fn successors(&self, s: &State, omega: f64, vs: &[f64], mut f: impl FnMut(&State, [f64; 2])) {
+        for &v in vs {
+            let e = self.propagate(s, v, omega);
+            let (sn, cs) = e.theta.sin_cos();
+            f(&e, [cs, sn]);
+        }
+    }
+
+    /// Fastest |v| the model allows (sets the scale of step-relative defaults).
+    fn max_speed(&self) -> f64;
+
+    /// True when `s` may stand still (v = omega = 0 is in its window).
+    fn can_stop(&self, s: &State) -> bool {
+        let w = self.window(s);
+        w.v[0] <= 0.0 && w.v[1] >= 0.0 && w.omega[0] <= 0.0 && w.omega[1] >= 0.0
+    }
+}
+
+/// The paper's unicycle: v and omega change by at most a_v·dt and a_omega·dt a step.
+#[derive(Debug, Clone, Copy)]
+pub struct Unicycle {
+    pub limits: Limits,
+}
+
+impl Propagator for Unicycle {
+    #[inline]
+    fn dt(&self) -> f64 {
+        self.limits.dt
+    }
+
+    #[inline]
+    fn window(&self, s: &State) -> ControlWindow {
+        let l = &self.limits;
+        let dv = l.a_v * l.dt;
+        let dw = l.a_omega * l.dt;
+        let v_lo = (s.v - dv).max(l.v_min);
+        let v_hi = (s.v + dv).min(l.v_max);
+        let w_lo = (s.omega - dw).max(-l.omega_max);
+        let w_hi = (s.omega + dw).min(l.omega_max);
+        // A state outside the limits still gets a non-empty window, nearest the limits.
+        ControlWindow {
+            v: [v_lo.min(v_hi), v_hi.max(v_lo)],
+            omega: [w_lo.min(w_hi), w_hi.max(w_lo)],
+        }
+    }
+
+    #[inline]
+    fn propagate(&self, s: &State, v: f64, omega: f64) -> State {
+        propagate(s, v, omega, self.limits.dt)
+    }
+
+    #[inline]
+    fn successors(&self, s: &State, omega: f64, vs: &[f64], mut f: impl FnMut(&State, [f64; 2])) {
+        let (sin_t, cos_t) = s.theta.sin_cos();
+        // One sin_cos per omega column, shared by its candidates.
+        let turn = Turn::new(cos_t, sin_t, omega, self.limits.dt);
+        let theta = crate::robot::wrap_angle(s.theta + omega * self.limits.dt);
+        for &v in vs {
+            let (ox, oy) = turn.offset(v);
+            let e = State::new(s.x + ox, s.y + oy, theta, v, omega);
+            f(&e, [turn.end_cos, turn.end_sin]);
+        }
+    }
+
+    fn max_speed(&self) -> f64 {
+        self.limits.v_max.abs().max(self.limits.v_min.abs())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::BUNDLED_LIMITS;
+
+    #[test]
+    fn window_clips_to_limits() {
+        let m = Unicycle {
+            limits: BUNDLED_LIMITS,
+        };
+        let w = m.window(&State::new(0.0, 0.0, 0.0, 5.0, 1.0));
+        assert_eq!(w.v, [0.0, 15.0]);
+        assert_eq!(w.omega, [-0.5, 1.5]);
+    }
+
+    #[test]
+    fn shared_turn_successors_equal_propagate() {
+        let m = Unicycle {
+            limits: BUNDLED_LIMITS,
+        };
+        let s = State::new(3.0, 4.0, 2.9, 7.0, 0.4);
+        let vs = [0.0, 3.0, 9.5, 17.0];
+        let mut k = 0;
+        m.successors(&s, -0.7, &vs, |e, [c, sn]| {
+            let want = m.propagate(&s, vs[k], -0.7);
+            assert!((e.x - want.x).abs() < 1e-12 && (e.y - want.y).abs() < 1e-12);
+            assert_eq!(e.theta, want.theta);
+            assert!((c - want.theta.cos()).abs() < 1e-12 && (sn - want.theta.sin()).abs() < 1e-12);
+            k += 1;
+        });
+        assert_eq!(k, vs.len());
+    }
+}

@@ -1,0 +1,171 @@
+//! SST (Li, Littlefield & Bekris, "Asymptotically optimal sampling-based
+//! kinodynamic planning", IJRR 2016): Stable Sparse RRT, asymptotically
+//! near-optimal and anytime.
+//!
+//! Each iteration: BestNear (the cheapest active node within `selection_radius`
+//! of a sample, else the nearest), a Monte-Carlo propagation (a random control held
+//! for 1..=`max_steps` steps), then the witness test: the new node is kept only if
+//! it is the cheapest within `pruning_radius` of its witness, and the node it beats
+//! turns inactive; inactive leaves are pruned. Cost is arc length Σ|v|·dt. It keeps
+//! improving until a budget ends; the first solution's time and every improvement
+//! are recorded. Witnesses and BestNear use (x, y).
+
+use super::{PlannerInfo, Search, BUDGETS};
+use crate::controls::RandomControls;
+use crate::model::Propagator;
+use crate::outcome::{Outcome, TreeDump, TreeKind};
+use crate::params::ParamSpec;
+use crate::robot::State;
+use crate::tree::{KinoTree, PointIndex, NO_PARENT};
+use crate::validity::Validity;
+
+pub static INFO: PlannerInfo = PlannerInfo {
+    name: "sst",
+    reference: "Li, Littlefield & Bekris, IJRR 2016 (Stable Sparse RRT)",
+    summary: "anytime, asymptotically near-optimal: sparse tree of locally cheapest nodes",
+    groups: &[BUDGETS],
+    params: &[
+        ParamSpec::real(
+            "selection_radius",
+            "delta_BN: BestNear picks the cheapest active node this close to the sample (0 = 2 v_max dt)",
+            0.0,
+            0.0,
+            1e12,
+        ),
+        ParamSpec::real(
+            "pruning_radius",
+            "delta_s: one witness per this radius keeps the cheapest node near it (0 = v_max dt / 2)",
+            0.0,
+            0.0,
+            1e12,
+        ),
+        ParamSpec::whole(
+            "max_steps",
+            "a random control is held for 1..max_steps steps",
+            10,
+            1,
+            100_000,
+        ),
+    ],
+    anytime: true,
+    solve: |s| solve(s),
+};
+
+pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
+    let p = search.params;
+    let reach = search.model.max_speed() * search.model.dt();
+    let selection = match p.real("selection_radius") {
+        r if r > 0.0 => r,
+        _ => 2.0 * reach,
+    };
+    let pruning = match p.real("pruning_radius") {
+        r if r > 0.0 => r,
+        _ => 0.5 * reach,
+    };
+    let max_steps = p.count("max_steps");
+    let mut controls = RandomControls { count: 1 };
+    let mut tree = KinoTree::new(search.problem.start);
+    let mut cost = vec![0.0f64];
+    let mut children = vec![0u32];
+    let mut active = vec![true];
+    let mut witnesses = PointIndex::new();
+    let mut representative: Vec<u32> = vec![0];
+    witnesses.insert(search.problem.start.position(), 0);
+    let mut best: Option<(u32, f64)> = search.in_goal(&search.problem.start).then_some((0, 0.0));
+    if best.is_some() {
+        search.stats.solution_time_s = Some(search.elapsed());
+    }
+    let mut motion: Vec<State> = Vec::new();
+    let mut pruned = 0u64;
+    while search.next_iteration() {
+        let x = search.sample();
+        // BestNear.
+        let mut near = None;
+        tree.index().for_each_within(x, selection, |n, _| {
+            if near.is_none_or(|m: u32| cost[n as usize] < cost[m as usize]) {
+                near = Some(n);
+            }
+        });
+        let near = near.unwrap_or_else(|| tree.nearest(x).0);
+        let from = tree.state(near);
+        if !search.random_motion(&mut controls, &from, max_steps, &mut motion) || motion.is_empty()
+        {
+            continue;
+        }
+        let end = *motion.last().expect("non-empty");
+        let new_cost = cost[near as usize]
+            + motion.iter().map(|s| s.v.abs()).sum::<f64>() * search.model.dt();
+        if best.is_some_and(|(_, c)| new_cost >= c) {
+            continue; // cannot improve on the solution in hand
+        }
+        // Witness test.
+        let q = end.position();
+        let witness = match witnesses.nearest_site(q) {
+            Some((d2, site)) if d2.sqrt() <= pruning => {
+                witnesses.site_nodes(site).next().expect("a witness")
+            }
+            _ => {
+                let w = representative.len() as u32;
+                witnesses.insert(q, w);
+                representative.push(NO_PARENT);
+                w
+            }
+        };
+        let rep = representative[witness as usize];
+        if rep != NO_PARENT && cost[rep as usize] <= new_cost {
+            continue;
+        }
+        // Keep the motion: intermediate states are inactive nodes on the chain.
+        let mut parent = near;
+        let last = motion.len() - 1;
+        for (k, s) in motion.iter().enumerate() {
+            let n = search.add_node(&mut tree, *s, parent);
+            children[parent as usize] += 1;
+            let c = cost[parent as usize] + s.v.abs() * search.model.dt();
+            cost.push(c);
+            children.push(0);
+            active.push(k == last);
+            if k != last {
+                tree.retire(n);
+            }
+            parent = n;
+        }
+        let new = parent;
+        representative[witness as usize] = new;
+        if rep != NO_PARENT {
+            // The beaten node turns inactive; inactive leaves go, up the branch.
+            active[rep as usize] = false;
+            tree.retire(rep);
+            let mut n = rep;
+            while !active[n as usize] && children[n as usize] == 0 && n != 0 {
+                let up = tree.parent[n as usize];
+                children[up as usize] -= 1;
+                children[n as usize] = u32::MAX; // pruned: never a leaf again
+                pruned += 1;
+                if up == NO_PARENT {
+                    break;
+                }
+                n = up;
+            }
+        }
+        if search.in_goal(&end) && best.is_none_or(|(_, c)| new_cost < c) {
+            let t = search.elapsed();
+            search.stats.solution_time_s.get_or_insert(t);
+            search.stats.cost_history.push([t, new_cost]);
+            best = Some((new, new_cost));
+        }
+    }
+    search.stats.extras = vec![
+        ("witnesses", representative.len() as f64),
+        ("pruned_nodes", pruned as f64),
+        ("active_nodes", active.iter().filter(|&&a| a).count() as f64),
+        (
+            "final_cost",
+            best.map_or(f64::NAN, |(_, c)| c),
+        ),
+    ];
+    let goal = best.map(|(n, _)| n);
+    search.finish(&tree, goal, || {
+        vec![TreeDump::from_kino(TreeKind::Rooted, &tree)]
+    })
+}

@@ -1,0 +1,29 @@
+"""Trajectory export: time-stamped states at the control rate, as a controller consumes them."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+
+from mtrrt.planning import Result
+
+COLUMNS = ("t", "x", "y", "theta", "v", "omega")
+
+
+def write_trajectory(result: Result, path: str | os.PathLike[str]) -> None:
+    """Writes `result.trajectory()` as CSV (a header row, then one row a state) or as JSON
+    (`{"columns": [...], "rows": [[...], ...], "approximate": bool}`), by the file's suffix."""
+    p = Path(path)
+    rows = result.trajectory().tolist()
+    suffix = p.suffix.lower()
+    if suffix == ".csv":
+        with p.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(COLUMNS)
+            w.writerows([[repr(v) for v in row] for row in rows])
+    elif suffix == ".json":
+        p.write_text(json.dumps({"columns": list(COLUMNS), "rows": rows, "approximate": result.approximate}))
+    else:
+        raise ValueError(f"--trajectory must end in .csv or .json, got {str(path)!r}")
