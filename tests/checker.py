@@ -352,7 +352,8 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
 
     "rooted" edges are re-integrated arcs (child's v, omega held for robot.dt from the
     parent) that must land on the child and respect the limits; "heuristic" and "goal"
-    edges are straight segments (heading interpolated the short way) swept by the footprint.
+    edges are straight segments swept by the footprint facing along the segment, which
+    is the heading the child stores (the turn at a node is not part of these trees).
     """
     if kind not in ("rooted", "heuristic", "goal"):
         raise ValueError(f"kind must be rooted, heuristic or goal, got {kind!r}")
@@ -403,10 +404,14 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
         edge, frac = _fractions(_sample_counts(v * robot.dt, w * robot.dt))
         poses = arc_end(nodes[par[edge], :3], v[edge], w[edge], frac * robot.dt)
     else:
-        delta = nodes[child, :3] - nodes[par, :3]
-        delta[:, 2] = wrap_angle(delta[:, 2])
-        edge, frac = _fractions(_sample_counts(np.hypot(delta[:, 0], delta[:, 1]), delta[:, 2]))
-        poses = nodes[par[edge], :3] + frac[:, None] * delta[edge]
+        delta = nodes[child, :2] - nodes[par, :2]
+        along = np.arctan2(delta[:, 1], delta[:, 0])
+        for i in np.nonzero(np.abs(wrap_angle(nodes[child, 2] - along)) > END_TOL)[0]:
+            messages.append(
+                f"{labels[i]}: node heading {nodes[child[i], 2]:.6g} is not the edge's direction {along[i]:.6g}"
+            )
+        edge, frac = _fractions(_sample_counts(np.hypot(delta[:, 0], delta[:, 1]), np.zeros(len(child))))
+        poses = np.column_stack([nodes[par[edge], :2] + frac[:, None] * delta[edge], nodes[child[edge], 2]])
     hit, out = collision_mask(map, robot, poses)
     for mask, what in ((hit, "collides with an obstacle"), (out, "leaves the map bounds")):
         idx_bad = np.nonzero(mask)[0]

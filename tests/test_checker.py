@@ -244,9 +244,16 @@ def test_tree_edges() -> None:
     out = check_tree(m, ROBOT, jerk, parents, "rooted")
     assert any("v = 10.5 outside" in s for s in out) and any("|dv|" in s for s in out)
     # straight edges: through the wall, then around it
-    straight = np.array([[45.0, 40.0, 0, 0, 0], [58.0, 40.0, 0, 0, 0], [45.0, 10.0, 0, 0, 0], [58.0, 10.0, 0, 0, 0]])
+    # (each child faces along the edge into it, as the planners store it)
+    straight = np.array(
+        [[45.0, 40.0, 0, 0, 0], [58.0, 40.0, 0, 0, 0], [45.0, 10.0, -np.pi / 2, 0, 0], [58.0, 10.0, 0, 0, 0]]
+    )
     out = check_tree(m, ROBOT, straight, np.array([-1, 0, 0, 2]), "heuristic")
     assert out == ["edge 0->1: footprint collides with an obstacle"]
+    # A stored heading that is not the edge's direction is reported.
+    turned = straight.copy()
+    turned[3, 2] = 1.0
+    assert any("not the edge's direction" in s for s in check_tree(m, ROBOT, turned, np.array([-1, 0, 0, 2]), "goal"))
     assert check_tree(m, ROBOT, straight[[0, 2, 3]], np.array([-1, 0, 1]), "goal") == []
     outside = straight.copy()
     outside[3, 0] = 120.0

@@ -79,7 +79,10 @@ def test_every_planner_on_every_format(tmp_path: Path, kind: str) -> None:
         goal=goal,
         goal_radius=2.0 * res,
         robot=robot,
-        params={"connect_radius": 4.0 * res, "gmm_sigma_x": res, "gmm_sigma_y": res},
+        params={
+            name: {"connect_radius": 4.0 * res, "gmm_sigma_x": res, "gmm_sigma_y": res}
+            for name in ("mt-rrt", "b2u-rrt")
+        },
     )
     for planner in mtrrt.PLANNERS:
         r = mtrrt.plan(problem, planner, seed=1, time_limit=20.0)
@@ -102,7 +105,7 @@ def test_movingai_scenario_plans(tmp_path: Path) -> None:
         goal=(gx, gy),
         goal_radius=2.0,
         robot=ROBOT,
-        params={"connect_radius": 4.0, "gmm_sigma_x": 1.0, "gmm_sigma_y": 1.0},
+        params={"mt-rrt": {"connect_radius": 4.0, "gmm_sigma_x": 1.0, "gmm_sigma_y": 1.0}},
     )
     r = mtrrt.plan(problem, "mt-rrt", seed=0)
     assert r.solved

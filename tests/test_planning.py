@@ -26,7 +26,7 @@ def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str
     for seed in SEEDS:
         r = mtrrt.plan(problem, planner, seed=seed)
         if not r.solved:
-            assert len(r.path) == 0 and r.status in ("iteration limit", "time limit")
+            assert r.approximate and r.status in ("iteration limit", "time limit")
             continue
         solved += 1
         bad = _violations(problem, r)
@@ -42,7 +42,7 @@ def test_tree_invariants(bundled: dict, planner: str) -> None:
     assert r.solved
     kinds = [t.kind for t in r.trees]
     assert kinds[0] == "rooted"
-    assert set(kinds[1:]) <= {"mt-rrt": {"heuristic"}, "b2u-rrt": {"goal"}, "rrt": set()}[planner]
+    assert set(kinds[1:]) <= {"mt-rrt": {"heuristic"}, "b2u-rrt": {"goal"}}.get(planner, set())
     total = 0
     for t in r.trees:
         total += len(t.nodes)
@@ -75,7 +75,8 @@ def test_same_seed_same_result_bit_for_bit(bundled: dict, planner: str) -> None:
     assert a.controls.tobytes() == b.controls.tobytes()
     for ta, tb in zip(a.trees, b.trees, strict=True):
         assert ta.nodes.tobytes() == tb.nodes.tobytes() and ta.parents.tobytes() == tb.parents.tobytes()
-    assert {k: v for k, v in a.stats.items() if k != "time_s"} == {k: v for k, v in b.stats.items() if k != "time_s"}
+    clock = {"time_s", "elapsed_s", "solution_time_s"}
+    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
     assert a.path.tobytes() != c.path.tobytes()
 
 
@@ -92,7 +93,13 @@ def test_iteration_budget_stops_the_search(bundled: dict) -> None:
         r = mtrrt.plan(bundled["maze"], planner, seed=0, max_iterations=50)
         assert not r.solved and r.status == "iteration limit"
         assert r.stats["iterations"] <= 50
-        assert r.path.shape == (0, 5) and r.controls.shape == (0, 3)
+        # The approximate path leads from the start to the closest state reached.
+        assert r.approximate and len(r.path) >= 1 and len(r.controls) == len(r.path) - 1
+        assert np.allclose(r.path[0, :3], bundled["maze"].start)
+        assert r.stats["trajectory_length"] is None and r.stats["solution_time_s"] is None
+        gx, gy = bundled["maze"].goal
+        d = max(0.0, float(np.hypot(r.path[-1, 0] - gx, r.path[-1, 1] - gy)) - bundled["maze"].goal_radius)
+        assert r.goal_distance == pytest.approx(d)
 
 
 def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:

@@ -20,7 +20,7 @@ def _problem_file(tmp_path: Path, planner_section: str) -> Path:
 
 
 def test_problem_file_parameters_are_used(tmp_path: Path) -> None:
-    problem = mtrrt.load_problem(_problem_file(tmp_path, "  max_iterations: 25\n  connect_radius: 12.5\n"))
+    problem = mtrrt.load_problem(_problem_file(tmp_path, "  max_iterations: 25\n  mt-rrt:\n    connect_radius: 12.5\n"))
     r = mtrrt.plan(problem, "mt-rrt", seed=0)
     assert r.params["connect_radius"] == 12.5
     assert r.stats["iterations"] <= 25 and r.status == "iteration limit"
@@ -30,16 +30,26 @@ def test_problem_file_parameters_are_used(tmp_path: Path) -> None:
 
 
 def test_problem_file_parameter_out_of_range(tmp_path: Path) -> None:
-    problem = mtrrt.load_problem(_problem_file(tmp_path, "  gmm_sigma_x: -2\n"))
+    problem = mtrrt.load_problem(_problem_file(tmp_path, "  mt-rrt: {gmm_sigma_x: -2}\n"))
     with pytest.raises(ValueError, match=r"gmm_sigma_x.*-2"):
         mtrrt.plan(problem, "mt-rrt")
 
 
-def test_default_parameters_cover_the_documented_ones() -> None:
-    from mtrrt import _core
-
-    defaults = mtrrt.default_parameters()
-    assert list(defaults) == [name for name, _, _ in _core.planner_parameters()]
-    assert isinstance(defaults["max_iterations"], int) and isinstance(defaults["n_v"], int)
-    assert isinstance(defaults["w2"], float) and defaults["w2"] == 0.3
+def test_default_parameters_come_from_the_registry() -> None:
+    infos = {i["name"]: i for i in mtrrt.planner_info()}
+    assert list(infos) == list(mtrrt.PLANNERS)
+    for name, info in infos.items():
+        defaults = mtrrt.default_parameters(name)
+        assert list(defaults) == [p[0] for p in info["params"]]
+        assert isinstance(defaults["max_iterations"], int)
+    defaults = mtrrt.default_parameters("mt-rrt")
+    assert isinstance(defaults["n_v"], int) and isinstance(defaults["w2"], float) and defaults["w2"] == 0.3
     assert defaults["gmm_selection"] == "random"
+    assert "gmm_nodes" not in mtrrt.default_parameters("rrt")
+
+
+def test_a_parameter_the_planner_does_not_read_is_an_error(bundled: dict) -> None:
+    with pytest.raises(ValueError, match=r"gmm_nodes.*planner rrt"):
+        mtrrt.plan(bundled["maze"], "rrt", gmm_nodes=5)
+    with pytest.raises(ValueError, match=r"planner\.prm.*must name a planner"):
+        mtrrt.plan(bundled["maze"].replace(params={"prm": {"x": 1}}), "rrt")

@@ -1,4 +1,4 @@
-"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core.
+"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT, SST, KPIECE1) with a Rust core.
 
 >>> import mtrrt
 >>> problem = mtrrt.load_problem("maps/maze.png")
@@ -6,7 +6,7 @@
 """
 
 from mtrrt.maps import MapData, MapError, load_map, load_scen
-from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan
+from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan, planner_info
 from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "Robot",
     "Tree",
     "default_parameters",
+    "planner_info",
     "load_map",
     "load_problem",
     "load_scen",

@@ -106,7 +106,7 @@ def _run_plan(args: argparse.Namespace) -> int:
     if args.goal_turn_rate is not None:
         updates["goal_turn_rate_tolerance"] = args.goal_turn_rate
     problem = problem.replace(**updates)
-    params: dict[str, float | int | str] = dict(args.param)
+    params: dict[str, Any] = dict(args.param)
     if args.time_limit is not None:
         params["time_limit"] = args.time_limit
     if args.max_iterations is not None:
@@ -162,7 +162,9 @@ def _run_params(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + ".")
+    parser = argparse.ArgumentParser(
+        prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + "."
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     _add_plan_parser(sub)
     params = sub.add_parser("params", help="list every planner with its parameters and their defaults")

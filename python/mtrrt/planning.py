@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -48,7 +49,7 @@ class Result:
     path: np.ndarray
     controls: np.ndarray
     trees: tuple[Tree, ...]
-    stats: dict[str, float | int | None]
+    stats: dict[str, Any]
     params: dict[str, Any] = field(default_factory=dict)
     approximate: bool = False
     invalid_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
@@ -139,6 +140,23 @@ def default_parameters(planner: str = "mt-rrt") -> dict[str, float | int | str]:
     return dict(_core.default_parameters(planner))
 
 
+def planner_section(params: Mapping[str, Any], planner: str) -> dict[str, Any]:
+    """A problem file's `planner:` parameters for `planner`: the plain entries (for every
+    planner) updated by the entry named after the planner, e.g.
+    `{time_limit: 5, mt-rrt: {connect_radius: 20}}`."""
+    out: dict[str, Any] = {}
+    for key, value in params.items():
+        if isinstance(value, Mapping):
+            if key not in PLANNERS:
+                raise ValueError(f"planner.{key} is a section, so it must name a planner ({', '.join(PLANNERS)})")
+        else:
+            out[key] = value
+    section = params.get(planner)
+    if isinstance(section, Mapping):
+        out.update(section)
+    return out
+
+
 def plan(
     problem: Problem,
     planner: str = "mt-rrt",
@@ -164,7 +182,7 @@ def plan(
         raise ProblemError("start is not set: give it in the problem file or as --start X Y THETA")
     if problem.goal is None:
         raise ProblemError("goal is not set: give it in the problem file or as --goal X Y")
-    merged = {**problem.params, **params}
+    merged = {**planner_section(problem.params, planner), **params}
     raw = _core.plan(
         native_world(problem.map),
         native_robot(problem.robot),
