@@ -8,6 +8,7 @@
 from mtrrt.maps import MapData, MapError, load_map, load_scen
 from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan, planner_info
 from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.smoothing import smooth
 
 __all__ = [
     "PLANNERS",
@@ -25,4 +26,5 @@ __all__ = [
     "load_problem",
     "load_scen",
     "plan",
+    "smooth",
 ]

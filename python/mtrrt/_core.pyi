@@ -96,3 +96,17 @@ def propagate_pose(
 def planners() -> list[dict[str, Any]]: ...
 def default_parameters(planner: str) -> dict[str, float | int | str]: ...
 def check_parameters(planner: str, params: dict[str, float | int | str] | None = None) -> None: ...
+def smooth(
+    world: World,
+    robot: Robot,
+    path: npt.NDArray[np.float64],
+    goal: tuple[float, float],
+    goal_radius: float,
+    goal_heading: float | None = None,
+    goal_heading_tolerance: float | None = None,
+    goal_speed_tolerance: float | None = None,
+    goal_turn_rate_tolerance: float | None = None,
+    attempts: int = 60,
+    time_limit: float = 1.0,
+    seed: int = 0,
+) -> npt.NDArray[np.float64]: ...

@@ -75,6 +75,11 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--plot", metavar="FILE", help="save a Fig. 2-style PNG of the trees and path")
     p.add_argument("--json", action="store_true", help="print one JSON object with everything needed to re-check")
     p.add_argument(
+        "--smooth",
+        action="store_true",
+        help="shortcut the solved path (keeps every limit, re-checked) before reporting it",
+    )
+    p.add_argument(
         "--trajectory",
         metavar="FILE",
         help="write the time-stamped trajectory (t, x, y, theta, v, omega) as .csv or .json",
@@ -112,6 +117,10 @@ def _run_plan(args: argparse.Namespace) -> int:
     if args.max_iterations is not None:
         params["max_iterations"] = args.max_iterations
     result = plan(problem, planner=args.planner, seed=args.seed, **params)
+    if args.smooth:
+        from mtrrt.smoothing import smooth
+
+        result = smooth(problem, result, seed=args.seed)
     if args.trajectory:
         from mtrrt.trajectory import write_trajectory
 

@@ -14,6 +14,7 @@ pub mod planners;
 pub mod problem;
 pub mod robot;
 pub mod sampling;
+pub mod smooth;
 pub mod tree;
 pub mod validity;
 pub mod world;

@@ -110,7 +110,7 @@ pub struct Stats {
     pub invalid_connections: u64,
     /// Invalid connections of the rooted tree alone (the paper's measure).
     pub rooted_invalid: u64,
-    /// Extend calls of the rooted tree.
+    /// Extend calls of the rooted tree (Monte-Carlo propagations for SST and KPIECE1).
     pub extend_calls: u64,
     /// Samples drawn, uniform and heuristic.
     pub iterations: u64,

@@ -360,6 +360,97 @@ fn outcome_object(py: Python<'_>, o: Outcome) -> PyResult<PyOutcome> {
     })
 }
 
+fn goal_region(
+    goal: (f64, f64),
+    goal_radius: f64,
+    goal_heading: Option<f64>,
+    goal_heading_tolerance: Option<f64>,
+    goal_speed_tolerance: Option<f64>,
+    goal_turn_rate_tolerance: Option<f64>,
+) -> PyResult<GoalRegion> {
+    let heading = match (goal_heading, goal_heading_tolerance) {
+        (Some(h), Some(t)) => Some((h, t)),
+        (Some(h), None) => Some((h, 0.1)),
+        (None, Some(t)) => {
+            return Err(PyValueError::new_err(format!(
+                "goal_heading_tolerance given ({t}) without goal_heading"
+            )))
+        }
+        (None, None) => None,
+    };
+    Ok(GoalRegion {
+        centre: [goal.0, goal.1],
+        radius: goal_radius,
+        heading,
+        speed: goal_speed_tolerance,
+        turn_rate: goal_turn_rate_tolerance,
+    })
+}
+
+/// Shortcuts a solved path (N, 5) by re-running the control grid as a pursuit of it
+/// (`mtrrt_core::smooth`); returns the new path (M, 5), never longer, still ending in the goal.
+#[pyfunction]
+#[pyo3(signature = (world, robot, path, goal, goal_radius, goal_heading=None, goal_heading_tolerance=None, goal_speed_tolerance=None, goal_turn_rate_tolerance=None, attempts=60, time_limit=1.0, seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn smooth<'py>(
+    py: Python<'py>,
+    world: &PyWorld,
+    robot: &PyRobot,
+    path: PyReadonlyArray2<'py, f64>,
+    goal: (f64, f64),
+    goal_radius: f64,
+    goal_heading: Option<f64>,
+    goal_heading_tolerance: Option<f64>,
+    goal_speed_tolerance: Option<f64>,
+    goal_turn_rate_tolerance: Option<f64>,
+    attempts: usize,
+    time_limit: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let a = path.as_array();
+    if a.ncols() != 5 || a.nrows() == 0 {
+        return Err(PyValueError::new_err(format!(
+            "path must have shape (N >= 1, 5), got {:?}",
+            a.shape()
+        )));
+    }
+    if !time_limit.is_finite() || time_limit < 0.0 {
+        return Err(PyValueError::new_err(format!(
+            "time_limit must be a finite number >= 0, got {time_limit}"
+        )));
+    }
+    let states: Vec<State> = a
+        .rows()
+        .into_iter()
+        .map(|r| State::new(r[0], r[1], r[2], r[3], r[4]))
+        .collect();
+    let region = goal_region(
+        goal,
+        goal_radius,
+        goal_heading,
+        goal_heading_tolerance,
+        goal_speed_tolerance,
+        goal_turn_rate_tolerance,
+    )?;
+    let model = mtrrt_core::model::Unicycle {
+        limits: robot.inner.limits,
+    };
+    let w = world.inner.clone();
+    let valid = mtrrt_core::validity::WorldValidity {
+        world: &w,
+        robot: &robot.inner,
+    };
+    let options = mtrrt_core::smooth::SmoothOptions {
+        attempts,
+        time_limit,
+        seed,
+        ..Default::default()
+    };
+    let out = py
+        .allow_threads(|| mtrrt_core::smooth::shortcut(&model, &valid, &region, &states, &options));
+    Ok(states_array(py, &out))
+}
+
 /// Plans with `planner` (one of `PLANNERS`); the GIL is released while planning
 /// and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt.
 #[pyfunction]
@@ -394,23 +485,14 @@ fn plan(
             )))
         }
     };
-    let heading = match (goal_heading, goal_heading_tolerance) {
-        (Some(h), Some(t)) => Some((h, t)),
-        (Some(h), None) => Some((h, 0.1)),
-        (None, Some(t)) => {
-            return Err(PyValueError::new_err(format!(
-                "goal_heading_tolerance given ({t}) without goal_heading"
-            )))
-        }
-        (None, None) => None,
-    };
-    let region = GoalRegion {
-        centre: [goal.0, goal.1],
-        radius: goal_radius,
-        heading,
-        speed: goal_speed_tolerance,
-        turn_rate: goal_turn_rate_tolerance,
-    };
+    let region = goal_region(
+        goal,
+        goal_radius,
+        goal_heading,
+        goal_heading_tolerance,
+        goal_speed_tolerance,
+        goal_turn_rate_tolerance,
+    )?;
     let w = world.inner.clone();
     let problem = Problem::new(&w, &robot.inner, start, region).map_err(value_error)?;
     let options = Options {
@@ -537,6 +619,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(propagate, m)?)?;
     m.add_function(wrap_pyfunction!(propagate_pose, m)?)?;
+    m.add_function(wrap_pyfunction!(smooth, m)?)?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(default_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(check_parameters, m)?)?;

@@ -564,6 +564,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         out: &mut Vec<State>,
     ) -> bool {
         out.clear();
+        self.stats.extend_calls += 1;
         let window = self.model.window(from);
         let mut control = (from.v, from.omega);
         controls.columns(&window, &mut self.rng, |omega, vs| {
@@ -581,6 +582,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
             let next = self.model.propagate(&at, control.0, control.1);
             self.stats.collision_checks += 1;
             if !self.valid.arc_free(&at, &next, dt) {
+                self.stats.rooted_invalid += 1;
                 self.invalid(at.position(), next.position());
                 return false;
             }

@@ -1,0 +1,58 @@
+"""Optional post-processing: shortcut a solved path into one worth driving (the core's
+`smooth`: the control grid re-run as a pursuit of the path, every step checked)."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from mtrrt import _core
+from mtrrt.planning import Result, native_robot, native_world
+from mtrrt.problem import Problem
+
+
+def turn_variation(path: np.ndarray) -> float:
+    """Summed |delta omega| between consecutive segments: how much a path wiggles."""
+    omega = np.asarray(path, dtype=np.float64)[1:, 4]
+    return float(np.abs(np.diff(omega)).sum()) if len(omega) > 1 else 0.0
+
+
+def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: float = 1.0, seed: int = 0) -> Result:
+    """A copy of `result` with a shorter path that keeps every limit and stays collision-free.
+
+    Unsolved results come back unchanged. `stats` gains `raw_length`, `raw_turn_variation`,
+    `turn_variation` and `smoothing_time_s`; `trajectory_length` is the new length.
+    """
+    if not result.solved or problem.goal is None:
+        return result
+    if isinstance(attempts, bool) or not isinstance(attempts, int) or attempts < 0:
+        raise ValueError(f"attempts must be a whole number >= 0, got {attempts!r}")
+    t0 = time.perf_counter()
+    path = _core.smooth(
+        native_world(problem.map),
+        native_robot(problem.robot),
+        np.ascontiguousarray(result.path, dtype=np.float64),
+        (problem.goal[0], problem.goal[1]),
+        problem.goal_radius,
+        goal_heading=problem.goal_heading,
+        goal_heading_tolerance=problem.goal_heading_tolerance,
+        goal_speed_tolerance=problem.goal_speed_tolerance,
+        goal_turn_rate_tolerance=problem.goal_turn_rate_tolerance,
+        attempts=attempts,
+        time_limit=float(time_limit),
+        seed=seed,
+    )
+    elapsed = time.perf_counter() - t0
+    dt = problem.robot.dt
+    controls = np.column_stack([path[1:, 3], path[1:, 4], np.full(len(path) - 1, dt)])
+    stats = dict(result.stats)
+    stats.update(
+        raw_length=result.stats["trajectory_length"],
+        raw_turn_variation=turn_variation(result.path),
+        trajectory_length=float(np.abs(controls[:, 0]).sum() * dt),
+        turn_variation=turn_variation(path),
+        smoothing_time_s=elapsed,
+    )
+    return dataclasses.replace(result, path=path, controls=controls, stats=stats)
