@@ -19,7 +19,7 @@ def main() -> None:
     ap.add_argument("--planners", nargs="+", default=["rrt", "b2u-rrt", "mt-rrt"])
     ap.add_argument("--seeds", type=int, default=20)
     args = ap.parse_args()
-    print("| problem | planner | length before | after | change | Σ|Δω| before | after | smoothing time / planning time |")
+    print("| problem | planner | length before | after | change | Σ|Δω| before | after | smoothing / planning time |")
     print("|:--|:--|--:|--:|--:|--:|--:|--:|")
     for path in args.problems:
         problem = mtrrt.load_problem(path)
