@@ -103,7 +103,10 @@ pub fn shortcut<P: Propagator, V: Validity>(
         let mut k = i;
         let mut reached = false;
         let mut travelled = 0.0;
-        for _ in 0..max_steps {
+        for step in 0..max_steps {
+            if step % 32 == 31 && Instant::now() >= deadline {
+                break;
+            }
             // The first path point beyond the lookahead, never going back.
             while k + 1 < best.len() && {
                 let p = best[k];
@@ -116,19 +119,26 @@ pub fn shortcut<P: Propagator, V: Validity>(
             } else {
                 best[k].position()
             };
-            ranked(
-                model,
-                &mut grid,
-                &mut rng,
-                &at,
-                target,
-                &weights,
-                &mut candidates,
-            );
-            let next = candidates
-                .iter()
-                .map(|c| c.1)
-                .find(|c| valid.arc_free(&at, c, dt));
+            // The cheapest control first; the others in cost order only when it collides.
+            let first = cheapest(model, &mut grid, &mut rng, &at, target, &weights);
+            let next = if valid.arc_free(&at, &first, dt) {
+                Some(first)
+            } else {
+                ranked(
+                    model,
+                    &mut grid,
+                    &mut rng,
+                    &at,
+                    target,
+                    &weights,
+                    &mut candidates,
+                );
+                candidates
+                    .iter()
+                    .skip(1)
+                    .map(|c| c.1)
+                    .find(|c| valid.arc_free(&at, c, dt))
+            };
             let Some(next) = next else { break };
             travelled += next.v.abs() * dt;
             if travelled >= old {

@@ -435,23 +435,19 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         let near = tree.state(near_id);
         self.stats.extend_calls += 1;
         let dt = self.model.dt();
-        let mut found = None;
-        let mut first = None;
-        if self.extend_checks <= 1 {
-            let new = cheapest(
-                &self.model,
-                &mut self.grid,
-                &mut self.rng,
-                &near,
-                target,
-                &self.weights,
-            );
-            self.stats.collision_checks += 1;
-            first = Some(new);
-            if self.valid.arc_free(&near, &new, dt) {
-                found = Some(new);
-            }
-        } else {
+        // The cheapest candidate first (the paper's Extend); the next ones in cost order
+        // only when it collides and `extend_checks` allows.
+        let first = cheapest(
+            &self.model,
+            &mut self.grid,
+            &mut self.rng,
+            &near,
+            target,
+            &self.weights,
+        );
+        self.stats.collision_checks += 1;
+        let mut found = self.valid.arc_free(&near, &first, dt).then_some(first);
+        if found.is_none() && self.extend_checks > 1 {
             let mut ranked = std::mem::take(&mut self.ranked);
             crate::extend::ranked(
                 &self.model,
@@ -462,8 +458,8 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 &self.weights,
                 &mut ranked,
             );
-            for (_, cand) in ranked.iter().take(self.extend_checks) {
-                first.get_or_insert(*cand);
+            // ranked[0] is `first` (same costs, same tie order).
+            for (_, cand) in ranked.iter().skip(1).take(self.extend_checks - 1) {
                 self.stats.collision_checks += 1;
                 if self.valid.arc_free(&near, cand, dt) {
                     found = Some(*cand);
@@ -476,8 +472,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             Some(new) => Some(self.add_node(tree, new, near_id)),
             None => {
                 self.stats.rooted_invalid += 1;
-                let to = first.map_or(near.position(), |s| s.position());
-                self.invalid(near.position(), to);
+                self.invalid(near.position(), first.position());
                 let f = &mut tree.failures[near_id as usize];
                 *f = f.saturating_add(1);
                 if self.retire_after > 0 && *f >= self.retire_after {
