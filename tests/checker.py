@@ -296,8 +296,13 @@ def check_path(
     goal_radius: float,
     goal_heading: float | None = None,
     goal_heading_tolerance: float | None = None,
+    goal_speed_tolerance: float | None = None,
+    goal_turn_rate_tolerance: float | None = None,
 ) -> list[str]:
-    """Every way `path` (N, 5) driven by `controls` (N-1, 3) breaks the problem; [] if valid."""
+    """Every way `path` (N, 5) driven by `controls` (N-1, 3) breaks the problem; [] if valid.
+
+    `start` may be (x, y, theta) or the full state (x, y, theta, v, omega); with v and omega
+    they must match path[0]'s too. The goal tolerances bound the final state's |v| and |omega|."""
     path = np.asarray(path, dtype=np.float64)
     controls = np.asarray(controls, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 5 or len(path) < 1:
@@ -310,6 +315,8 @@ def check_path(
     s = np.asarray(start, dtype=np.float64)
     if np.max(np.abs(path[0, :2] - s[:2])) > START_TOL or abs(wrap_angle(path[0, 2] - s[2])) > START_TOL:
         messages.append(f"path[0] {_fmt(path[0, :3])} does not equal start {_fmt(s)}")
+    if len(s) == 5 and np.max(np.abs(path[0, 3:] - s[3:])) > START_TOL:
+        messages.append(f"path[0] (v, omega) = {_fmt(path[0, 3:])} does not equal the start's {_fmt(s[3:])}")
     messages += _limit_messages(robot, path[:1, 3], path[:1, 4], ["path[0]"])
     m = len(controls)
     if m:
@@ -344,6 +351,12 @@ def check_path(
                 f"goal: final heading {path[-1, 2]:.6g} is {err:.6g} from goal_heading "
                 f"{goal_heading:g}, more than the tolerance {goal_heading_tolerance}"
             )
+    for name, tol, value in (
+        ("speed |v|", goal_speed_tolerance, path[-1, 3]),
+        ("turn rate |omega|", goal_turn_rate_tolerance, path[-1, 4]),
+    ):
+        if tol is not None and abs(float(value)) > tol + SLACK:
+            messages.append(f"goal: final {name} = {abs(float(value)):.6g} exceeds the tolerance {tol:g}")
     return messages
 
 

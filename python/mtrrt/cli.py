@@ -75,6 +75,11 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--plot", metavar="FILE", help="save a Fig. 2-style PNG of the trees and path")
     p.add_argument("--json", action="store_true", help="print one JSON object with everything needed to re-check")
     p.add_argument(
+        "--animate",
+        metavar="FILE",
+        help="write a tree-growth animation (.gif, or .mp4 with ffmpeg); records invalid connections",
+    )
+    p.add_argument(
         "--smooth",
         action="store_true",
         help="shortcut the solved path (keeps every limit, re-checked) before reporting it",
@@ -116,7 +121,13 @@ def _run_plan(args: argparse.Namespace) -> int:
         params["time_limit"] = args.time_limit
     if args.max_iterations is not None:
         params["max_iterations"] = args.max_iterations
+    if args.animate:
+        params["record_invalid"] = True
     result = plan(problem, planner=args.planner, seed=args.seed, **params)
+    if args.animate:
+        from mtrrt.animation import animate
+
+        animate(problem, result, args.animate)
     if args.smooth:
         from mtrrt.smoothing import smooth
 
@@ -154,6 +165,8 @@ def _run_plan(args: argparse.Namespace) -> int:
             print(f"  plot written to {args.plot}")
         if args.trajectory:
             print(f"  trajectory written to {args.trajectory}")
+        if args.animate:
+            print(f"  animation written to {args.animate}")
     return 0 if result.solved else 1
 
 

@@ -8,7 +8,9 @@
 //! it is the cheapest within `pruning_radius` of its witness, and the node it beats
 //! turns inactive; inactive leaves are pruned. Cost is arc length Σ|v|·dt. It keeps
 //! improving until a budget ends; the first solution's time and every improvement
-//! are recorded. Witnesses and BestNear use (x, y).
+//! are recorded. BestNear uses (x, y); witnesses live in a state metric that also
+//! weighs heading and speed (one step's reach per radian, and per the speed range), so
+//! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
 
 use super::{PlannerInfo, Search, BUDGETS};
 use crate::controls::RandomControls;
@@ -16,7 +18,9 @@ use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
 use crate::robot::State;
-use crate::tree::{KinoTree, PointIndex, NO_PARENT};
+use crate::tree::{KinoTree, NO_PARENT};
+use kiddo::float::kdtree::KdTree;
+use kiddo::SquaredEuclidean;
 use crate::validity::Validity;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -68,9 +72,15 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut cost = vec![0.0f64];
     let mut children = vec![0u32];
     let mut active = vec![true];
-    let mut witnesses = PointIndex::new();
+    let limits = search.problem.robot.limits;
+    let speed_scale = reach / (limits.v_max - limits.v_min).max(f64::MIN_POSITIVE);
+    let key = |s: &State| {
+        let (sn, cs) = s.theta.sin_cos();
+        [s.x, s.y, reach * cs, reach * sn, speed_scale * s.v]
+    };
+    let mut witnesses: KdTree<f64, u64, 5, 32, u32> = KdTree::new();
     let mut representative: Vec<u32> = vec![0];
-    witnesses.insert(search.problem.start.position(), 0);
+    witnesses.add(&key(&search.problem.start), 0);
     let mut best: Option<(u32, f64)> = search.in_goal(&search.problem.start).then_some((0, 0.0));
     if best.is_some() {
         search.stats.solution_time_s = Some(search.elapsed());
@@ -99,17 +109,15 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             continue; // cannot improve on the solution in hand
         }
         // Witness test.
-        let q = end.position();
-        let witness = match witnesses.nearest_site(q) {
-            Some((d2, site)) if d2.sqrt() <= pruning => {
-                witnesses.site_nodes(site).next().expect("a witness")
-            }
-            _ => {
-                let w = representative.len() as u32;
-                witnesses.insert(q, w);
-                representative.push(NO_PARENT);
-                w
-            }
+        let q = key(&end);
+        let nn = witnesses.nearest_one::<SquaredEuclidean>(&q);
+        let witness = if nn.distance.sqrt() <= pruning {
+            nn.item as u32
+        } else {
+            let w = representative.len() as u32;
+            witnesses.add(&q, u64::from(w));
+            representative.push(NO_PARENT);
+            w
         };
         let rep = representative[witness as usize];
         if rep != NO_PARENT && cost[rep as usize] <= new_cost {
