@@ -80,7 +80,31 @@ def test_package_copies_match_the_repository() -> None:
     for name in ("room", "clutter", "maze"):
         for suffix in (".png", ".problem.yaml"):
             assert (data / "maps" / f"{name}{suffix}").read_bytes() == (root / "maps" / f"{name}{suffix}").read_bytes()
-    assert (data / "benches" / "paper.yaml").read_bytes() == (root / "benches" / "paper.yaml").read_bytes()
+    for suite in ("paper", "hard"):
+        assert (data / "benches" / f"{suite}.yaml").read_bytes() == (root / "benches" / f"{suite}.yaml").read_bytes()
+
+
+def test_package_copies_of_the_hard_suite_match_the_repository() -> None:
+    # Everything the hard suite's problems need is shipped (the .scen files only feed the generator).
+    import mtrrt.problem
+
+    shipped = Path(mtrrt.problem.__file__).resolve().parent / "data" / "maps" / "hard"
+    repo = Path(__file__).resolve().parent.parent / "maps" / "hard"
+    expected = sorted(p.name for p in repo.iterdir() if not p.name.endswith(".scen"))
+    assert sorted(p.name for p in shipped.iterdir()) == expected
+    for name in expected:
+        assert (shipped / name).read_bytes() == (repo / name).read_bytes(), name
+
+
+def test_packaged_hard_suite_resolves_its_problems() -> None:
+    import mtrrt.problem
+    from mtrrt.bench.suite import load_suite
+
+    suite = load_suite(Path(mtrrt.problem.__file__).resolve().parent / "data" / "benches" / "hard.yaml")
+    assert all(m.path.is_file() and "data" in m.path.parts for m in suite.maps)
+    for spec in suite.maps:
+        problem = load_problem(spec.path)
+        assert problem.start is not None and Path(problem.map.source).parent == spec.path.parent
 
 
 def test_bare_bundled_name_loads_the_package_copy(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -1,15 +1,20 @@
 // OMPL's control planners (KPIECE1, RRT, SST) on an mtrrt problem exported by export.py.
 //
 //   driver PROBLEM.txt --planner KPIECE1|RRT|SST --seed N [--time-limit S] [--runs K]
-//          [--cell C] [--selection R] [--pruning R] [--min-steps 1] [--max-steps 10] [--quiet]
+//          [--cell C] [--selection R] [--pruning R] [--min-steps 1] [--max-steps 10]
+//          [--clock cpu|wall]
 //
 // Prints one line per run, `key=value` fields:
-//   planner seed solved exact approximate time_s length cost [final_cost budget_s] states cell ...
-// time_s is the time to the first exact solution (SST keeps optimising until the budget;
-// final_cost is its best cost then). length = sum |v| dt along the returned path,
-// re-propagated step by step; cost = the path's cost under the objective (xy chord length).
+//   planner seed solved exact approximate time_s wall_s clock length cost final_length final_cost budget_s
+//   checked states cell selection pruning status problem
+// time_s (the solving thread's CPU time, or wall time with --clock wall; wall_s always wall),
+// length and cost belong to the first exact solution; SST keeps optimising until the
+// budget, final_length and final_cost are its best path's then. length = sum |v| dt along a path,
+// re-propagated step by step; cost = the path's cost under SST's objective, the same travel
+// (an odometer carried in the state).
 //
-// Model (the same as mtrrt's): state (x, y, theta, v, omega) in SE(2) x R^2, control
+// Model (the same as mtrrt's): state (x, y, theta, v, omega) in SE(2) x R^2, plus an odometer
+// s (distance travelled, a third subspace of weight 0: no part of distances), control
 // (a_v, a_omega) in [-a_v, a_v] x [-a_omega, a_omega]. One propagation step of dt sets
 // v' = clamp(v + a_v dt, v_min, v_max), omega' = clamp(omega + a_omega dt, +-omega_max), then
 // drives the exact arc of constant (v', omega') for dt. A control is held 1..10 steps.
@@ -33,6 +38,9 @@
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <pthread.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -208,6 +216,9 @@ const SE2 &pose(const ob::State *s) { return *s->as<ob::CompoundState>()->as<SE2
 SE2 &pose(ob::State *s) { return *s->as<ob::CompoundState>()->as<SE2>(0); }
 const RV &vel(const ob::State *s) { return *s->as<ob::CompoundState>()->as<RV>(1); }
 RV &vel(ob::State *s) { return *s->as<ob::CompoundState>()->as<RV>(1); }
+double odometer(const ob::State *s) { return (*s->as<ob::CompoundState>()->as<RV>(2))[0]; }
+void set_odometer(ob::State *s, double v) { (*s->as<ob::CompoundState>()->as<RV>(2))[0] = v; }
+constexpr double kMaxOdometer = 1e12;
 
 // Exact unicycle arc under constant (v, w) for time t (chord form, stable for w -> 0).
 void arc(double x, double y, double th, double v, double w, double t, double &nx, double &ny, double &nth) {
@@ -243,6 +254,7 @@ public:
         o.setYaw(wrap(nth));
         vel(out)[0] = ok ? v : kNone;  // an invalid step: the validity checker rejects NaN
         vel(out)[1] = w;
+        set_odometer(out, odometer(s) + std::abs(v) * duration);
     }
     bool canPropagateBackward() const override { return false; }
 
@@ -279,6 +291,7 @@ public:
         double wt = std::isnan(p_.turn_tol) ? p_.omega_max : std::min(p_.turn_tol, p_.omega_max);
         vel(s)[0] = rng_.uniformReal(std::max(p_.v_min, -vt), std::min(p_.v_max, vt));
         vel(s)[1] = rng_.uniformReal(-wt, wt);
+        set_odometer(s, 0.0);
     }
     unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned int>::max(); }
 
@@ -302,16 +315,45 @@ private:
     double cell_;
 };
 
-// SST's objective: the xy chord length between consecutive tree states.
-class ChordLength : public ob::OptimizationObjective {
+// SST's objective: distance travelled, sum |v| dt, exact from the odometer (OMPL 1.5's SST
+// costs a motion from its two end states only).
+class Travel : public ob::OptimizationObjective {
 public:
-    explicit ChordLength(const ob::SpaceInformationPtr &si) : ob::OptimizationObjective(si) {
-        description_ = "xy chord length";
+    explicit Travel(const ob::SpaceInformationPtr &si) : ob::OptimizationObjective(si) {
+        description_ = "distance travelled";
     }
     ob::Cost stateCost(const ob::State *) const override { return identityCost(); }
     ob::Cost motionCost(const ob::State *a, const ob::State *b) const override {
-        return ob::Cost(std::hypot(pose(a).getX() - pose(b).getX(), pose(a).getY() - pose(b).getY()));
+        return ob::Cost(odometer(b) - odometer(a));
     }
+};
+
+// Seconds since construction on the calling thread's CPU clock (or the wall clock).
+class Clock {
+public:
+    explicit Clock(bool wall) : wall_(wall), wall0_(std::chrono::steady_clock::now()) {
+        if (pthread_getcpuclockid(pthread_self(), &cpu_) != 0) fail("no thread CPU clock");
+        cpu0_ = cpu_now();
+    }
+    double seconds() const { return wall_ ? wall_seconds() : cpu_now() - cpu0_; }
+    double wall_seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+    }
+    // Terminates once seconds() reaches `limit` (measured from construction).
+    ob::PlannerTerminationCondition budget(double limit) const {
+        return ob::PlannerTerminationCondition([this, limit] { return seconds() >= limit; }, 0.001);
+    }
+
+private:
+    double cpu_now() const {
+        timespec ts{};
+        clock_gettime(cpu_, &ts);
+        return ts.tv_sec + 1e-9 * ts.tv_nsec;
+    }
+    bool wall_;
+    clockid_t cpu_{};
+    double cpu0_ = 0;
+    std::chrono::steady_clock::time_point wall0_;
 };
 
 struct Options {
@@ -319,7 +361,7 @@ struct Options {
     unsigned long seed = 1;
     int runs = 1, min_steps = 1, max_steps = 10;
     double time_limit = 2.0, cell = 0, selection = 0, pruning = 0;
-    bool quiet = false;
+    bool wall_clock = false;
 };
 
 Options parse(int argc, char **argv) {
@@ -339,7 +381,11 @@ Options parse(int argc, char **argv) {
         else if (a == "--pruning") o.pruning = std::stod(next());
         else if (a == "--min-steps") o.min_steps = std::stoi(next());
         else if (a == "--max-steps") o.max_steps = std::stoi(next());
-        else if (a == "--quiet") o.quiet = true;
+        else if (a == "--clock") {
+            std::string c = next();
+            if (c != "cpu" && c != "wall") fail("--clock must be cpu or wall");
+            o.wall_clock = c == "wall";
+        }
         else if (!a.empty() && a[0] == '-') fail("unknown option " + a);
         else o.problem = a;
     }
@@ -369,7 +415,7 @@ double path_length(const oc::SpaceInformationPtr &si, const oc::PathControl &pat
     return length;
 }
 
-double chord_cost(const ob::OptimizationObjective &objective, const oc::PathControl &path) {
+double path_cost(const ob::OptimizationObjective &objective, const oc::PathControl &path) {
     double c = 0;
     for (size_t i = 0; i + 1 < path.getStateCount(); ++i)
         c += objective.motionCost(path.getState(i), path.getState(i + 1)).value();
@@ -409,6 +455,9 @@ int main(int argc, char **argv) {
         auto space = std::make_shared<ob::CompoundStateSpace>();
         space->addSubspace(se2, 1.0);
         space->addSubspace(vw, p.dt);  // a speed difference counts as one step's travel
+        auto odo = std::make_shared<ob::RealVectorStateSpace>(1);
+        odo->setBounds(0.0, kMaxOdometer);
+        space->addSubspace(odo, 0.0);
         space->registerDefaultProjection(std::make_shared<XYProjection>(space.get(), cell));
 
         auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, 2);
@@ -434,10 +483,11 @@ int main(int argc, char **argv) {
         pose(start.get()).setYaw(wrap(p.start[2]));
         vel(start.get())[0] = p.start[3];
         vel(start.get())[1] = p.start[4];
+        set_odometer(start.get(), 0.0);
         ss.addStartState(start);
         auto goal = std::make_shared<Goal>(si, p);
         ss.setGoal(goal);
-        auto objective = std::make_shared<ChordLength>(si);
+        auto objective = std::make_shared<Travel>(si);
         ss.setOptimizationObjective(objective);
 
         ob::PlannerPtr planner;
@@ -457,49 +507,53 @@ int main(int argc, char **argv) {
         // its first solution "sufficiently short", so it returns then). Phase 2, SST only:
         // keep optimising for the rest of the budget.
         objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-        auto t0 = std::chrono::steady_clock::now();
-        auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-        ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(opt.time_limit));
-        double first = elapsed();
+        // The budget and the times are the solving thread's CPU time by default (the
+        // machine may be shared; OMPL's control planners are single-threaded), checked
+        // every millisecond from OMPL's terminator thread; `--clock wall` uses wall time.
+        const Clock clock(opt.wall_clock);
+        ob::PlannerStatus status = planner->solve(clock.budget(opt.time_limit));
+        double first = clock.seconds(), first_wall = clock.wall_seconds();
         const auto pdef = ss.getProblemDefinition();
         bool exact = pdef->hasExactSolution();
         bool approximate = !exact && pdef->hasApproximateSolution();
-        double final_cost = NAN;
+        double final_cost = NAN, final_length = NAN;
         if (opt.planner == "SST" && exact) {
             objective->setCostThreshold(ob::Cost(0.0));
-            double rest = opt.time_limit - first;
-            if (rest > 0) planner->solve(ob::timedPlannerTerminationCondition(rest));
+            if (first < opt.time_limit) planner->solve(clock.budget(opt.time_limit));
         }
         double length = NAN, cost = NAN;
         bool checked = false;
         if (exact) {
-            // pdef keeps every path the planner added; SST adds one per solve() that improved.
-            // The first exact one is the first solution, the cheapest the final one.
-            const oc::PathControl *best = nullptr;
-            double best_cost = std::numeric_limits<double>::infinity();
+            // pdef keeps every exact path the planner added; SST adds one per solve() that
+            // improved on the last, so the costliest is the first solution, the cheapest the final.
+            const oc::PathControl *first_path = nullptr, *best_path = nullptr;
+            double worst = -1, best = std::numeric_limits<double>::infinity();
             for (const auto &sol : pdef->getSolutions()) {
                 if (sol.approximate_) continue;
-                const auto &path = static_cast<const oc::PathControl &>(*sol.path_);
-                double c = chord_cost(*objective, path);
-                if (std::isnan(cost) || (opt.planner == "SST" && c > cost)) cost = c;  // SST: the worst = first
-                if (c < best_cost) {
-                    best_cost = c;
-                    best = &path;
-                }
+                const auto *path = static_cast<const oc::PathControl *>(sol.path_.get());
+                double c = path_cost(*objective, *path);
+                if (c > worst) worst = c, first_path = path;
+                if (c < best) best = c, best_path = path;
             }
-            length = path_length(si, *best, *goal, checked);
-            if (opt.planner == "SST") final_cost = best_cost;
+            bool ok_first = false, ok_best = false;
+            length = path_length(si, *first_path, *goal, ok_first);
+            cost = worst;
+            double best_length = path_length(si, *best_path, *goal, ok_best);
+            checked = ok_first && ok_best;
+            if (opt.planner == "SST") final_cost = best, final_length = best_length;
         }
+        std::string status_text = status.asString();
+        std::replace(status_text.begin(), status_text.end(), ' ', '_');
         ob::PlannerData pd(si);
         planner->getPlannerData(pd);
         std::printf(
-            "planner=%s seed=%lu run=%d solved=%d exact=%d approximate=%d time_s=%.6f length=%.6g cost=%.6g "
-            "final_cost=%.6g budget_s=%.3f checked=%d states=%u cell=%.6g selection=%.6g pruning=%.6g "
+            "planner=%s seed=%lu run=%d solved=%d exact=%d approximate=%d time_s=%.6f wall_s=%.6f clock=%s length=%.6g cost=%.6g "
+            "final_length=%.6g final_cost=%.6g budget_s=%.3f checked=%d states=%u cell=%.6g selection=%.6g pruning=%.6g "
             "status=%s problem=%s\n",
             opt.planner.c_str(), opt.seed, run, exact ? 1 : 0, exact ? 1 : 0, approximate ? 1 : 0,
-            first, length, cost, final_cost, opt.time_limit, checked ? 1 : 0,
+            first, first_wall, opt.wall_clock ? "wall" : "cpu", length, cost, final_length, final_cost, opt.time_limit, checked ? 1 : 0,
             pd.numVertices(), opt.planner == "KPIECE1" ? cell : NAN, opt.planner == "SST" ? selection : NAN,
-            opt.planner == "SST" ? pruning : NAN, status.asString().c_str(), p.name.c_str());
+            opt.planner == "SST" ? pruning : NAN, status_text.c_str(), p.name.c_str());
         std::fflush(stdout);
     }
     return 0;

@@ -1,0 +1,176 @@
+"""Run the C++ OMPL driver on every problem of a suite and write a Markdown table.
+
+    python benches/ompl_cpp/run.py benches/hard.yaml [--variant disk] [--runs 20]
+        [--time-limit S] [--planners KPIECE1 RRT SST] [--out FILE] [--work DIR]
+
+For each problem of the suite: export it (export.py), run `driver` once per planner and
+seed (seeds 1..runs, one process each, so every run is seeded by itself), keep the raw
+lines in FILE.csv and write FILE (default docs/results/ompl-cpp-<suite>[-<variant>].md): per
+problem and planner the success rate, the median time to the first solution (solved runs;
+and over all runs, counting a failure as the budget), the median path length (sum |v| dt),
+and for SST the median final cost at the budget. `--variant disk` runs NAME-disk.problem.yaml
+in place of each NAME.problem.yaml (the dynamics suite's OMPL variants).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime
+import platform
+import shlex
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+sys.path.insert(0, str(HERE))
+
+from export import export  # noqa: E402  (a sibling script, not a package)
+
+PLANNERS = ("KPIECE1", "RRT", "SST")
+FIELDS = (
+    "problem",
+    "planner",
+    "seed",
+    "solved",
+    "approximate",
+    "time_s",
+    "wall_s",
+    "clock",
+    "length",
+    "cost",
+    "final_length",
+    "final_cost",
+    "checked",
+    "states",
+)
+
+
+def suite_problems(suite: Path, variant: str | None) -> tuple[str, list[Path], float | None]:
+    """The suite's name, its problem (or map) paths, resolved like mtrrt's suites, and its time limit."""
+    doc = yaml.safe_load(suite.read_text(encoding="utf-8"))
+    paths = []
+    for entry in doc["maps"]:
+        key = entry["path"] if isinstance(entry, dict) else entry
+        p = Path(key)
+        if not p.is_absolute():
+            p = next((r / p for r in (suite.parent, suite.parent.parent) if (r / p).exists()), suite.parent / p)
+        if variant:
+            p = p.with_name(p.name.replace(".problem.yaml", f"-{variant}.problem.yaml"))
+        paths.append(p.resolve())
+    limit = (doc.get("peers") or {}).get("params", {}).get("time_limit") or (doc.get("params") or {}).get("time_limit")
+    return str(doc.get("name", suite.stem)), paths, limit
+
+
+def parse_line(line: str) -> dict[str, str]:
+    return dict(item.split("=", 1) for item in line.split())
+
+
+def _median(values: list[float]) -> float | None:
+    return statistics.median(values) if values else None
+
+
+def _fmt(x: float | None, digits: int = 3) -> str:
+    return "–" if x is None else f"{x:.{digits}g}" if abs(x) >= 1 else f"{x:.{digits}f}"
+
+
+def table(rows: list[dict[str, str]], budget: float) -> list[str]:
+    out = [
+        "| problem | planner | solved | median time (solved) s | median time (all) s | median length | "
+        "SST final cost | KPIECE1 cell |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    problems = list(dict.fromkeys(r["problem"] for r in rows))
+    for prob in problems:
+        for planner in PLANNERS:
+            runs = [r for r in rows if r["problem"] == prob and r["planner"] == planner]
+            if not runs:
+                continue
+            solved = [r for r in runs if r["solved"] == "1"]
+            t_solved = _median([float(r["time_s"]) for r in solved])
+            t_all = _median([float(r["time_s"]) if r["solved"] == "1" else budget for r in runs])
+            length = _median([float(r["length"]) for r in solved])
+            final = _median([float(r["final_cost"]) for r in solved]) if planner == "SST" else None
+            cell = runs[0].get("cell", "nan")
+            out.append(
+                f"| {prob} | {planner} | {len(solved)}/{len(runs)} | {_fmt(t_solved)} | {_fmt(t_all)} | "
+                f"{_fmt(length, 4)} | {_fmt(final, 4) if planner == 'SST' else ''} | "
+                f"{cell if planner == 'KPIECE1' else ''} |"
+            )
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("suite", type=Path)
+    parser.add_argument("--variant", help="run NAME-VARIANT.problem.yaml instead (e.g. disk)")
+    parser.add_argument("--runs", type=int, default=20, help="seeds 1..RUNS per planner (default 20)")
+    parser.add_argument("--time-limit", type=float, help="seconds per run (default: the suite's peers time_limit)")
+    parser.add_argument("--planners", nargs="+", default=list(PLANNERS), choices=PLANNERS)
+    parser.add_argument("--driver", type=Path, default=HERE / "driver")
+    parser.add_argument("--work", type=Path, default=Path("/tmp/mtrrt-ompl-cpp"), help="where exports go")
+    parser.add_argument("--out", type=Path, help="the Markdown file (default docs/results/ompl-cpp-<suite>.md)")
+    parser.add_argument("--driver-args", default="", help="extra driver options, e.g. '--cell 20'")
+    args = parser.parse_args(argv)
+
+    if not args.driver.exists():
+        raise SystemExit(f"{args.driver} not built: run `make -C {HERE}`")
+    name, problems, suite_limit = suite_problems(args.suite, args.variant)
+    budget = args.time_limit or float(suite_limit or 10.0)
+    label = f"{name}-{args.variant}" if args.variant else name
+    out = args.out or ROOT / "docs" / "results" / f"ompl-cpp-{label}.md"
+    extra = shlex.split(args.driver_args)
+    rows: list[dict[str, str]] = []
+    for path in problems:
+        header = export(path, args.work / label / path.name.removesuffix(".problem.yaml"))
+        for planner in args.planners:
+            for seed in range(1, args.runs + 1):
+                cmd = [str(args.driver), str(header), "--planner", planner, "--seed", str(seed)]
+                cmd += ["--time-limit", str(budget), *extra]
+                line = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip()
+                row = parse_line(line)
+                if row["solved"] == "1" and row["checked"] != "1":
+                    raise SystemExit(f"{' '.join(cmd)}: the returned path failed the re-propagation check")
+                rows.append(row)
+                print(f"{row['problem']} {planner} seed {seed}: solved={row['solved']} {row['time_s']} s", flush=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with out.with_suffix(".csv").open("w", newline="", encoding="utf-8") as f:
+        writer = csv.DictWriter(f, fieldnames=[*FIELDS, "cell", "selection", "pruning"], extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    cmdline = " ".join(["python", "benches/ompl_cpp/run.py", *(argv if argv is not None else sys.argv[1:])])
+    lines = [
+        f"# OMPL control planners in C++ on the `{label}` suite",
+        "",
+        f"`{cmdline}` on {datetime.date.today().isoformat()} ({platform.machine()}, OMPL "
+        f"{_ompl_version()}, `benches/ompl_cpp/driver.cpp`), {args.runs} seeds per planner, a budget of "
+        f"{budget:g} s of CPU time per run. Time = the solving thread's CPU time to the first exact solution "
+        "(the machine is shared, so wall time would measure the neighbours; the CSV has both); a failed "
+        "run counts as the "
+        "budget in the 'all' median. Length = sum of |v| dt along the returned path (re-propagated). "
+        "SST keeps optimising until the budget: its final cost is the best xy chord length by then. "
+        "KPIECE1 projects on (x, y) with square cells of the size shown (map units). Raw runs: "
+        f"`{out.with_suffix('.csv').name}`.",
+        "",
+        *table(rows, budget),
+        "",
+    ]
+    out.write_text("\n".join(lines), encoding="utf-8")
+    print(out)
+    return 0
+
+
+def _ompl_version() -> str:
+    try:
+        return subprocess.run(["pkg-config", "--modversion", "ompl"], capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return "?"
+
+
+if __name__ == "__main__":
+    sys.exit(main())
