@@ -497,7 +497,8 @@ def main(argv: list[str] | None = None) -> None:
         (OUT / f"{spec.name}.problem.yaml").write_text(text, encoding="utf-8")
         print(f"{spec.name}: geodesic {proof.geodesic:.2f}", flush=True)
     PACKAGE_COPY.mkdir(parents=True, exist_ok=True)
-    shipped = [n for _, n in COPIED if not n.endswith(".scen")] + [s.map for s in PROBLEMS if s.query == "maze"]
+    shipped = [n for _, n in COPIED if not n.endswith(".scen")] + [n for _, n, _, _ in CROPPED]
+    shipped += [s.map for s in PROBLEMS if s.query == "maze"]
     shipped += [f"{s.name}.problem.yaml" for s in PROBLEMS] + list(SHIPPED_EXTRA)
     for stale in sorted(set(p.name for p in PACKAGE_COPY.iterdir()) - set(shipped)):
         (PACKAGE_COPY / stale).unlink()

@@ -175,23 +175,27 @@ def test_door_is_approached_at_speed() -> None:
     assert data["start"][3] == 0.4
 
 
-@pytest.mark.parametrize("variant", ["", "-disk"])
-@pytest.mark.parametrize("name", SCENES)
-def test_dynamics_problems_load(name: str, variant: str) -> None:
-    """Fails until load_problem takes the full-state fields (the lead's change): then it passes as is."""
-    path = DYNAMICS / f"{name}{variant}.problem.yaml"
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    try:
-        problem = load_problem(path)
-    except ValueError as exc:
+def test_dynamics_problems_load() -> None:
+    """Fails until load_problem takes the full-state fields (the lead's change); then it passes as is."""
+    failures = []
+    for name in SCENES:
+        for variant in ("", "-disk"):
+            path = DYNAMICS / f"{name}{variant}.problem.yaml"
+            data = yaml.safe_load(path.read_text(encoding="utf-8"))
+            try:
+                problem = load_problem(path)
+            except ValueError as exc:
+                failures.append(f"{path.name}: {exc}")
+                continue
+            assert problem.start is not None
+            start = tuple(problem.start)
+            assert start[:3] == tuple(data["start"][:3]) and (len(start) == 3 or start == tuple(data["start"]))
+            for field in FULL_STATE_FIELDS:
+                assert getattr(problem, field) == data[field], f"{path.name}: {field}"
+            _free(problem, heading=float(data["goal_heading"]))
+    if failures:
         pytest.fail(
-            f"{path.name} does not load yet: {exc}. It needs the full-state problem fields "
-            f"(start: [x, y, theta, v, omega], {', '.join(FULL_STATE_FIELDS)}).",
+            f"{len(failures)} dynamics problems do not load yet; they need the full-state problem fields "
+            f"(start: [x, y, theta, v, omega], {', '.join(FULL_STATE_FIELDS)}):\n" + "\n".join(failures),
             pytrace=False,
         )
-    assert problem.start is not None
-    start = tuple(problem.start)
-    assert start[:3] == tuple(data["start"][:3]) and (len(start) == 3 or start == tuple(data["start"]))
-    for field in FULL_STATE_FIELDS:
-        assert getattr(problem, field) == data[field], field
-    _free(problem, heading=float(data["goal_heading"]))
