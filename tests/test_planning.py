@@ -113,3 +113,10 @@ def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:
         r = mtrrt.plan(problem, planner, seed=2)
         assert r.solved, planner
         assert not _violations(problem, r), planner
+
+
+def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:
+    # This seed made kiddo 5.3's `remove` miss a retired node's point: the k-d tree kept an
+    # empty site and the next nearest-neighbour query panicked. The index is now rebuilt then.
+    r = mtrrt.plan(bundled["maze"], "b2u-rrt", seed=3199471822, time_limit=30.0, max_iterations=200_000)
+    assert r.solved

@@ -18,7 +18,4 @@ robot:
   a_v: 0.25
   a_omega: 0.25
   dt: 0.1
-planner:   # lengths scaled to v_max dt = 0.05 m: connect_radius = 3 v_max dt, sigma = v_max dt / 2
-  connect_radius: 0.15
-  gmm_sigma_x: 0.025
-  gmm_sigma_y: 0.025
+# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2.

@@ -26,6 +26,8 @@ pub struct PointIndex {
     head: Vec<u32>,
     count: Vec<u32>,
     next: Vec<u32>,
+    /// Where each site is (as first inserted).
+    site_pos: Vec<[f64; 2]>,
 }
 
 impl PointIndex {
@@ -50,10 +52,11 @@ impl PointIndex {
         if site == next_site {
             self.head.push(NONE);
             self.count.push(0);
+            self.site_pos.push(p);
         }
         let s = site as usize;
         if self.count[s] == 0 {
-            self.kd.add(&p, u64::from(site));
+            self.kd.add(&self.site_pos[s], u64::from(site));
         }
         self.next[node as usize] = self.head[s];
         self.head[s] = node;
@@ -84,9 +87,24 @@ impl PointIndex {
         }
         self.count[s] -= 1;
         if self.count[s] == 0 {
-            self.kd.remove(&p, u64::from(site));
+            if self.kd.remove(&self.site_pos[s], u64::from(site)) == 0 {
+                // kiddo 5.3's `remove` can miss a point that sits on a split plane; the
+                // index must never keep an empty site, so it is rebuilt from the live ones.
+                self.rebuild();
+            }
         }
         true
+    }
+
+    /// A fresh k-d tree of the sites that hold nodes.
+    fn rebuild(&mut self) {
+        let mut kd = Kd::new();
+        for (site, &n) in self.count.iter().enumerate() {
+            if n > 0 {
+                kd.add(&self.site_pos[site], site as u64);
+            }
+        }
+        self.kd = kd;
     }
 
     pub fn is_empty(&self) -> bool {
@@ -464,5 +482,66 @@ mod tests {
         f.remove_tree(ta);
         assert_eq!(f.live_trees(), 0);
         assert!(f.nearest([0.0, 0.0]).is_none());
+    }
+}
+
+#[cfg(test)]
+mod retire_tests {
+    use super::*;
+
+    #[test]
+    fn retiring_keeps_the_index_consistent() {
+        let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..20000u32 {
+            // Coarse coordinates: many nodes share a site or an axis value.
+            let (x, y) = ((rnd() * 50.0).floor(), (rnd() * 50.0).floor());
+            t.push(State::new(x, y, 0.0, 0.0, 0.0), 0, 0);
+            if rnd() < 0.5 {
+                let victim = (rnd() * (k + 1) as f64) as u32;
+                t.retire(victim);
+            }
+            if k % 97 == 0 {
+                let q = [rnd() * 50.0, rnd() * 50.0];
+                let _ = t.nearest(q);
+            }
+        }
+        let live_sites = t.index.count.iter().filter(|&&c| c > 0).count();
+        assert_eq!(t.index.kd.size() as usize, live_sites);
+    }
+}
+
+#[cfg(test)]
+mod kiddo_remove_tests {
+    use super::*;
+
+    /// kiddo 5.3 can fail to remove a point lying on a split plane; the index must stay
+    /// exact anyway (this pattern made `nearest` panic on an empty site before the rebuild).
+    #[test]
+    fn removing_every_point_empties_the_index() {
+        let mut idx = PointIndex::new();
+        let mut pts = Vec::new();
+        for k in 0..4000u32 {
+            // Few distinct x values: many points sit on the planes kiddo splits at.
+            let p = [f64::from(k % 7), f64::from(k) * 0.37 % 50.0];
+            idx.insert(p, k);
+            pts.push(p);
+        }
+        for (k, p) in pts.iter().enumerate().rev() {
+            assert!(idx.remove(*p, k as u32));
+            if k % 500 == 0 && k > 0 {
+                let live = idx.count.iter().filter(|&&c| c > 0).count();
+                assert_eq!(idx.kd.size() as usize, live);
+                let (_, site) = idx.nearest_site([3.0, 3.0]).unwrap();
+                assert!(idx.count[site as usize] > 0);
+            }
+        }
+        assert!(idx.is_empty());
     }
 }

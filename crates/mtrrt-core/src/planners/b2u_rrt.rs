@@ -29,8 +29,20 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1e12,
         ),
-        ParamSpec::positive("gmm_sigma_x", "sigma_x of every GMM component (map units)", 5.0),
-        ParamSpec::positive("gmm_sigma_y", "sigma_y of every GMM component (map units)", 5.0),
+        ParamSpec::real(
+            "gmm_sigma_x",
+            "sigma_x of every GMM component in map units (0 = v_max dt / 2)",
+            0.0,
+            0.0,
+            1e12,
+        ),
+        ParamSpec::real(
+            "gmm_sigma_y",
+            "sigma_y of every GMM component in map units (0 = v_max dt / 2)",
+            0.0,
+            0.0,
+            1e12,
+        ),
         ParamSpec::real(
             "goal_tree_step",
             "step of the geometric goal tree (0 = v_max dt)",
@@ -59,6 +71,13 @@ pub(super) fn connect_radius<P: Propagator>(value: f64, model: &P) -> f64 {
     }
 }
 
+/// (sigma_x, sigma_y), each defaulting to half a step's reach.
+pub(super) fn gmm_sigma<P: Propagator>(p: &crate::params::Params, model: &P) -> [f64; 2] {
+    let auto = 0.5 * model.max_speed() * model.dt();
+    let pick = |x: f64| if x > 0.0 { x } else { auto };
+    [pick(p.real("gmm_sigma_x")), pick(p.real("gmm_sigma_y"))]
+}
+
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
     let lambda = connect_radius(p.real("connect_radius"), &search.model);
@@ -67,7 +86,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     } else {
         search.model.max_speed() * search.model.dt()
     };
-    let sigma = [p.real("gmm_sigma_x"), p.real("gmm_sigma_y")];
+    let sigma = gmm_sigma(p, &search.model);
     let share = p.real("heuristic_probability");
     let mut start = KinoTree::new(search.problem.start);
     let mut goal_tree = Forest::new();

@@ -23,7 +23,7 @@
 //!   (comes within one step of it); the tree is deleted once all are covered or after
 //!   `stall_after` guided Extends in a row cover nothing.
 
-use super::b2u_rrt::connect_radius;
+use super::b2u_rrt::{connect_radius, gmm_sigma};
 use super::{PlannerInfo, Search, BUDGETS, EXTEND};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -81,8 +81,20 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0,
             1 << 32,
         ),
-        ParamSpec::positive("gmm_sigma_x", "sigma_x of every GMM component (map units)", 5.0),
-        ParamSpec::positive("gmm_sigma_y", "sigma_y of every GMM component (map units)", 5.0),
+        ParamSpec::real(
+            "gmm_sigma_x",
+            "sigma_x of every GMM component in map units (0 = v_max dt / 2)",
+            0.0,
+            0.0,
+            1e12,
+        ),
+        ParamSpec::real(
+            "gmm_sigma_y",
+            "sigma_y of every GMM component in map units (0 = v_max dt / 2)",
+            0.0,
+            0.0,
+            1e12,
+        ),
         ParamSpec::choice(
             "gmm_selection",
             "which kappa nodes: random, or farthest from the contact",
@@ -396,10 +408,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     fn follow_tree(&mut self, tree: u32, contact: u32) -> Option<u32> {
         let order = self.breadth_first(tree, contact);
         let cover = self.search.model.max_speed() * self.search.model.dt();
-        let sigma = [
-            self.search.params.real("gmm_sigma_x"),
-            self.search.params.real("gmm_sigma_y"),
-        ];
+        let sigma = gmm_sigma(self.search.params, &self.search.model);
         let stall_after = self.search.params.whole("stall_after");
         let mut stalled = 0;
         for &target in &order {
@@ -490,6 +499,6 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 .collect()
         };
         let means = chosen.iter().map(|&n| self.forest.position(n)).collect();
-        Gmm::new(means, [params.real("gmm_sigma_x"), params.real("gmm_sigma_y")])
+        Gmm::new(means, gmm_sigma(params, &self.search.model))
     }
 }

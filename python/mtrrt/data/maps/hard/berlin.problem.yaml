@@ -16,7 +16,4 @@ robot:
   a_v: 2.0
   a_omega: 1.0
   dt: 1.0
-planner:   # lengths scaled to this map: connect_radius = 3 v_max dt, sigma = v_max dt / 2
-  connect_radius: 12.0
-  gmm_sigma_x: 2.0
-  gmm_sigma_y: 2.0
+# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2.

@@ -15,7 +15,4 @@ robot:
   a_v: 0.5
   a_omega: 2.0
   dt: 0.5
-planner:   # lengths scaled to this map: connect_radius = 3 v_max dt, sigma = v_max dt / 2
-  connect_radius: 0.39
-  gmm_sigma_x: 0.065
-  gmm_sigma_y: 0.065
+# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2.
