@@ -5,7 +5,11 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .executors import Executor
+    from .suite import Suite
 
 __all__ = ["add_parser", "main", "run"]
 
@@ -15,7 +19,14 @@ OMPL's benchmark schema (Planner Arena reads it), then write the statistics tabl
 (Markdown and CSV) and the paper's figures. With no SUITE it runs the paper's
 experiment (benches/paper.yaml). A SUITE is a YAML file or the name of one under
 benches/. Every run is committed as it finishes; --resume completes an interrupted
-bench without repeating or doubling a run."""
+bench without repeating or doubling a run, whichever executor ran the rest.
+
+Executors: `local` (default) runs --workers processes here; `dask` runs on Dask
+distributed (pip install "mtrrt[dask]"): a LocalCluster of --workers single-threaded
+processes, or with --scheduler tcp://HOST:8786 an existing cluster. Only this process
+writes the database and logs. A run whose worker process dies is retried (Dask's
+allowed-failures, 3 by default) and recorded as crashed once its workers died more
+often than that."""
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -40,7 +51,25 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help="suite file or name under benches/ (default: paper)",
     )
     p.add_argument("--runs", type=int, metavar="N", help="runs per map and planner (default: the suite's)")
-    p.add_argument("--workers", type=int, metavar="N", help="worker processes (default: all cores)")
+    p.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default=None,
+        help="where the runs execute: local processes (default) or Dask distributed",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="with --executor dask: join the cluster of this scheduler (e.g. tcp://10.0.0.5:8786) "
+        "instead of starting a LocalCluster",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="worker processes, local or in the Dask LocalCluster (default: all cores)",
+    )
     p.add_argument("--db", type=Path, metavar="FILE", help="SQLite database (default: OUT/SUITE.db)")
     p.add_argument(
         "--log",
@@ -53,7 +82,12 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="keep the runs already in the database and run only the missing ones",
     )
-    p.add_argument("--figures", type=Path, metavar="DIR", help="where to write fig2.png and fig3.png (default: OUT)")
+    p.add_argument(
+        "--figures",
+        type=Path,
+        metavar="DIR",
+        help="where to write solved.png, boxplots.png, fig2.png and fig3.png (default: OUT)",
+    )
     p.add_argument("--no-figures", action="store_true", help="skip the figures")
     p.add_argument(
         "--out",
@@ -69,11 +103,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .database import BenchDatabase, read_runs
-    from .figures import figure2, figure3
-    from .ompl_log import write_logs
-    from .runner import Backend, illustrate, load_problems, run_suite
-    from .stats import compute_table, peers_markdown, to_csv, to_markdown
+    from .executors import ExecutorError, make_executor
     from .suite import SuiteError, load_suite
 
     err = sys.stderr
@@ -101,6 +131,27 @@ def run(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         print(f"mtrrt bench: --workers must be >= 1, got {args.workers}", file=err)
         return 2
+    kind = args.executor or ("dask" if args.scheduler else "local")
+    try:
+        executor = make_executor(kind, args.workers, args.scheduler)
+    except ExecutorError as exc:
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
+    with executor:
+        return _bench(args, suite, executor)
+
+
+def _bench(args: argparse.Namespace, suite: Suite, executor: Executor) -> int:
+    from .database import BenchDatabase, read_runs
+    from .executors import ExecutorError
+    from .figures import boxplots, figure2, figure3, planner_colors, solved_fraction
+    from .ompl_log import write_logs
+    from .runner import Backend, illustrate, load_problems, run_suite
+    from .stats import compute_table, peers_markdown, to_csv, to_markdown
+
+    err = sys.stderr
+    for warning in getattr(executor, "warnings", ()):
+        print(f"mtrrt bench: warning: {warning}", file=err)
 
     out = args.out or Path("out") / "bench" / suite.name
     db_path = args.db or out / f"{suite.name}.db"
@@ -110,12 +161,12 @@ def run(args: argparse.Namespace) -> int:
     peers_note = f" + {len(suite.peers)} OMPL peers x {max(p.runs for p in suite.peers)} runs" if suite.peers else ""
     print(
         f"bench {suite.name}: {len(suite.maps)} maps x {len(suite.ours)} planners x "
-        f"{suite.runs} runs{peers_note} -> {db_path}",
+        f"{suite.runs} runs{peers_note} -> {db_path} ({executor.describe()})",
         file=err,
     )
     try:
         outcome = run_suite(
-            suite, db_path, workers=args.workers, resume=args.resume, backend=backend, progress=not args.quiet
+            suite, db_path, executor=executor, resume=args.resume, backend=backend, progress=not args.quiet
         )
     except KeyboardInterrupt:
         print(
@@ -123,6 +174,12 @@ def run(args: argparse.Namespace) -> int:
             file=err,
         )
         return 130
+    except ExecutorError as exc:
+        print(
+            f"mtrrt bench: {exc}; every finished run is in {db_path}. Run again with --resume to complete it.",
+            file=err,
+        )
+        return 1
     if outcome.peers_skipped:
         print(outcome.peers_skipped, file=err)
         suite = suite.without_peers()
@@ -161,14 +218,21 @@ def run(args: argparse.Namespace) -> int:
     print(md)
 
     if not args.no_figures:
-        written.append(figure3(table, figures_dir / "fig3.png", planners=ours))
+        colors = planner_colors(ours + peers)
+        everyone = ours + peers
+        written.append(solved_fraction(runs, figures_dir / "solved.png", maps=maps, planners=everyone, colors=colors))
+        written.append(boxplots(runs, figures_dir / "boxplots.png", maps=maps, planners=everyone, colors=colors))
+        written.append(figure3(table, figures_dir / "fig3.png", planners=ours, colors=colors))
         try:
             problems = load_problems(suite, backend)
-            ills = illustrate(suite.without_peers(), workers=args.workers, backend=backend)
+            ills = illustrate(suite.without_peers(), backend=backend, executor=executor)
             written.append(figure2(problems, ills, figures_dir / "fig2.png", maps=maps, planners=ours))
         except KeyboardInterrupt:
             print("mtrrt bench: Fig. 2 interrupted", file=err)
             return 130
+        except ExecutorError as exc:
+            print(f"mtrrt bench: Fig. 2 not drawn: {exc}", file=err)
+            return 1
     for w in written:
         print(f"wrote {w}", file=err)
     return 1 if outcome.errors else 0

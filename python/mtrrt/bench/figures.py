@@ -1,11 +1,20 @@
-"""The paper's figures with matplotlib (Agg backend, PNG files).
+"""The bench's figures with matplotlib (Agg backend, PNG files).
 
+* :func:`solved_fraction` — solved fraction against time, as in OMPL's Planner Arena:
+  one panel per map, x the time (log), y the fraction of a planner's runs (unsolved and
+  crashed ones included) solved by then.
+* :func:`boxplots` — box plots of time, trajectory length and invalid connections over
+  the solved runs: a row per metric, a column per map, a box per planner.
 * :func:`figure3` — Fig. 3: a 2 x 3 grid (mean row, variance row; one column per map),
   bars per metric and planner, normalized to the reference planner (RRT = 1).
 * :func:`figure2` — Fig. 2: a planner x map grid of the trees and the path of one run:
   map black on white, the tree rooted at the start orange, heuristic trees and the
   goal tree blue, the path red, the start a red dot, the goal a green dot (and its
   region a green circle).
+
+Planner names and colours come from the data (the labels in the runs, in the suite's
+order) through :func:`display_name` and :func:`planner_colors`, shared by every figure,
+so any planner label, ours or OMPL's, new or old, gets a name and a colour.
 """
 
 from __future__ import annotations
@@ -20,12 +29,33 @@ import numpy as np
 from mtrrt.planning import Tree
 from mtrrt.plotting import draw_map, draw_path, draw_query, draw_trees
 
-from .stats import METRICS, Table
+from .stats import METRICS, Table, solve_times
 
-__all__ = ["figure2", "figure3"]
+__all__ = ["boxplots", "display_name", "figure2", "figure3", "planner_colors", "solved_fraction"]
 
-PLANNER_COLORS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860")
-PRETTY = {"rrt": "RRT", "b2u-rrt": "B2U-RRT", "mt-rrt": "MT-RRT"}
+# matplotlib's tab10, then the light halves of tab20: 20 distinct colours, then repeats.
+PALETTE = (
+    "#1f77b4",
+    "#ff7f0e",
+    "#2ca02c",
+    "#d62728",
+    "#9467bd",
+    "#8c564b",
+    "#e377c2",
+    "#7f7f7f",
+    "#bcbd22",
+    "#17becf",
+    "#aec7e8",
+    "#ffbb78",
+    "#98df8a",
+    "#ff9896",
+    "#c5b0d5",
+    "#c49c94",
+    "#f7b6d2",
+    "#c7c7c7",
+    "#dbdb8d",
+    "#9edae5",
+)
 
 
 def _pyplot() -> Any:
@@ -37,8 +67,190 @@ def _pyplot() -> Any:
     return plt
 
 
-def _pretty(name: str) -> str:
-    return PRETTY.get(name, name)
+def display_name(label: str) -> str:
+    """A planner label as figures print it: an all-lower-case label (our planners:
+    ``rrt``, ``mt-rrt``, ``sst``) in capitals, any other (``control_KPIECE1``) as it is."""
+    return label.upper() if label == label.lower() else label
+
+
+def planner_colors(planners: Sequence[str]) -> dict[str, str]:
+    """A colour for each planner label, by its place in ``planners`` (pass the suite's
+    labels, ours then the peers, so that every figure of a bench colours a planner
+    alike). Any number of labels; past 20 the palette repeats."""
+    return {p: PALETTE[i % len(PALETTE)] for i, p in enumerate(dict.fromkeys(planners))}
+
+
+def _colors(planners: Sequence[str], colors: Mapping[str, str] | None) -> dict[str, str]:
+    base = planner_colors(planners)
+    if colors:
+        base.update({p: c for p, c in colors.items() if p in base})
+    return base
+
+
+def _labels(runs: Sequence[Mapping[str, Any]], key: str, given: Sequence[str] | None) -> list[str]:
+    return list(given) if given is not None else list(dict.fromkeys(str(r[key]) for r in runs))
+
+
+def _grid(n: int, per_row: int = 3) -> tuple[int, int]:
+    cols = max(1, min(n, per_row))
+    return (n + cols - 1) // cols, cols
+
+
+def _save(fig: Any, path: str | Path, dpi: int) -> Path:
+    plt = _pyplot()
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    return out
+
+
+def solved_fraction(
+    runs: Sequence[Mapping[str, Any]],
+    path: str | Path,
+    *,
+    maps: Sequence[str] | None = None,
+    planners: Sequence[str] | None = None,
+    colors: Mapping[str, str] | None = None,
+    dpi: int = 150,
+) -> Path:
+    """Fraction of runs solved by time t, per planner, one panel per map (Planner
+    Arena's plot) from run rows (``map``, ``planner``, ``solved``, ``time``)."""
+    plt = _pyplot()
+    maps = _labels(runs, "map", maps)
+    planners = _labels(runs, "planner", planners)
+    palette = _colors(planners, colors)
+    times = [float(r["time"]) for r in runs if r.get("time") is not None and float(r["time"]) > 0]
+    lo = min(times) / 1.5 if times else 1e-3
+    hi = max(times) * 1.5 if times else 1.0
+    rows, cols = _grid(len(maps))
+    height = 3.4 * rows + 0.8
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, height), squeeze=False)
+    for k, m in enumerate(maps):
+        ax = axes[k // cols][k % cols]
+        for p in planners:
+            ts, n = solve_times(runs, m, p)
+            if n == 0:
+                continue
+            xs = [lo, *ts, hi]
+            ys = [0.0, *(i / n for i in range(1, len(ts) + 1)), len(ts) / n]
+            ax.step(
+                xs,
+                ys,
+                where="post",
+                color=palette[p],
+                lw=1.6,
+                label=display_name(p),
+            )
+        ax.set_xscale("log")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(-0.02, 1.04)
+        ax.set_title(m.capitalize(), fontsize=10)
+        ax.set_xlabel("time (s, log scale)")
+        if k % cols == 0:
+            ax.set_ylabel("fraction of runs solved")
+        ax.grid(alpha=0.3)
+        ax.grid(alpha=0.12, which="minor", axis="x")
+    for k in range(len(maps), rows * cols):
+        axes[k // cols][k % cols].set_visible(False)
+    handles: dict[str, Any] = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    labels = list(handles)
+    fig.suptitle(
+        "Fraction of runs solved by time t (unsolved and crashed runs count as not solved)",
+        fontsize=10,
+        y=1 - 0.08 / height,
+        va="top",
+    )
+    fig.legend(
+        [handles[lab] for lab in labels],
+        labels,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 1 - 0.32 / height),
+        ncol=min(len(labels), 6),
+        frameon=False,
+        fontsize=9,
+    )
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.55 / height))
+    return _save(fig, path, dpi)
+
+
+BOX_METRICS: tuple[tuple[str, str], ...] = (
+    ("time", "time to first solution (s)"),
+    ("solution_length", "trajectory length"),
+    ("invalid_connections", "invalid connections"),
+)
+
+
+def boxplots(
+    runs: Sequence[Mapping[str, Any]],
+    path: str | Path,
+    *,
+    maps: Sequence[str] | None = None,
+    planners: Sequence[str] | None = None,
+    colors: Mapping[str, str] | None = None,
+    metrics: Sequence[tuple[str, str]] = BOX_METRICS,
+    dpi: int = 150,
+) -> Path:
+    """Box plots over the solved runs: a row per metric, a column per map, a box per
+    planner with values (median line, quartile box, whiskers at 1.5 IQR, outliers).
+    A panel whose values span more than a factor 30 is drawn on a log scale."""
+    plt = _pyplot()
+    maps = _labels(runs, "map", maps)
+    planners = _labels(runs, "planner", planners)
+    palette = _colors(planners, colors)
+    fig, axes = plt.subplots(
+        len(metrics),
+        len(maps),
+        figsize=(max(3.6, 0.55 * len(planners) + 1.6) * len(maps), 2.9 * len(metrics) + 0.4),
+        squeeze=False,
+    )
+    for i, (col, label) in enumerate(metrics):
+        values = {
+            (m, p): [
+                float(r[col])
+                for r in runs
+                if r.get("map") == m and r.get("planner") == p and r.get("solved") and r.get(col) is not None
+            ]
+            for m in maps
+            for p in planners
+        }
+        for j, m in enumerate(maps):
+            ax = axes[i][j]
+            have = [p for p in planners if values[(m, p)]]
+            flat = [v for p in have for v in values[(m, p)]]
+            log = bool(flat) and min(flat) > 0 and max(flat) / min(flat) > 30.0
+            if have:
+                box = ax.boxplot(
+                    [values[(m, p)] for p in have],
+                    patch_artist=True,
+                    widths=0.6,
+                    flierprops={"marker": ".", "markersize": 3, "alpha": 0.6},
+                    medianprops={"color": "black", "lw": 1.2},
+                )
+                for patch, p in zip(box["boxes"], have, strict=True):
+                    patch.set_facecolor(palette[p])
+                    patch.set_alpha(0.75)
+                ax.set_xticks(range(1, len(have) + 1))
+                ax.set_xticklabels(
+                    [display_name(p) for p in have], fontsize=7, rotation=30 if len(have) > 3 else 0, ha="right"
+                )
+            else:
+                ax.text(0.5, 0.5, "no solved runs", ha="center", va="center", transform=ax.transAxes, fontsize=8)
+                ax.set_xticks([])
+            if log:
+                ax.set_yscale("log")
+            ax.grid(axis="y", alpha=0.3, which="both")
+            if i == 0:
+                ax.set_title(m.capitalize(), fontsize=10)
+            ax.set_ylabel(label + (" (log)" if log else ""), fontsize=8)
+    fig.suptitle(
+        "Over the solved runs: box = quartiles, line = median, whiskers = 1.5 IQR, dots = outliers", fontsize=10
+    )
+    fig.tight_layout()
+    return _save(fig, path, dpi)
 
 
 def figure3(
@@ -47,11 +259,13 @@ def figure3(
     *,
     planners: Sequence[str] | None = None,
     metrics: Sequence[tuple[str, str]] = METRICS,
+    colors: Mapping[str, str] | None = None,
     dpi: int = 150,
 ) -> Path:
     """Fig. 3 of the paper from a statistics table; returns the PNG path."""
     plt = _pyplot()
     planners = list(planners or table.planners)
+    palette = _colors(planners, colors)
     maps = list(table.maps)
     fig, axes = plt.subplots(2, len(maps), figsize=(4.2 * len(maps), 6.4), squeeze=False)
     letters = "abcdefghijklmnopqrstuvwxyz"
@@ -67,8 +281,8 @@ def figure3(
                     x + (k - (len(planners) - 1) / 2) * width,
                     heights,
                     width,
-                    label=_pretty(p),
-                    color=PLANNER_COLORS[k % len(PLANNER_COLORS)],
+                    label=display_name(p),
+                    color=palette[p],
                 )
                 for bar, v in zip(bars, vals, strict=False):
                     if not math.isfinite(v):
@@ -85,7 +299,7 @@ def figure3(
             ax.set_xticklabels([label for _, label in metrics], fontsize=8)
             ax.set_title(f"({letters[row * len(maps) + col]}) {m.capitalize()}, {what}.", fontsize=10)
             if col == 0:
-                ax.set_ylabel(f"{what} / {_pretty(table.reference)}")
+                ax.set_ylabel(f"{what} / {display_name(table.reference)}")
             ax.grid(axis="y", alpha=0.3)
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=len(planners), frameon=False)
@@ -131,7 +345,7 @@ def figure2(
                     draw_path(ax, ill["path"], ill.get("controls", np.zeros((0, 3))))
             draw_query(ax, prob)
             status = "" if ill is None or ill.get("solved") else " (not solved)"
-            ax.set_title(f"({letters[i * len(maps) + j]}) {m.capitalize()}, {_pretty(p)}.{status}", fontsize=9)
+            ax.set_title(f"({letters[i * len(maps) + j]}) {m.capitalize()}, {display_name(p)}.{status}", fontsize=9)
     fig.tight_layout()
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)

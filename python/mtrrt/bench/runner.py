@@ -1,30 +1,33 @@
-"""Running a suite: the job list, seeds, the worker pool and streaming into the database.
+"""Running a suite: the job list, seeds, what a worker does for one run, and streaming
+the results into the database.
 
 * Jobs are listed in a fixed order (run index, then map, then planner) and each run's
   seed is derived from (suite, base seed, map, planner, run index) alone, so results do
-  not depend on the number of workers or on which runs a resumed bench still has to do.
-* Workers are ``spawn``-ed processes (safe with the Rust core's threads); each loads a
-  problem once per map and keeps it.
+  not depend on the number or kind of workers or on which runs a resumed bench still
+  has to do.
+* An executor (:mod:`mtrrt.bench.executors`: local processes or a Dask cluster) runs
+  the jobs; each worker loads a problem once per map and keeps it, and returns the
+  run's database row. Only this process (the driver) writes the database.
 * Results stream back as they finish and each is committed on its own, so a killed bench
-  keeps every finished run; ``resume`` skips the runs already in the database.
+  keeps every finished run; ``resume`` skips the runs already in the database, whichever
+  executor wrote them. A run whose worker died too often is recorded as crashed.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
-import multiprocessing
-import os
-import signal
 import sys
 import time
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .database import BenchDatabase, Status, SuiteIds
+from .executors import Executor, Failure, LocalExecutor, default_workers
 from .progress import Progress
 from .suite import Suite
 
@@ -32,9 +35,13 @@ __all__ = [
     "Backend",
     "BenchOutcome",
     "Job",
+    "RunRecord",
+    "crashed",
+    "default_workers",
     "derive_seed",
     "illustrate",
     "jobs",
+    "run_job",
     "run_suite",
 ]
 
@@ -136,11 +143,18 @@ _WORKER: dict[str, Any] = {}
 
 
 def _init_worker(backend: Backend) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     _WORKER.clear()
     _WORKER["backend"] = backend
     _WORKER["problems"] = {}
     _WORKER["natives"] = {}
+
+
+def run_job(backend: Backend, job: Job) -> RunRecord:
+    """One run, in a worker (any executor's): the task an executor is handed, as
+    ``functools.partial(run_job, backend)``."""
+    if _WORKER.get("backend") != backend:
+        _init_worker(backend)
+    return _execute(job)
 
 
 def _problem(path: str) -> Any:
@@ -289,7 +303,9 @@ def _execute(job: Job) -> RunRecord:
             values = result_values(result)
             illustration = _illustration(result) if job.keep_trees else None
         error = None
-    except Exception as exc:  # noqa: BLE001  (a crashing run is recorded, the bench goes on)
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as exc:  # noqa: BLE001  (a crashing run, a Rust panic too, is recorded; the bench goes on)
         values = {"solved": False, "approximate_solution": False, "status": Status.CRASH}
         illustration = None
         error = (
@@ -306,19 +322,26 @@ def _execute(job: Job) -> RunRecord:
     return RunRecord(job, values, wall, error, illustration)
 
 
-# -- parent side -------------------------------------------------------------------
+def crashed(job: Job, reason: str) -> RunRecord:
+    """The record of a run that gave no result (its worker died too often)."""
+    values: dict[str, Any] = {
+        "solved": False,
+        "approximate_solution": False,
+        "status": Status.CRASH,
+        "run_index": job.run,
+        "seed": job.seed,
+    }
+    return RunRecord(job, values, 0.0, f"{job.planner} on {job.map} run {job.run} (seed {job.seed}): {reason}")
 
 
-def _pool(workers: int, backend: Backend) -> Any:
-    ctx = multiprocessing.get_context("spawn")
-    return ctx.Pool(workers, initializer=_init_worker, initargs=(backend,))
+# -- driver side -------------------------------------------------------------------
 
 
-def default_workers() -> int:
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not Linux
-        return max(1, os.cpu_count() or 1)
+def _records(
+    executor: Executor, backend: Backend, todo: list[Job], note: Callable[[str], None] | None = None
+) -> Iterator[RunRecord]:
+    for job, out in executor.map_unordered(functools.partial(run_job, backend), todo, note=note):
+        yield crashed(job, out.reason) if isinstance(out, Failure) else out
 
 
 def run_suite(
@@ -328,11 +351,15 @@ def run_suite(
     workers: int | None = None,
     resume: bool = False,
     backend: Backend | None = None,
+    executor: Executor | None = None,
     progress: bool | None = None,
     on_run: Callable[[RunRecord], None] | None = None,
     stream: Any = None,
 ) -> BenchOutcome:
     """Run every job of ``suite`` not yet in the database at ``db_path``.
+
+    ``executor`` runs them (default: a :class:`LocalExecutor` of ``workers`` processes,
+    closed at the end; one passed in is left open for the caller).
 
     ``on_run`` is called after each run is committed (an exception from it stops the
     bench, like a kill would, with every committed run kept). ``progress``: a bar on
@@ -347,7 +374,6 @@ def run_suite(
         peers_skipped = ompl_missing()
         if peers_skipped:
             suite = suite.without_peers()
-    workers = default_workers() if workers is None else max(1, int(workers))
     all_jobs = jobs(suite)
     t0 = time.perf_counter()
     with BenchDatabase(db_path) as db:
@@ -356,24 +382,26 @@ def run_suite(
         todo = [j for j in all_jobs if j.key not in finished]
         outcome = BenchOutcome(ids, len(all_jobs), len(all_jobs) - len(todo), 0, peers_skipped=peers_skipped)
         bar = Progress(len(todo), stream=stream, enabled=progress)
+        own = executor is None
+        ex = LocalExecutor(workers) if executor is None else executor
         try:
-            if todo:
-                with _pool(min(workers, len(todo)), backend) as pool:
-                    for rec in pool.imap_unordered(_execute, todo, chunksize=1):
-                        db.insert_run(
-                            ids.experiments[rec.job.map],
-                            ids.planners[rec.job.planner],
-                            rec.values,
-                            wall_time=rec.wall_time,
-                        )
-                        outcome.done += 1
-                        if rec.error:
-                            outcome.errors.append(rec.error)
-                            bar.note("error: " + rec.error)
-                        bar.update(rec.job.planner, rec.job.map, bool(rec.values.get("solved")))
-                        if on_run is not None:
-                            on_run(rec)
+            for rec in _records(ex, backend, todo, bar.note) if todo else ():
+                db.insert_run(
+                    ids.experiments[rec.job.map],
+                    ids.planners[rec.job.planner],
+                    rec.values,
+                    wall_time=rec.wall_time,
+                )
+                outcome.done += 1
+                if rec.error:
+                    outcome.errors.append(rec.error)
+                    bar.note("error: " + rec.error)
+                bar.update(rec.job.planner, rec.job.map, bool(rec.values.get("solved")))
+                if on_run is not None:
+                    on_run(rec)
         finally:
+            if own:
+                ex.close()
             bar.close()
             db.compute_views()
             outcome.elapsed = time.perf_counter() - t0
@@ -381,7 +409,12 @@ def run_suite(
 
 
 def illustrate(
-    suite: Suite, *, workers: int | None = None, backend: Backend | None = None, run: int = 0
+    suite: Suite,
+    *,
+    workers: int | None = None,
+    backend: Backend | None = None,
+    run: int = 0,
+    executor: Executor | None = None,
 ) -> dict[tuple[str, str], dict[str, Any]]:
     """Re-plan run ``run`` (same seed, so the same result) of each map and our planners,
     keeping path and trees for Fig. 2. Returns {(map, planner): illustration}."""
@@ -390,11 +423,14 @@ def illustrate(
     out: dict[tuple[str, str], dict[str, Any]] = {}
     if not todo:
         return out
-    workers = default_workers() if workers is None else max(1, int(workers))
-    with _pool(min(workers, len(todo)), backend) as pool:
-        for rec in pool.imap_unordered(_execute, todo, chunksize=1):
+    ex = LocalExecutor(workers) if executor is None else executor
+    try:
+        for rec in _records(ex, backend, todo):
             if rec.illustration is not None:
                 out[(rec.job.map, rec.job.planner)] = rec.illustration
+    finally:
+        if executor is None:
+            ex.close()
     return out
 
 

@@ -29,6 +29,7 @@ __all__ = [
     "Table",
     "compute_table",
     "peers_markdown",
+    "solve_times",
     "summarize",
     "t_quantile",
     "to_csv",
@@ -147,6 +148,22 @@ def summarize(values: Iterable[float | None], confidence: float = 0.95) -> Summa
     var = math.fsum((x - mean) ** 2 for x in xs) / (n - 1)
     half = t_quantile(0.5 + confidence / 2.0, n - 1) * math.sqrt(var / n)
     return Summary(n, mean, var, median, mean - half, mean + half)
+
+
+def solve_times(runs: Iterable[Mapping[str, Any]], map_: str, planner: str) -> tuple[list[float], int]:
+    """The sorted times to first solution of ``planner``'s solved runs on ``map_``, and
+    how many runs it had (solved, unsolved and crashed): the fraction solved by time t
+    is ``bisect_right(times, t) / n``, Planner Arena's solved-over-time curve."""
+    n = 0
+    times: list[float] = []
+    for r in runs:
+        if r.get("map") != map_ or r.get("planner") != planner:
+            continue
+        n += 1
+        t = r.get("time")
+        if r.get("solved") and t is not None and math.isfinite(float(t)):
+            times.append(float(t))
+    return sorted(times), n
 
 
 @dataclass(frozen=True)
