@@ -49,11 +49,15 @@ def load_problem(path: str | Path) -> Any:
 def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) -> FakeResult:
     if planner not in ("rrt", "b2u-rrt", "mt-rrt"):
         raise ValueError(f"planner: unknown planner {planner!r}")
-    unknown = set(params) - {"time_limit", "max_iterations", "fake_sleep", "fake_fail"}
+    unknown = set(params) - {"time_limit", "max_iterations", "fake_sleep", "fake_fail", "fake_die"}
     if unknown:
         raise ValueError(f"unknown parameter(s) {sorted(unknown)}")
     if params.get("fake_fail") and seed % 7 == 0:
         raise RuntimeError("fake planner failure")
+    if params.get("fake_die") and seed % 7 == 0:
+        import os
+
+        os._exit(13)  # the worker process dies, as on a crash in native code
     time.sleep(float(params.get("fake_sleep", 0.0)))
     rng = np.random.default_rng([seed, zlib.crc32(planner.encode()), zlib.crc32(problem.source.encode()) % 1000])
     scale = {"rrt": 1.0, "b2u-rrt": 0.7, "mt-rrt": 0.4}[planner]

@@ -69,9 +69,11 @@ class DaskMissing(ExecutorError):
 
 @dataclass(frozen=True)
 class Failure:
-    """A task that gave no result: why (its worker died too often, or it raised)."""
+    """A task that gave no result, and why: its workers died more often than allowed
+    (``died``), or it could not run at all (it raised, or a worker could not load it)."""
 
     reason: str
+    died: bool = True
 
 
 def default_workers() -> int:
@@ -202,43 +204,46 @@ class LocalExecutor(Executor):
         size = min(self.workers, len(pending))
         idle = [p for p in self._procs if p.process.is_alive()]
         busy: dict[int, tuple[_Proc, T, int]] = {}  # id(proc) -> (proc, item, deaths)
+        done: deque[tuple[T, R | Failure]] = deque()
         try:
-            while pending or busy:
+            while pending or busy or done:
+                # Hand out work before handing back results, so no worker waits on the driver.
                 while pending and (idle or len(busy) + len(idle) < size):
                     proc = idle.pop() if idle else self._spawn()
                     item, deaths = pending.popleft()
                     try:
                         proc.conn.send_bytes(pickle.dumps((fn, item), protocol=pickle.HIGHEST_PROTOCOL))
-                    except (BrokenPipeError, EOFError, OSError):
-                        self._discard(proc, kill=True)  # died while idle: no task is charged
+                    except OSError:  # it died while idle: no task is charged
+                        self._discard(proc, kill=True)
                         pending.appendleft((item, deaths))
                         continue
                     busy[id(proc)] = (proc, item, deaths)
-                waitables = [p.conn for p, _, _ in busy.values()] + [p.process.sentinel for p, _, _ in busy.values()]
-                ready = set(wait(waitables))
+                if done:
+                    yield done.popleft()
+                    continue
+                ready = set(wait([w for p, _, _ in busy.values() for w in (p.conn, p.process.sentinel)]))
                 for key, (proc, item, deaths) in list(busy.items()):
                     if proc.conn not in ready and proc.process.sentinel not in ready:
                         continue
+                    del busy[key]
                     try:
                         if not proc.conn.poll():
                             raise EOFError
                         kind, payload = pickle.loads(proc.conn.recv_bytes())
                     except (EOFError, OSError, pickle.UnpicklingError):
-                        del busy[key]
                         code = self._discard(proc, kill=True)
                         self.deaths += 1
                         deaths += 1
                         why = f"its worker process died {deaths} time{'s' if deaths > 1 else ''} ({_exit_text(code)})"
                         if deaths > self.allowed_failures:
-                            yield item, Failure(why)
+                            done.append((item, Failure(why)))
                         else:
                             if note is not None:
-                                note(f"a worker process died ({_exit_text(code)}); retrying its run ({why})")
+                                note(f"a worker process died ({_exit_text(code)}); its run is retried ({why})")
                             pending.appendleft((item, deaths))
                         continue
-                    del busy[key]
                     idle.append(proc)
-                    yield item, (payload if kind == "ok" else Failure(str(payload)))
+                    done.append((item, payload if kind == "ok" else Failure(str(payload), died=False)))
         finally:
             for proc, _, _ in busy.values():  # abandoned mid-task: their results must not leak
                 self._discard(proc, kill=True)
@@ -266,6 +271,27 @@ def _import_distributed() -> Any:
             f"--executor dask needs Dask distributed, which is not installed ({exc}); install it with `{DASK_INSTALL}`"
         ) from exc
     return distributed
+
+
+def _mtrrt_version() -> str | None:
+    try:
+        from importlib.metadata import version
+
+        return version("mtrrt")
+    except Exception:  # noqa: BLE001  (a source checkout without metadata)
+        return None
+
+
+@dataclass(frozen=True)
+class _Done:
+    """A task's return value, wrapped: what was gathered is then a result or an error, unmistakably."""
+
+    value: Any
+
+
+def _done(fn: Callable[[Any], Any], item: Any) -> _Done:
+    """The Dask task: ``fn(item)``, wrapped."""
+    return _Done(fn(item))
 
 
 def _scheduler_settings(dask_scheduler: Any) -> tuple[float, int]:
@@ -302,7 +328,7 @@ class DaskExecutor(Executor):
                         n_workers=self.workers,
                         threads_per_worker=1,
                         processes=True,
-                        dashboard_address=None,
+                        dashboard_address=":0",  # any free port: never clashes with another cluster
                     )
                 self.client = distributed.Client(self.cluster)
             else:
@@ -343,21 +369,23 @@ class DaskExecutor(Executor):
                 "DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION=1.0"
             )
         self.allowed_failures = allowed
-        missing = [
-            addr
-            for addr, info in (self.client.get_versions(packages=["mtrrt"]).get("workers") or {}).items()
-            if not (info.get("packages") or {}).get("mtrrt")
-        ]
+        versions = self.client.get_versions(packages=["mtrrt"]).get("workers") or {}
+        have = {addr: (info.get("packages") or {}).get("mtrrt") for addr, info in versions.items()}
+        missing = sorted(addr for addr, v in have.items() if not v)
         if missing:
             self.close()
             raise ExecutorError(
                 f"mtrrt is not installed on Dask worker(s) {', '.join(missing)}; install the same mtrrt there"
             )
+        mine = _mtrrt_version()
+        other = sorted({v for v in have.values() if v and v != mine})
+        if mine and other:
+            self.warnings.append(f"Dask workers run mtrrt {', '.join(other)}, this process mtrrt {mine}")
 
     def describe(self) -> str:
         if self.cluster is not None:
             return f"dask: LocalCluster of {self.workers} worker process{'es' if self.workers != 1 else ''}"
-        return f"dask: scheduler {self.scheduler}, {self.workers} worker{'s' if self.workers != 1 else ''}"
+        return f"dask: scheduler {self.scheduler}, {self.workers} worker{'s' if self.workers != 1 else ''} at start"
 
     def worker_pids(self) -> dict[str, int]:
         """Process id of each worker, by address."""
@@ -367,33 +395,36 @@ class DaskExecutor(Executor):
         self, fn: Callable[[T], R], items: Sequence[T], *, note: Callable[[str], None] | None = None
     ) -> Iterator[tuple[T, R | Failure]]:
         distributed = _import_distributed()
+        from concurrent.futures import CancelledError
+
         from distributed.scheduler import KilledWorker
 
         if not items:
             return
         token = os.urandom(4).hex()
         futures = {
-            self.client.submit(fn, item, key=f"mtrrt-bench-{token}-{i}", pure=False, retries=0): item
+            self.client.submit(_done, fn, item, key=f"mtrrt-bench-{token}-{i}", pure=False, retries=0): item
             for i, item in enumerate(items)
         }
         try:
             for future, result in distributed.as_completed(futures, with_results=True, raise_errors=False):
                 item = futures.pop(future)
-                if future.status == "finished":
-                    yield item, result
-                elif future.status == "error":
-                    exc = future.exception()
-                    if isinstance(exc, KilledWorker):
-                        deaths = exc.args[2] + 1
-                        yield item, Failure(f"Dask workers died {deaths} times while running it (KilledWorker)")
-                    else:
-                        text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
-                        yield item, Failure(f"the Dask task failed: {text}")
+                del future  # released: the scheduler forgets it (and never recomputes it)
+                # Judge by what was gathered, not by the future's status now: a worker that died
+                # after its result was gathered sends a finished future back to "pending".
+                if isinstance(result, _Done):
+                    yield item, result.value
+                    continue
+                if isinstance(result, CancelledError):
+                    where = f" at {self.scheduler}" if self.scheduler else ""
+                    raise ExecutorError(f"the Dask scheduler{where} cancelled the runs (lost or shut down): {result}")
+                exc = result[1] if isinstance(result, tuple) and len(result) == 3 else result
+                if isinstance(exc, KilledWorker):
+                    deaths = exc.args[2] + 1
+                    yield item, Failure(f"Dask workers died {deaths} times while running it (KilledWorker)")
                 else:
-                    raise ExecutorError(
-                        f"the Dask scheduler{' at ' + self.scheduler if self.scheduler else ''} cancelled the runs "
-                        f"(lost or shut down): {result!r}"
-                    )
+                    text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+                    yield item, Failure(f"the Dask task failed: {text}", died=False)
         finally:
             if futures:
                 self.client.cancel(list(futures))

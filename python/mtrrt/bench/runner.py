@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from .database import BenchDatabase, Status, SuiteIds
-from .executors import Executor, Failure, LocalExecutor, default_workers
+from .executors import Executor, ExecutorError, Failure, LocalExecutor, default_workers
 from .progress import Progress
 from .suite import Suite
 
@@ -340,8 +340,19 @@ def crashed(job: Job, reason: str) -> RunRecord:
 def _records(
     executor: Executor, backend: Backend, todo: list[Job], note: Callable[[str], None] | None = None
 ) -> Iterator[RunRecord]:
+    """Each job's record. A job whose workers died is a crashed run; one that could not
+    run at all (``run_job`` catches every error of the run itself, so: a worker that
+    cannot load the task, e.g. another mtrrt on a Dask worker) stops the bench."""
     for job, out in executor.map_unordered(functools.partial(run_job, backend), todo, note=note):
-        yield crashed(job, out.reason) if isinstance(out, Failure) else out
+        if isinstance(out, Failure):
+            if not out.died:
+                raise ExecutorError(
+                    f"a worker could not run {job.planner} on {job.map} run {job.run}: {out.reason}\n"
+                    "(do the workers and the scheduler have this mtrrt and Python packages?)"
+                )
+            yield crashed(job, out.reason)
+        else:
+            yield out
 
 
 def run_suite(
