@@ -92,6 +92,8 @@ def test_bench_cli_writes_database_tables_logs_and_figures(tmp_path: Path, capsy
     assert (out / "tiny.open.log").read_text().startswith("mtrrt version")
     _png(out / "fig3.png", (300, 600))
     _png(out / "fig2.png", (300, 300))
+    _png(out / "solved.png", (300, 600))  # solved fraction against time, a panel per map
+    _png(out / "boxplots.png", (600, 600))  # time, length, invalid connections per map
     assert "Mean and variance normalized" in capsys.readouterr().out
     # resuming a finished bench runs nothing and says so
     rc = cli.main(
