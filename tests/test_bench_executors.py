@@ -242,6 +242,19 @@ def test_dask_run_that_kills_its_workers_ends_crashed(tmp_path: Path, dask_execu
     assert len(a) == 12 - len(killers) and {k[2]: v for k, v in a.items()} == {k[2]: v for k, v in b.items()}
 
 
+def test_dask_workers_must_see_the_maps(tmp_path: Path, dask_executor: object) -> None:
+    from mtrrt.bench.executors import ExecutorError
+
+    workers = _ready(dask_executor)
+    missing = dask_executor.missing_files([str(tmp_path), "/no/such/map.png"])  # type: ignore[attr-defined]
+    assert missing == {addr: ["/no/such/map.png"] for addr in workers}
+    suite = load_suite(bench_fake.make_suite(tmp_path, runs=1))
+    (tmp_path / "maps").rename(tmp_path / "elsewhere")  # as on a worker machine without them
+    with pytest.raises(ExecutorError, match="cannot see the suite's files"):
+        run_suite(suite, tmp_path / "m.db", executor=dask_executor, backend=FAKE, progress=False)  # type: ignore[arg-type]
+    _sound(tmp_path / "m.db", 0)  # nothing recorded as crashed: fix the paths and run again
+
+
 def test_resume_across_executors(tmp_path: Path, dask_executor: object) -> None:
     suite = load_suite(bench_fake.make_suite(tmp_path, runs=4))
     total = len(jobs(suite))

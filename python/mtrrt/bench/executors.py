@@ -104,6 +104,11 @@ class Executor(ABC):
     def describe(self) -> str:
         """One line for the user: where the runs go."""
 
+    def missing_files(self, paths: Sequence[str]) -> dict[str, list[str]]:
+        """Which of ``paths`` each worker cannot see, by worker (empty: all there).
+        Local workers share this machine's files."""
+        return {}
+
     def close(self) -> None:  # noqa: B027  (nothing to release by default)
         """Stop the workers this executor started."""
 
@@ -294,6 +299,11 @@ def _done(fn: Callable[[Any], Any], item: Any) -> _Done:
     return _Done(fn(item))
 
 
+def _missing_files(paths: list[str]) -> list[str]:
+    """Run on a worker: the paths it does not have."""
+    return [p for p in paths if not os.path.exists(p)]
+
+
 def _scheduler_settings(dask_scheduler: Any) -> tuple[float, int]:
     """Run on the scheduler: its worker saturation and allowed failures."""
     return float(dask_scheduler.WORKER_SATURATION), int(dask_scheduler.allowed_failures)
@@ -386,6 +396,10 @@ class DaskExecutor(Executor):
         if self.cluster is not None:
             return f"dask: LocalCluster of {self.workers} worker process{'es' if self.workers != 1 else ''}"
         return f"dask: scheduler {self.scheduler}, {self.workers} worker{'s' if self.workers != 1 else ''} at start"
+
+    def missing_files(self, paths: Sequence[str]) -> dict[str, list[str]]:
+        out = self.client.run(_missing_files, list(paths))
+        return {addr: missing for addr, missing in out.items() if missing}
 
     def worker_pids(self) -> dict[str, int]:
         """Process id of each worker, by address."""

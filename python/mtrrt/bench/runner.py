@@ -337,12 +337,31 @@ def crashed(job: Job, reason: str) -> RunRecord:
 # -- driver side -------------------------------------------------------------------
 
 
+def _check_inputs(executor: Executor, todo: list[Job]) -> None:
+    """Every worker must see the suite's map (and problem) files at the driver's paths."""
+    paths: list[str] = []
+    for p in dict.fromkeys(j.map_path for j in todo):
+        paths.append(p)
+        beside = Path(p).with_name(Path(p).name.split(".")[0] + ".problem.yaml")
+        if beside.is_file() and str(beside) != p:
+            paths.append(str(beside))
+    missing = executor.missing_files(paths)
+    if missing:
+        worker, files = next(iter(missing.items()))
+        raise ExecutorError(
+            f"{len(missing)} worker(s) cannot see the suite's files, e.g. {worker} lacks {', '.join(files)}; "
+            "the maps must be at the same paths on every worker (a shared file system, or the same checkout "
+            "at the same path)"
+        )
+
+
 def _records(
     executor: Executor, backend: Backend, todo: list[Job], note: Callable[[str], None] | None = None
 ) -> Iterator[RunRecord]:
     """Each job's record. A job whose workers died is a crashed run; one that could not
     run at all (``run_job`` catches every error of the run itself, so: a worker that
     cannot load the task, e.g. another mtrrt on a Dask worker) stops the bench."""
+    _check_inputs(executor, todo)
     for job, out in executor.map_unordered(functools.partial(run_job, backend), todo, note=note):
         if isinstance(out, Failure):
             if not out.died:
