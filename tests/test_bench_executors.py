@@ -255,6 +255,38 @@ def test_dask_workers_must_see_the_maps(tmp_path: Path, dask_executor: object) -
     _sound(tmp_path / "m.db", 0)  # nothing recorded as crashed: fix the paths and run again
 
 
+def test_dask_batch_with_a_killer_is_split_and_only_the_killer_crashes(tmp_path: Path, dask_executor: object) -> None:
+    plain = load_suite(bench_fake.make_suite(tmp_path, runs=12, planners=("rrt",), maps=("open",)))
+    dying = plain.with_params(fake_die=True)
+    killers = _killers(dying)
+    _ready(dask_executor)
+    notes: list[str] = []
+    dask_executor.batch = 4  # type: ignore[attr-defined]  # runs 4-7 share a task with killer 7
+    try:
+        out = run_suite(dying, tmp_path / "d.db", executor=dask_executor, backend=FAKE, stream=_Notes(notes))  # type: ignore[arg-type]
+    finally:
+        dask_executor.batch = None  # type: ignore[attr-defined]
+    assert any("batch of 4 runs killed its workers" in n for n in notes)
+    assert len(out.errors) == len(killers) and _crashed(tmp_path / "d.db") == killers
+    _sound(tmp_path / "d.db", 12)
+    run_suite(plain, tmp_path / "ref.db", workers=2, backend=FAKE, progress=False)
+    a, b = _without(tmp_path / "d.db", killers), _without(tmp_path / "ref.db", killers)
+    assert {k[2]: v for k, v in a.items()} == {k[2]: v for k, v in b.items()}
+
+
+class _Notes:
+    """A stream that keeps the progress display's lines."""
+
+    def __init__(self, lines: list[str]) -> None:
+        self.lines = lines
+
+    def write(self, text: str) -> None:
+        self.lines.extend(text.splitlines())
+
+    def flush(self) -> None:
+        pass
+
+
 def test_resume_across_executors(tmp_path: Path, dask_executor: object) -> None:
     suite = load_suite(bench_fake.make_suite(tmp_path, runs=4))
     total = len(jobs(suite))

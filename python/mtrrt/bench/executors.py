@@ -21,6 +21,12 @@ deaths instead of hanging. A task yields exactly once: a result is never lost or
 doubled. Dask blames every task *assigned* to a worker that dies, queued or running,
 so the ``LocalCluster`` is started with ``worker-saturation`` 1.0 (one task per
 thread); start a shared cluster's scheduler the same way (see the README).
+
+Dask spends a few milliseconds of scheduler time per task, as long as a short run, so
+its tasks carry batches of up to 8 runs while there are plenty (8 tasks per worker
+thread remain). A batch whose workers died too often is split: each of its runs is
+retried alone with the full allowance, so only a run that kills workers by itself
+ends as a failure.
 """
 
 from __future__ import annotations
@@ -289,14 +295,14 @@ def _mtrrt_version() -> str | None:
 
 @dataclass(frozen=True)
 class _Done:
-    """A task's return value, wrapped: what was gathered is then a result or an error, unmistakably."""
+    """A task's return values, wrapped: what was gathered is then results or an error, unmistakably."""
 
-    value: Any
+    value: list[Any]
 
 
-def _done(fn: Callable[[Any], Any], item: Any) -> _Done:
-    """The Dask task: ``fn(item)``, wrapped."""
-    return _Done(fn(item))
+def _run_batch(fn: Callable[[Any], Any], batch: list[Any]) -> _Done:
+    """The Dask task: ``fn`` of each item of a batch."""
+    return _Done([fn(item) for item in batch])
 
 
 def _missing_files(paths: list[str]) -> list[str]:
@@ -322,10 +328,12 @@ class DaskExecutor(Executor):
         *,
         connect_timeout: float = 30.0,
         worker_timeout: float = 120.0,
+        batch: int | None = None,
     ) -> None:
         distributed = _import_distributed()
         import dask
 
+        self.batch = batch  # items per Dask task; None: chosen per call (see _batch_size)
         self.scheduler = scheduler
         self.cluster: Any = None
         self.warnings: list[str] = []
@@ -405,6 +413,15 @@ class DaskExecutor(Executor):
         """Process id of each worker, by address."""
         return dict(self.client.run(os.getpid))
 
+    def _batch_size(self, n: int) -> int:
+        """Items per task: Dask spends a few ms of scheduler time per task, as long as a
+        short run, so short runs go in batches of up to 8, while keeping 8 tasks per
+        worker thread for the load to balance (many workers: one run per task)."""
+        if self.batch is not None:
+            return max(1, int(self.batch))
+        threads = sum(self.client.nthreads().values()) or 1
+        return max(1, min(8, n // (8 * threads)))
+
     def map_unordered(
         self, fn: Callable[[T], R], items: Sequence[T], *, note: Callable[[str], None] | None = None
     ) -> Iterator[tuple[T, R | Failure]]:
@@ -416,29 +433,48 @@ class DaskExecutor(Executor):
         if not items:
             return
         token = os.urandom(4).hex()
-        futures = {
-            self.client.submit(_done, fn, item, key=f"mtrrt-bench-{token}-{i}", pure=False, retries=0): item
-            for i, item in enumerate(items)
-        }
+        count = iter(range(1 << 62))
+        futures: dict[Any, list[T]] = {}
+
+        def submit(batch: list[T]) -> Any:
+            key = f"mtrrt-bench-{token}-{next(count)}"
+            future = self.client.submit(_run_batch, fn, batch, key=key, pure=False, retries=0)
+            futures[future] = batch
+            return future
+
+        size = self._batch_size(len(items))
+        done = distributed.as_completed(
+            [submit(list(items[i : i + size])) for i in range(0, len(items), size)],
+            with_results=True,
+            raise_errors=False,
+        )
         try:
-            for future, result in distributed.as_completed(futures, with_results=True, raise_errors=False):
-                item = futures.pop(future)
+            for future, result in done:
+                batch = futures.pop(future)
                 del future  # released: the scheduler forgets it (and never recomputes it)
                 # Judge by what was gathered, not by the future's status now: a worker that died
                 # after its result was gathered sends a finished future back to "pending".
                 if isinstance(result, _Done):
-                    yield item, result.value
+                    yield from zip(batch, result.value, strict=True)
                     continue
                 if isinstance(result, CancelledError):
                     where = f" at {self.scheduler}" if self.scheduler else ""
                     raise ExecutorError(f"the Dask scheduler{where} cancelled the runs (lost or shut down): {result}")
                 exc = result[1] if isinstance(result, tuple) and len(result) == 3 else result
-                if isinstance(exc, KilledWorker):
+                if isinstance(exc, KilledWorker) and len(batch) > 1:
+                    # Which of the batch kills its workers is unknown: each goes on alone, with
+                    # Dask's full allowance of deaths again.
+                    if note is not None:
+                        note(f"a batch of {len(batch)} runs killed its workers; each is retried alone")
+                    for item in batch:
+                        done.add(submit([item]))
+                elif isinstance(exc, KilledWorker):
                     deaths = exc.args[2] + 1
-                    yield item, Failure(f"Dask workers died {deaths} times while running it (KilledWorker)")
+                    yield batch[0], Failure(f"Dask workers died {deaths} times while running it (KilledWorker)")
                 else:
                     text = "".join(traceback.format_exception_only(type(exc), exc)).strip()
-                    yield item, Failure(f"the Dask task failed: {text}", died=False)
+                    for item in batch:
+                        yield item, Failure(f"the Dask task failed: {text}", died=False)
         finally:
             if futures:
                 self.client.cancel(list(futures))
