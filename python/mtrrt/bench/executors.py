@@ -406,6 +406,8 @@ class DaskExecutor(Executor):
         return f"dask: scheduler {self.scheduler}, {self.workers} worker{'s' if self.workers != 1 else ''} at start"
 
     def missing_files(self, paths: Sequence[str]) -> dict[str, list[str]]:
+        if self.cluster is not None:
+            return {}  # a LocalCluster's workers share this machine's files
         out = self.client.run(_missing_files, list(paths))
         return {addr: missing for addr, missing in out.items() if missing}
 
@@ -419,7 +421,7 @@ class DaskExecutor(Executor):
         worker thread for the load to balance (many workers: one run per task)."""
         if self.batch is not None:
             return max(1, int(self.batch))
-        threads = sum(self.client.nthreads().values()) or 1
+        threads = self.workers if self.cluster is not None else sum(self.client.nthreads().values()) or 1
         return max(1, min(8, n // (8 * threads)))
 
     def map_unordered(
