@@ -406,8 +406,6 @@ class DaskExecutor(Executor):
         return f"dask: scheduler {self.scheduler}, {self.workers} worker{'s' if self.workers != 1 else ''} at start"
 
     def missing_files(self, paths: Sequence[str]) -> dict[str, list[str]]:
-        if self.cluster is not None:
-            return {}  # a LocalCluster's workers share this machine's files
         out = self.client.run(_missing_files, list(paths))
         return {addr: missing for addr, missing in out.items() if missing}
 
