@@ -1,4 +1,4 @@
-"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT) with a Rust core.
+"""mtrrt: fast kinodynamic motion planning (RRT, B2U-RRT, MT-RRT, SST, KPIECE1) with a Rust core.
 
 >>> import mtrrt
 >>> problem = mtrrt.load_problem("maps/maze.png")
@@ -6,8 +6,9 @@
 """
 
 from mtrrt.maps import MapData, MapError, load_map, load_scen
-from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan
+from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan, planner_info
 from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.smoothing import smooth
 
 __all__ = [
     "PLANNERS",
@@ -20,8 +21,10 @@ __all__ = [
     "Robot",
     "Tree",
     "default_parameters",
+    "planner_info",
     "load_map",
     "load_problem",
     "load_scen",
     "plan",
+    "smooth",
 ]
