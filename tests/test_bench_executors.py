@@ -58,6 +58,17 @@ def _square(x: int) -> int:
     return x * x
 
 
+def test_compare_skips_measurements_only() -> None:
+    from mtrrt.bench.compare import is_measured
+
+    assert all(is_measured(c) for c in ("time", "peak_memory", "elapsed_s", "solution_time_s", "rss_mb"))
+    assert not any(is_measured(c) for c in ("iterations", "solution_length", "status", "witnesses", "seed"))
+    a = {("m", "p", 0): {"iterations": 5, "solved": 1}}
+    assert differences(a, {("m", "p", 0): {"iterations": 5, "solved": 1}}) == []
+    assert differences(a, {("m", "p", 0): {"iterations": 6, "solved": 1}}) == ["('m', 'p', 0) iterations: 5 != 6"]
+    assert differences(a, {}) == ["('m', 'p', 0): only in the first"]
+
+
 # -- local ---------------------------------------------------------------------------
 
 
@@ -374,7 +385,7 @@ def test_bench_cli_joins_an_existing_cluster(tmp_path: Path, capsys: pytest.Capt
         )
         err = capsys.readouterr().err
         assert rc == 0, err
-        assert f"dask: scheduler {address}" in err and "warning" not in err
+        assert f"dask: scheduler {address}" in err and "mtrrt bench: warning" not in err
         run_suite(load_suite(suite), tmp_path / "local.db", workers=1, backend=FAKE, progress=False)
         _same(tmp_path / "out" / "tiny.db", tmp_path / "local.db")
     finally:

@@ -5,7 +5,9 @@ A run's outcome depends only on (problem, planner, parameters, seed) while the
 iteration budget, not the clock, ends it, so it must not depend on the executor, the
 number of workers or the order runs finished in. The *measurements* do:
 
-* ``time`` (time to first solution, or the time spent) and ``peak_memory``;
+* ``time`` (time to first solution, or the time spent) and ``peak_memory``, and every
+  column named ``*_s`` or ``*_mb`` (the core names durations in seconds ``*_s``:
+  ``elapsed_s``, ``solution_time_s``; ``*_mb`` for memory);
 * the row ``id``s, which follow the order runs finished in, and the experiment and
   planner-config ids (runs are keyed by experiment name, planner name and run index).
 
@@ -24,12 +26,18 @@ from typing import Any
 
 from .database import read_runs
 
-__all__ = ["MEASURED", "differences", "outcomes"]
+__all__ = ["MEASURED", "differences", "is_measured", "outcomes"]
 
 MEASURED = frozenset({"time", "peak_memory"})
+MEASURED_SUFFIXES = ("_s", "_mb")
 _IDS = frozenset({"id", "experimentid", "plannerid", "map", "planner"})
 
 RunKey = tuple[str, str, int]
+
+
+def is_measured(column: str) -> bool:
+    """Whether ``column`` of ``runs`` is a measurement (a duration or memory), not an outcome."""
+    return column in MEASURED or column.endswith(MEASURED_SUFFIXES)
 
 
 def outcomes(db: str | Path | sqlite3.Connection) -> dict[RunKey, dict[str, Any]]:
@@ -45,7 +53,7 @@ def outcomes(db: str | Path | sqlite3.Connection) -> dict[RunKey, dict[str, Any]
         key = (str(r["map"]), str(r["planner"]), int(r["run_index"]))
         if key in out:
             raise ValueError(f"run {key} is in the database twice")
-        out[key] = {k: v for k, v in r.items() if k not in MEASURED and k not in _IDS}
+        out[key] = {k: v for k, v in r.items() if not is_measured(k) and k not in _IDS}
     return out
 
 
@@ -77,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         for line in diff[:50]:
             print("  " + line)
         return 1
-    print(f"identical: {len(a)} runs, outcome columns equal (measurements {sorted(MEASURED)} not compared)")
+    print(f"identical: {len(a)} runs, outcome columns equal (not compared: {', '.join(sorted(MEASURED))}, *_s, *_mb)")
     return 0
 
 
