@@ -151,6 +151,29 @@ def test_a_job_that_cannot_run_stops_the_bench_keeping_finished_runs(tmp_path: P
 # -- dask ----------------------------------------------------------------------------
 
 
+# Before any cluster exists (one test hides the distributed package).
+
+
+def test_dask_missing_is_a_clean_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` raises ImportError
+    with pytest.raises(DaskMissing):
+        make_executor("dask", 2)
+    suite = bench_fake.make_suite(tmp_path, runs=1)
+    assert cli.main([str(suite), "--backend", "bench_fake", "--executor", "dask", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert 'pip install "mtrrt[dask]"' in err and "Traceback" not in err
+    assert not (tmp_path / "tiny.db").exists()
+
+
+def test_scheduler_needs_the_dask_executor(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    suite = bench_fake.make_suite(tmp_path, runs=1)
+    args = [str(suite), "--backend", "bench_fake", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1"]
+    assert cli.main([*args, "--out", str(tmp_path)]) == 2
+    assert "--scheduler needs --executor dask" in capsys.readouterr().err
+
+
 def _dask() -> None:
     pytest.importorskip("distributed", reason="Dask distributed is not installed (pip install 'mtrrt[dask]')")
 
@@ -398,23 +421,3 @@ def test_bench_cli_joins_an_existing_cluster(tmp_path: Path, capsys: pytest.Capt
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
-
-
-def test_dask_missing_is_a_clean_error(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` raises ImportError
-    with pytest.raises(DaskMissing):
-        make_executor("dask", 2)
-    suite = bench_fake.make_suite(tmp_path, runs=1)
-    assert cli.main([str(suite), "--backend", "bench_fake", "--executor", "dask", "--out", str(tmp_path)]) == 2
-    err = capsys.readouterr().err
-    assert 'pip install "mtrrt[dask]"' in err and "Traceback" not in err
-    assert not (tmp_path / "tiny.db").exists()
-
-
-def test_scheduler_needs_the_dask_executor(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    suite = bench_fake.make_suite(tmp_path, runs=1)
-    args = [str(suite), "--backend", "bench_fake", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1"]
-    assert cli.main([*args, "--out", str(tmp_path)]) == 2
-    assert "--scheduler needs --executor dask" in capsys.readouterr().err
