@@ -547,10 +547,12 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
 }
 
 impl<P: Propagator, V: Validity> Search<'_, P, V> {
-    /// OMPL's Monte-Carlo propagation: one control drawn by `controls` from the window
-    /// of `from`, held for a uniform 1..=`max_steps` steps; `out` gets the states of the
-    /// valid prefix, ending early at the first state in the goal. True when every
-    /// drawn step was valid.
+    /// OMPL's Monte-Carlo propagation of a second-order robot: `controls` draws the
+    /// first step's (v, omega) from the window of `from`; the acceleration that step
+    /// takes is then held for a uniform 1..=`max_steps` steps (v and omega clamped to
+    /// their limits), so one motion can ramp the speed up or down as OMPL's bounded
+    /// acceleration controls do. `out` gets the states of the valid prefix, ending early
+    /// at the first state in the goal. True when every drawn step was valid.
     pub fn random_motion<C: crate::controls::ControlSampler>(
         &mut self,
         controls: &mut C,
@@ -561,12 +563,13 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         out.clear();
         self.stats.extend_calls += 1;
         let window = self.model.window(from);
-        let mut control = (from.v, from.omega);
+        let mut first = (from.v, from.omega);
         controls.columns(&window, &mut self.rng, |omega, vs| {
             if let Some(&v) = vs.first() {
-                control = (v, omega);
+                first = (v, omega);
             }
         });
+        let accel = (first.0 - from.v, first.1 - from.omega);
         let steps = self.rng.random_range(1..=max_steps.max(1));
         // The node budget holds to the node: a motion is cut to what is left of it.
         let room = self.max_nodes.saturating_sub(self.stats.nodes + 1) as usize;
@@ -574,7 +577,10 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         let dt = self.model.dt();
         let mut at = *from;
         for _ in 0..steps {
-            let next = self.model.propagate(&at, control.0, control.1);
+            let w = self.model.window(&at);
+            let v = (at.v + accel.0).clamp(w.v[0], w.v[1]);
+            let omega = (at.omega + accel.1).clamp(w.omega[0], w.omega[1]);
+            let next = self.model.propagate(&at, v, omega);
             self.stats.collision_checks += 1;
             if !self.valid.arc_free(&at, &next, dt) {
                 self.stats.rooted_invalid += 1;

@@ -70,7 +70,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ParamSpec::whole(
             "stall_after",
             "follow guidance: guided Extends in a row that cover no node before the tree is dropped",
-            12,
+            100,
             1,
             1 << 32,
         ),
