@@ -21,7 +21,7 @@ maps:
   - maps/dynamics/kinked.problem.yaml
   - maps/dynamics/parking.problem.yaml
   - maps/dynamics/door.problem.yaml
-planners: [rrt, b2u-rrt, mt-rrt]
+planners: [rrt, b2u-rrt, mt-rrt, sst, kpiece]
 params:
   time_limit: 10.0
   max_iterations: 100000000

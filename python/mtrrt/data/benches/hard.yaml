@@ -8,7 +8,7 @@
 # MT-RRT within 1 s. The wall clock binds here (max_iterations is out of reach), so runs
 # are not reproducible bit for bit; their seeds still are.
 name: hard
-description: "Hard suite: 7 problems (Nav2 depot, warehouse, tb3_sandbox; MovingAI 8room, Berlin; two 10 px-corridor mazes) x 3 planners x 20 runs, 2 s each"
+description: "Hard suite: 7 problems (Nav2 depot, warehouse, tb3_sandbox; MovingAI 8room, Berlin; two 10 px-corridor mazes) x 5 planners x 20 runs, 2 s each"
 seed: 0
 runs: 20
 reference: rrt
@@ -20,7 +20,7 @@ maps:
   - maps/hard/tb3_sandbox.problem.yaml
   - maps/hard/8room.problem.yaml
   - maps/hard/berlin.problem.yaml
-planners: [rrt, b2u-rrt, mt-rrt]
+planners: [rrt, b2u-rrt, mt-rrt, sst, kpiece]
 params:
   time_limit: 2.0             # seconds per run: the budget that binds
   max_iterations: 100000000   # large enough that the clock, not the count, ends a run

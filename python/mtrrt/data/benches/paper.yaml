@@ -3,7 +3,7 @@
 # trajectory length and invalid connections, mean and variance normalized to RRT
 # (Fig. 3), trees and paths (Fig. 2).  Run it with `mtrrt bench` (or `mtrrt bench paper`).
 name: paper
-description: "MT-RRT paper, Section V: 3 maps x 3 planners x 50 runs"
+description: "MT-RRT paper, Section V: 3 maps x (RRT, B2U-RRT, MT-RRT as tuned and as in the paper; SST; KPIECE1) x 50 runs"
 seed: 0
 runs: 50
 reference: rrt
@@ -11,7 +11,19 @@ maps:
   - maps/room.png
   - maps/clutter.png
   - maps/maze.png
-planners: [rrt, b2u-rrt, mt-rrt]
+planners:
+  - rrt
+  - b2u-rrt
+  - mt-rrt
+  - sst
+  - kpiece
+  # The paper-literal readings (docs/PLANNERS.md): the Extend without the search-efficiency
+  # choices, MT-RRT with distance-only contacts and a fixed GMM budget per contact.
+  - {planner: rrt, label: rrt-paper, params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0}}
+  - {planner: b2u-rrt, label: b2u-rrt-paper, params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0}}
+  - planner: mt-rrt
+    label: mt-rrt-paper
+    params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0, contact: distance, guidance: gmm}
 params:
   time_limit: 30.0        # seconds per run (a safety cap)
   max_iterations: 200000  # the budget that binds, so runs are reproducible
