@@ -7,7 +7,7 @@
 //! probability `heuristic_probability` a sample is drawn from it. No two-point
 //! boundary value problem is solved: the start tree must drive the whole way.
 
-use super::{PlannerInfo, Search, BUDGETS, EXTEND};
+use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -20,7 +20,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "b2u-rrt",
     reference: "MT-RRT paper, Section V baseline (bidirectional-to-unidirectional RRT)",
     summary: "start and goal trees until they meet, then the goal tree guides the start tree",
-    groups: &[BUDGETS, EXTEND],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND],
     params: &[
         ParamSpec::real(
             "connect_radius",

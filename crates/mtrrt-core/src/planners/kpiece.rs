@@ -10,7 +10,9 @@
 //! for 1..=`max_steps` steps while the motion stays valid. A new cell starts with score
 //! (1 + ln iteration) / (1 + distance to goal); the selected cell's score is multiplied
 //! by `good_score` when the expansion added motions, else by `bad_score`. With
-//! probability `goal_bias` the motion closest to the goal is expanded instead.
+//! probability `goal_bias` one of the 30 motions closest to the goal is expanded instead:
+//! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
+//! CloseSamples).
 
 use super::{PlannerInfo, Search, BUDGETS};
 use crate::controls::RandomControls;
@@ -33,8 +35,15 @@ pub static INFO: PlannerInfo = PlannerInfo {
     groups: &[BUDGETS],
     params: &[
         ParamSpec::real(
+            "goal_bias",
+            "probability of expanding one of the 30 motions closest to the goal (OMPL's default 0.05)",
+            0.05,
+            0.0,
+            1.0,
+        ),
+        ParamSpec::real(
             "cell_size",
-            "side of a projection cell in map units (0 = 2 v_max dt)",
+            "side of a projection cell in map units (0 = v_max dt, one step's reach)",
             0.0,
             0.0,
             1e12,
@@ -186,6 +195,35 @@ impl Grid {
     }
 }
 
+/// The motions closest to the goal, at most `CLOSE` of them, nearest first.
+const CLOSE: usize = 30;
+
+#[derive(Default)]
+struct CloseSamples {
+    samples: Vec<(f64, u32)>,
+}
+
+impl CloseSamples {
+    fn consider(&mut self, distance: f64, node: u32) {
+        if self.samples.len() == CLOSE && distance >= self.samples[CLOSE - 1].0 {
+            return;
+        }
+        let at = self.samples.partition_point(|s| s.0 <= distance);
+        self.samples.insert(at, (distance, node));
+        self.samples.truncate(CLOSE);
+    }
+
+    /// The closest one; its distance grows by 10 % for the next pick.
+    fn pick(&mut self) -> Option<u32> {
+        if self.samples.is_empty() {
+            return None;
+        }
+        let (d, n) = self.samples.remove(0);
+        self.consider(d * 1.1, n);
+        Some(n)
+    }
+}
+
 /// An index in [0, n) biased toward n − 1 (OMPL's halfNormalInt, focus 3).
 fn recent_biased<R: Rng>(rng: &mut R, n: usize) -> usize {
     let z: f64 = StandardNormal.sample(rng);
@@ -198,7 +236,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let reach = search.model.max_speed() * search.model.dt();
     let size = match p.real("cell_size") {
         c if c > 0.0 => c,
-        _ => 2.0 * reach,
+        _ => reach,
     };
     let max_steps = p.count("max_steps");
     let (border, good, bad) = (
@@ -209,7 +247,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let goal_bias = p.real("goal_bias");
     let dt = search.model.dt();
     let goal = search.problem.goal;
-    let score_of = |it: u64, s: &State| (1.0 + (it.max(1) as f64).ln()) / (1.0 + goal.excess(s).0);
+    let score_of = |it: u64, s: &State| (1.0 + (it.max(1) as f64).ln()) / (1.0 + goal.excess(s).0 / reach);
     let mut controls = RandomControls { count: 1 };
     let mut tree = KinoTree::new(search.problem.start);
     let mut grid = Grid {
@@ -220,12 +258,18 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         interior: BinaryHeap::new(),
     };
     grid.add(0, &search.problem.start, dt, score_of(1, &search.problem.start));
-    let mut closest = (goal.excess(&search.problem.start), 0u32);
+    let distance = |s: &State| {
+        let (pos, rest) = goal.excess(s);
+        pos + rest * reach
+    };
+    let mut close = CloseSamples::default();
+    close.consider(distance(&search.problem.start), 0);
     let mut solved = search.in_goal(&search.problem.start).then_some(0);
     let mut motion: Vec<State> = Vec::new();
     while solved.is_none() && search.next_iteration() {
-        let (cell, from) = if goal_bias > 0.0 && search.rng.random::<f64>() < goal_bias {
-            (None, closest.1)
+        let biased = goal_bias > 0.0 && search.rng.random::<f64>() < goal_bias;
+        let (cell, from) = if let Some(n) = biased.then(|| close.pick()).flatten() {
+            (None, n)
         } else {
             let exterior = search.rng.random::<f64>() < border;
             let c = grid.select(exterior).expect("the start's cell");
@@ -241,10 +285,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             let n = search.add_node(&mut tree, *s, parent);
             let it = search.stats.iterations;
             grid.add(n, s, dt, score_of(it, s));
-            let e = goal.excess(s);
-            if e < closest.0 {
-                closest = (e, n);
-            }
+            close.consider(distance(s), n);
             if search.in_goal(s) {
                 solved = Some(n);
             }

@@ -90,14 +90,16 @@ pub static BUDGETS: &[ParamSpec] = &[
         1,
         1 << 32,
     ),
-    ParamSpec::real(
-        "goal_bias",
-        "probability of sampling inside the goal disk (paper: 0)",
-        0.0,
-        0.0,
-        1.0,
-    ),
 ];
+
+/// Goal-biased sampling as the paper's planners use it (off, as in the paper).
+pub static GOAL_BIAS: &[ParamSpec] = &[ParamSpec::real(
+    "goal_bias",
+    "probability of sampling inside the goal disk (paper: 0)",
+    0.0,
+    0.0,
+    1.0,
+)];
 
 /// The control-grid Extend (Alg. 2–3) and the search-efficiency choices around it.
 pub static EXTEND: &[ParamSpec] = &[

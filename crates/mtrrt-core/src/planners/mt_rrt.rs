@@ -24,7 +24,7 @@
 //!   `stall_after` guided Extends in a row cover nothing.
 
 use super::b2u_rrt::{connect_radius, gmm_sigma};
-use super::{PlannerInfo, Search, BUDGETS, EXTEND};
+use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -39,7 +39,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "mt-rrt",
     reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
     summary: "a rooted tree guided by many geometric heuristic trees met on the way",
-    groups: &[BUDGETS, EXTEND],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND],
     params: &[
         ParamSpec::real(
             "connect_radius",

@@ -30,6 +30,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
     groups: &[BUDGETS],
     params: &[
         ParamSpec::real(
+            "goal_bias",
+            "probability of sampling inside the goal disk (OMPL's default 0.05)",
+            0.05,
+            0.0,
+            1.0,
+        ),
+        ParamSpec::real(
             "selection_radius",
             "delta_BN: BestNear picks the cheapest active node this close to the sample (0 = 2 v_max dt)",
             0.0,
