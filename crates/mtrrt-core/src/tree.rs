@@ -283,6 +283,12 @@ pub struct Forest {
     trees: Vec<Option<Vec<u32>>>,
     index: PointIndex,
     alive: usize,
+    /// Undirected edges as half-edge lists (`edge_head[node]` → `edge_to`/`edge_next`):
+    /// a merge re-roots parent links but never changes the edge set, so a walk over
+    /// a tree from any node needs no per-walk adjacency.
+    edge_head: Vec<u32>,
+    edge_to: Vec<u32>,
+    edge_next: Vec<u32>,
 }
 
 impl Forest {
@@ -323,6 +329,10 @@ impl Forest {
         self.theta.push(theta);
         self.born.push(born);
         self.parent.push(parent);
+        self.edge_head.push(NONE);
+        if parent != NO_PARENT {
+            self.add_edge(n, parent);
+        }
         self.tree_of.push(tree);
         self.trees[tree as usize]
             .as_mut()
@@ -375,6 +385,26 @@ impl Forest {
         }
     }
 
+    fn add_edge(&mut self, a: u32, b: u32) {
+        for (from, to) in [(a, b), (b, a)] {
+            self.edge_to.push(to);
+            self.edge_next.push(self.edge_head[from as usize]);
+            self.edge_head[from as usize] = (self.edge_to.len() - 1) as u32;
+        }
+    }
+
+    /// The nodes joined to `n` by an edge (its parent and its children).
+    pub fn neighbours(&self, n: u32) -> impl Iterator<Item = u32> + '_ {
+        let mut e = self.edge_head[n as usize];
+        std::iter::from_fn(move || {
+            (e != NONE).then(|| {
+                let to = self.edge_to[e as usize];
+                e = self.edge_next[e as usize];
+                to
+            })
+        })
+    }
+
     /// Joins the trees of `a` and `b` by the edge a–b, the smaller into the larger.
     /// The smaller tree is re-rooted at its joining node, so parent links stay a tree.
     pub fn merge(&mut self, a: u32, b: u32) {
@@ -396,6 +426,7 @@ impl Forest {
             prev = cur;
             cur = next;
         }
+        self.add_edge(keep, join);
         let moved = self.trees[small as usize]
             .take()
             .expect("merging a live tree");
@@ -469,6 +500,9 @@ mod tests {
         // b1 now hangs from a2, and b0 from b1: one root left, no cycles.
         assert_eq!(f.parent[b1 as usize], a2);
         assert_eq!(f.parent[b0 as usize], b1);
+        let mut around_b1: Vec<u32> = f.neighbours(b1).collect();
+        around_b1.sort_unstable();
+        assert_eq!(around_b1, vec![a2, b0]);
         // Headings follow the edges as they now run: a2 -> b1 -> b0 points +x.
         assert_eq!(f.theta[b1 as usize], 0.0);
         assert_eq!(f.theta[b0 as usize], 0.0);

@@ -32,7 +32,7 @@ use crate::sampling::{self, Gmm};
 use crate::tree::{Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashSet;
 use std::collections::VecDeque;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -101,6 +101,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "random",
             &["random", "farthest"],
         ),
+        ParamSpec::real(
+            "heuristic_spacing",
+            "a sample closer than this to a heuristic node is not added (0 = v_max dt / 2; the paper adds all: 1e-9)",
+            0.0,
+            0.0,
+            1e12,
+        ),
         ParamSpec::whole(
             "initial_trees",
             "heuristic trees planted at random free states before the search",
@@ -140,6 +147,7 @@ struct Run<'s, 'a, P, V> {
     contacts: VecDeque<Contact>,
     counts: Counts,
     lambda: f64,
+    spacing: f64,
     sight: bool,
     follow: bool,
     /// Heuristic-tree node pairs whose joining segment was found blocked.
@@ -150,6 +158,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let p = search.params;
     let lambda = connect_radius(p.real("connect_radius"), &search.model);
     let sight = p.text("contact") == "sight";
+    let spacing = match p.real("heuristic_spacing") {
+        d if d > 0.0 => d,
+        _ => 0.5 * search.model.max_speed() * search.model.dt(),
+    };
     let follow = p.text("guidance") == "follow";
     let mut run = Run {
         root: KinoTree::new(search.problem.start),
@@ -158,6 +170,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         contacts: VecDeque::new(),
         counts: Counts::default(),
         lambda,
+        spacing,
         sight,
         follow,
         blocked: FxHashSet::default(),
@@ -249,6 +262,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             return self.extend_root(near, x);
         }
         match self.forest.nearest(x) {
+            // Dense heuristic trees add nothing but cost: every new node's contact query
+            // scans all nodes within lambda.
+            Some((_, d)) if d < self.spacing => {}
             Some((near, d)) if d < self.lambda => {
                 let from = self.forest.position(near);
                 if self.search.segment_free(from, x) {
@@ -352,7 +368,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     return None;
                 }
                 let goal = if self.follow {
-                    self.follow_tree(tree, info_node)
+                    self.follow_tree(info_node)
                 } else {
                     self.gmm_guidance(tree, info_node)
                 };
@@ -404,14 +420,22 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     }
 
     /// Follows the heuristic tree from the contact, node by node in breadth-first
-    /// order, until every node is covered or the rooted tree stalls.
-    fn follow_tree(&mut self, tree: u32, contact: u32) -> Option<u32> {
-        let order = self.breadth_first(tree, contact);
+    /// order (a walk that visits only as far as the rooted tree gets), until every node
+    /// is covered or the rooted tree stalls.
+    fn follow_tree(&mut self, contact: u32) -> Option<u32> {
         let cover = self.search.model.max_speed() * self.search.model.dt();
         let sigma = gmm_sigma(self.search.params, &self.search.model);
         let stall_after = self.search.params.whole("stall_after");
         let mut stalled = 0;
-        for &target in &order {
+        let mut seen: FxHashSet<u32> = FxHashSet::default();
+        let mut queue = VecDeque::from([contact]);
+        seen.insert(contact);
+        while let Some(target) = queue.pop_front() {
+            for m in self.forest.neighbours(target) {
+                if seen.insert(m) {
+                    queue.push_back(m);
+                }
+            }
             let t = self.forest.position(target);
             if self.root.nearest(t).1 <= cover {
                 self.counts.covered += 1;
@@ -441,32 +465,6 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         None
-    }
-
-    /// The nodes of `tree` in breadth-first order from `from` (edges both ways).
-    fn breadth_first(&self, tree: u32, from: u32) -> Vec<u32> {
-        let nodes = self.forest.nodes(tree);
-        let mut adjacent: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
-        for &n in nodes {
-            let p = self.forest.parent[n as usize];
-            if p != NO_PARENT {
-                adjacent.entry(n).or_default().push(p);
-                adjacent.entry(p).or_default().push(n);
-            }
-        }
-        let mut seen: FxHashSet<u32> = FxHashSet::default();
-        let mut order = Vec::with_capacity(nodes.len());
-        let mut queue = VecDeque::from([from]);
-        seen.insert(from);
-        while let Some(n) = queue.pop_front() {
-            order.push(n);
-            for &m in adjacent.get(&n).map(Vec::as_slice).unwrap_or(&[]) {
-                if seen.insert(m) {
-                    queue.push_back(m);
-                }
-            }
-        }
-        order
     }
 
     /// HeuristicState's distribution: kappa nodes of `tree` as equal-weight components.
