@@ -32,7 +32,12 @@ def test_paper_suite_is_the_papers_experiment() -> None:
     )
     assert suite.name == "paper" and suite.runs == 50
     assert [m.name for m in suite.maps] == ["room", "clutter", "maze"]
-    assert [p.label for p in suite.ours] == ["rrt", "b2u-rrt", "mt-rrt"]
+    labels = [p.label for p in suite.ours]
+    assert labels[:3] == ["rrt", "b2u-rrt", "mt-rrt"]
+    # ... and the paper-literal readings beside the tuned ones, so Fig. 3 shows both.
+    assert {"rrt-paper", "b2u-rrt-paper", "mt-rrt-paper"} <= set(labels)
+    paper = next(p for p in suite.ours if p.label == "mt-rrt-paper")
+    assert paper.params["guidance"] == "gmm" and paper.params["contact"] == "distance"
     assert {p.label for p in suite.peers} >= {"control_RRT", "control_KPIECE1"}
     assert all("max_iterations" not in p.params for p in suite.peers)
     assert suite.maps[2].path == (REPO / "maps" / "maze.png").resolve()
