@@ -22,6 +22,9 @@ pub enum Error {
     /// A planner name that is not one of ours.
     #[error("planner must be one of rrt, b2u-rrt, mt-rrt, got {0:?}")]
     UnknownPlanner(String),
+    /// The caller's cancel hook stopped a long computation (world building).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Result alias for the crate.

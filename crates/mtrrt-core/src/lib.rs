@@ -8,6 +8,7 @@ pub mod extend;
 pub mod outcome;
 pub mod params;
 pub mod planners;
+pub mod polygon;
 pub mod problem;
 pub mod robot;
 pub mod sampling;

@@ -1,7 +1,8 @@
 //! The unicycle robot: state, limits, footprint and exact constant-control arcs.
 
 use crate::error::{check_positive, check_range, invalid, Result};
-use nalgebra::{Isometry2, Point2, Vector2};
+use crate::polygon::{convex_ccw, MAX_COORDINATE};
+use nalgebra::{Isometry2, Vector2};
 use parry2d::shape::SharedShape;
 use std::f64::consts::PI;
 
@@ -153,6 +154,19 @@ pub const BUNDLED_LIMITS: Limits = Limits {
     dt: 0.5,
 };
 
+/// A footprint dimension: finite, > 0 and at most `MAX_COORDINATE`.
+fn check_size(field: &str, value: f64) -> Result<f64> {
+    check_positive(field, value)?;
+    if value > MAX_COORDINATE {
+        return Err(invalid(
+            field,
+            value,
+            &format!("must be at most {MAX_COORDINATE:e} map units"),
+        ));
+    }
+    Ok(value)
+}
+
 /// A unicycle robot: limits and a parry footprint that turns with the heading.
 #[derive(Clone)]
 pub struct Robot {
@@ -190,36 +204,21 @@ impl Robot {
         check_positive("robot.dt", l.dt)?;
         let (shape, bounding_radius) = match &footprint {
             Footprint::Disk { radius } => {
-                let r = check_positive("robot.footprint.radius", *radius)?;
+                let r = check_size("robot.footprint.radius", *radius)?;
                 (SharedShape::ball(r), r)
             }
             Footprint::Rectangle { length, width } => {
-                let hl = 0.5 * check_positive("robot.footprint.length", *length)?;
-                let hw = 0.5 * check_positive("robot.footprint.width", *width)?;
+                let hl = 0.5 * check_size("robot.footprint.length", *length)?;
+                let hw = 0.5 * check_size("robot.footprint.width", *width)?;
                 (SharedShape::cuboid(hl, hw), hl.hypot(hw))
             }
             Footprint::Polygon { vertices } => {
-                let pts: Vec<Point2<f64>> =
-                    vertices.iter().map(|p| Point2::new(p[0], p[1])).collect();
-                if pts.len() < 3 || pts.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
-                    return Err(invalid(
-                        "robot.footprint.vertices",
-                        format!("{vertices:?}"),
-                        "must be at least 3 finite [x, y] points",
-                    ));
-                }
-                let pts = counter_clockwise_convex(pts).ok_or_else(|| {
-                    invalid(
-                        "robot.footprint.vertices",
-                        format!("{vertices:?}"),
-                        "must form a convex polygon with non-zero area, in order",
-                    )
-                })?;
+                let pts = convex_ccw("robot.footprint.vertices", vertices)?;
                 let shape = SharedShape::convex_polyline(pts.clone()).ok_or_else(|| {
                     invalid(
                         "robot.footprint.vertices",
                         format!("{vertices:?}"),
-                        "must form a convex polygon with non-zero area, in order",
+                        "is degenerate",
                     )
                 })?;
                 let r = pts.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
@@ -266,24 +265,6 @@ impl Robot {
             [w_lo.min(w_hi), w_hi.max(w_lo)],
         )
     }
-}
-
-/// Returns the vertices counter-clockwise if they form a strictly convex polygon.
-fn counter_clockwise_convex(mut pts: Vec<Point2<f64>>) -> Option<Vec<Point2<f64>>> {
-    let n = pts.len();
-    let cross = |i: usize| {
-        let a = pts[i];
-        let b = pts[(i + 1) % n];
-        let c = pts[(i + 2) % n];
-        (b - a).perp(&(c - b))
-    };
-    let signs: Vec<f64> = (0..n).map(cross).collect();
-    let all_pos = signs.iter().all(|&c| c > 0.0);
-    let all_neg = signs.iter().all(|&c| c < 0.0);
-    if all_neg {
-        pts.reverse();
-    }
-    (all_pos || all_neg).then_some(pts)
 }
 
 #[cfg(test)]

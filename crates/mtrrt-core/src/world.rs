@@ -1,24 +1,40 @@
-//! The world: obstacles as parry2d shapes in a bounding-volume hierarchy, plus a
-//! clearance field that answers most motion checks without touching the BVH.
+//! The world: obstacles (a raster's pixels merged into boxes, and vector shapes), the
+//! map's outside, and a clearance field that answers most motion checks without
+//! touching any of them.
 //!
 //! One question is asked of it: does this footprint, moving along this
 //! constant-(v, omega) arc, touch an obstacle or leave the map? The answer is
-//! conservative, never optimistic: conservative advancement on exact parry
-//! distances (and on a Lipschitz lower bound of them, the field) can declare a
-//! grazing motion blocked, but never lets a colliding one through.
+//! conservative, never optimistic: conservative advancement on exact distances (and on
+//! a Lipschitz lower bound of them, the field) can declare a grazing motion blocked,
+//! but never lets a colliding one through.
+//!
+//! - The outside of the map is the union of four half-planes; its distance to a convex
+//!   footprint is read off the footprint's bounding box at the pose, exactly, whatever
+//!   the footprint's size or offset from the reference point.
+//! - Boxes (a raster's merged pixels, vector rectangles) sit in a uniform bucket grid;
+//!   circles and polygons in one parry `Compound`.
+//! - The field's values on a raster come from an exact Euclidean distance transform
+//!   (Felzenszwalb–Huttenlocher, linear time) to the pixel squares, not from a distance
+//!   query per cell.
 
-use crate::error::{check_positive, invalid, Result};
+use crate::error::{check_positive, invalid, Error, Result};
+use crate::polygon::{check_magnitude, convex_ccw, MAX_COORDINATE};
 use crate::robot::{propagate, Robot, State, Turn};
 use nalgebra::{Isometry2, Point2, Vector2};
-use parry2d::bounding_volume::Aabb;
 use parry2d::query::PointQuery;
-use parry2d::shape::{Compound, SharedShape};
+use parry2d::shape::{Compound, Cuboid, SharedShape};
 
 /// Below this distance (map units) a footprint counts as touching an obstacle.
 pub const CONTACT_EPS: f64 = 1e-9;
 /// Conservative-advancement steps one motion may take before it is declared blocked
 /// (only a motion grazing an obstacle within ~1e-3 units gets near this).
 const MAX_ADVANCE_STEPS: usize = 20_000;
+/// Smallest map extent and raster resolution (map units).
+pub const MIN_EXTENT: f64 = 1e-6;
+/// Largest raster, in cells (the field takes 4 bytes a cell).
+pub const MAX_CELLS: usize = 1 << 28;
+/// Largest raster side, in cells.
+pub const MAX_SIDE: usize = 1 << 24;
 
 /// An occupancy raster: `cells[r * cols + c]`, row 0 is the TOP line (ROS map_server).
 #[derive(Debug, Clone)]
@@ -42,31 +58,14 @@ pub struct Shapes {
     pub polygons: Vec<Vec<[f64; 2]>>,
 }
 
-/// Distances to the obstacles on a regular grid, two ways:
-/// - `values`: the exact distance at each cell centre, which bounds it anywhere by the
-///   triangle inequality: d(p) ≥ d(node) − |p − node|;
-/// - `candidates`: for cells near obstacles, the axis-aligned rectangles that can hold the
-///   nearest obstacle point of any p in the cell (those within d(node) + 2r of the centre,
-///   r the half-diagonal), so the exact distance there is a min over a few boxes.
-#[derive(Debug, Clone)]
-struct ClearanceField {
-    x0: f64,
-    y0: f64,
-    spacing: f64,
-    cols: usize,
-    rows: usize,
-    values: Vec<f64>,
-    /// Cell k's candidates are `rects[cand_ids[cand_start[k]..cand_start[k + 1]]]`;
-    /// an empty range means "ask parry" (far from obstacles, or near a non-box shape).
-    cand_start: Vec<u32>,
-    cand_ids: Vec<u32>,
-    rects: Vec<[f64; 4]>,
+/// Polls `cancel` and turns a yes into `Error::Cancelled`.
+fn poll(cancel: &mut dyn FnMut() -> bool) -> Result<()> {
+    if cancel() {
+        Err(Error::Cancelled)
+    } else {
+        Ok(())
+    }
 }
-
-/// Candidate lists are kept only where they stay short.
-const MAX_CANDIDATES: usize = 24;
-/// ... and only for cells this many spacings or nearer to an obstacle.
-const CANDIDATE_RANGE: f64 = 24.0;
 
 #[inline]
 fn box_distance(r: &[f64; 4], x: f64, y: f64) -> f64 {
@@ -75,76 +74,184 @@ fn box_distance(r: &[f64; 4], x: f64, y: f64) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
-impl ClearanceField {
-    /// `rect_of[part]` is the world box of compound part `part` when it is an axis-aligned box.
-    fn build(
-        bounds: [f64; 4],
-        spacing: f64,
-        obstacles: &Compound,
-        rect_of: &[Option<[f64; 4]>],
-    ) -> ClearanceField {
-        let cols = (((bounds[2] - bounds[0]) / spacing).ceil() as usize).max(1);
-        let rows = (((bounds[3] - bounds[1]) / spacing).ceil() as usize).max(1);
-        let half_diagonal = spacing * std::f64::consts::FRAC_1_SQRT_2;
-        let mut values = Vec::with_capacity(cols * rows);
-        let mut cand_start = Vec::with_capacity(cols * rows + 1);
-        let mut cand_ids: Vec<u32> = Vec::new();
-        let mut rect_index: Vec<Option<u32>> = vec![None; rect_of.len()];
-        let mut rects: Vec<[f64; 4]> = Vec::new();
-        let id = Isometry2::identity();
-        let mut found: Vec<u32> = Vec::new();
-        for j in 0..rows {
-            for i in 0..cols {
-                let (x, y) = (
-                    bounds[0] + (i as f64 + 0.5) * spacing,
-                    bounds[1] + (j as f64 + 0.5) * spacing,
-                );
-                let d = obstacles.distance_to_point(&id, &Point2::new(x, y), true);
-                values.push(d);
-                cand_start.push(cand_ids.len() as u32);
-                if d > CANDIDATE_RANGE * spacing {
-                    continue;
-                }
-                let reach = d + 2.0 * half_diagonal;
-                let query = Aabb::new(
-                    Point2::new(x - reach, y - reach),
-                    Point2::new(x + reach, y + reach),
-                );
-                found.clear();
-                let mut boxes_only = true;
-                for part in obstacles.bvh().intersect_aabb(&query) {
-                    match rect_of[part as usize] {
-                        Some(r) if box_distance(&r, x, y) <= reach => found.push(part),
-                        Some(_) => {}
-                        None => boxes_only = false,
-                    }
-                }
-                if boxes_only && !found.is_empty() && found.len() <= MAX_CANDIDATES {
-                    found.sort_unstable();
-                    for &part in &found {
-                        let k = *rect_index[part as usize].get_or_insert_with(|| {
-                            rects.push(rect_of[part as usize].expect("a box"));
-                            (rects.len() - 1) as u32
-                        });
-                        cand_ids.push(k);
-                    }
+/// Distance between two axis-aligned boxes (0 when they overlap or touch).
+#[inline]
+fn box_box_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    let dx = (b[0] - a[2]).max(a[0] - b[2]).max(0.0);
+    let dy = (b[1] - a[3]).max(a[1] - b[3]).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// The largest f32 not above `d` (the field keeps lower bounds).
+#[inline]
+fn f32_down(d: f64) -> f32 {
+    let f = d as f32;
+    if f64::from(f) > d {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// Axis-aligned boxes in a uniform grid of buckets; a box is listed in every bucket it overlaps.
+#[derive(Debug, Clone)]
+struct BoxIndex {
+    x0: f64,
+    y0: f64,
+    size: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    ids: Vec<u32>,
+    boxes: Vec<[f64; 4]>,
+}
+
+impl BoxIndex {
+    fn new(bounds: [f64; 4], size: f64, boxes: Vec<[f64; 4]>) -> BoxIndex {
+        let nx = (((bounds[2] - bounds[0]) / size).ceil() as usize).clamp(1, 1 << 14);
+        let ny = (((bounds[3] - bounds[1]) / size).ceil() as usize).clamp(1, 1 << 14);
+        let size = ((bounds[2] - bounds[0]) / nx as f64).max((bounds[3] - bounds[1]) / ny as f64);
+        let mut ix = BoxIndex {
+            x0: bounds[0],
+            y0: bounds[1],
+            size,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            ids: Vec::new(),
+            boxes,
+        };
+        // Counting sort into buckets: count, prefix sums, fill.
+        for b in &ix.boxes {
+            let (i0, i1, j0, j1) = ix.span(b[0], b[1], b[2], b[3]);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    ix.start[j * nx + i + 1] += 1;
                 }
             }
         }
-        cand_start.push(cand_ids.len() as u32);
-        ClearanceField {
-            x0: bounds[0],
-            y0: bounds[1],
-            spacing,
-            cols,
-            rows,
-            values,
-            cand_start,
-            cand_ids,
-            rects,
+        for k in 0..nx * ny {
+            ix.start[k + 1] += ix.start[k];
         }
+        let mut fill: Vec<u32> = ix.start[..nx * ny].to_vec();
+        ix.ids = vec![0; ix.start[nx * ny] as usize];
+        for (id, b) in ix.boxes.iter().enumerate() {
+            let (i0, i1, j0, j1) = ix.span(b[0], b[1], b[2], b[3]);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    let k = j * nx + i;
+                    ix.ids[fill[k] as usize] = id as u32;
+                    fill[k] += 1;
+                }
+            }
+        }
+        ix
     }
 
+    #[inline]
+    fn bucket_x(&self, x: f64) -> usize {
+        (((x - self.x0) / self.size).max(0.0) as usize).min(self.nx - 1)
+    }
+
+    #[inline]
+    fn bucket_y(&self, y: f64) -> usize {
+        (((y - self.y0) / self.size).max(0.0) as usize).min(self.ny - 1)
+    }
+
+    /// Buckets (i0..=i1, j0..=j1) overlapping the box, clamped to the grid.
+    #[inline]
+    fn span(&self, xmin: f64, ymin: f64, xmax: f64, ymax: f64) -> (usize, usize, usize, usize) {
+        (
+            self.bucket_x(xmin),
+            self.bucket_x(xmax),
+            self.bucket_y(ymin),
+            self.bucket_y(ymax),
+        )
+    }
+
+    #[inline]
+    fn bucket(&self, i: usize, j: usize) -> &[u32] {
+        let k = j * self.nx + i;
+        &self.ids[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+
+    /// min(cap, distance from (x, y) to the nearest box), searching rings of buckets
+    /// outwards until no nearer box can remain.
+    fn point_distance(&self, x: f64, y: f64, cap: f64) -> f64 {
+        let (bi, bj) = (self.bucket_x(x) as isize, self.bucket_y(y) as isize);
+        let mut best = cap;
+        let rings = self.nx.max(self.ny) as isize;
+        for k in 0..=rings {
+            // Every point of ring k is at least (k - 1) buckets away.
+            if k > 0 && (k - 1) as f64 * self.size >= best {
+                break;
+            }
+            let (j0, j1) = ((bj - k).max(0), (bj + k).min(self.ny as isize - 1));
+            for j in j0..=j1 {
+                let edge_row = j == bj - k || j == bj + k;
+                let step = if edge_row { 1 } else { (2 * k).max(1) };
+                let mut i = bi - k;
+                while i <= bi + k {
+                    if i >= 0 && i < self.nx as isize {
+                        for &id in self.bucket(i as usize, j as usize) {
+                            best = best.min(box_distance(&self.boxes[id as usize], x, y));
+                        }
+                    }
+                    i += step;
+                }
+            }
+        }
+        best
+    }
+
+    /// Ids of the boxes in the buckets overlapping `[lo, hi]`, each once.
+    fn ids_near(&self, lo: [f64; 2], hi: [f64; 2], out: &mut Vec<u32>) {
+        out.clear();
+        let (i0, i1, j0, j1) = self.span(lo[0], lo[1], hi[0], hi[1]);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                out.extend_from_slice(self.bucket(i, j));
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+/// Distances to the obstacles (and the outside) on a regular grid, two ways:
+/// - `values`: the exact distance at each cell centre (rounded down to f32), which bounds
+///   it anywhere by the triangle inequality: d(p) ≥ d(node) − |p − node|;
+/// - `candidates` (fields of at most `CANDIDATE_MAX_CELLS` cells): for cells near boxes,
+///   the boxes that can hold the nearest obstacle point of any p in the cell (those within
+///   d(node) + 2r of the centre, r the half-diagonal), so the exact distance there is a
+///   min over a few boxes and the map's outside.
+#[derive(Debug, Clone)]
+struct ClearanceField {
+    x0: f64,
+    y0: f64,
+    spacing: f64,
+    cols: usize,
+    rows: usize,
+    values: Vec<f32>,
+    /// Cell k's candidates are `rects[cand_ids[cand_start[k]..cand_start[k + 1]]]`;
+    /// an empty range means "no box within reach" when `none_near[k]`, else "search".
+    /// Both are empty when no candidates were built.
+    cand_start: Vec<u32>,
+    cand_ids: Vec<u32>,
+    none_near: Vec<bool>,
+    rects: Vec<[f64; 4]>,
+}
+
+/// Candidate lists are kept only where they stay short.
+const MAX_CANDIDATES: usize = 24;
+/// ... and only for cells this many spacings or nearer to an obstacle.
+const CANDIDATE_RANGE: f64 = 24.0;
+/// ... and only for fields this small (they take ~10 bytes a cell and a box query each).
+const CANDIDATE_MAX_CELLS: usize = 1 << 21;
+/// Bucket side of the box index, in field cells.
+const BUCKET_CELLS: f64 = 8.0;
+
+impl ClearanceField {
     /// The cell holding (x, y) (clamped to the grid) and its centre.
     #[inline]
     fn cell(&self, x: f64, y: f64) -> (usize, f64, f64) {
@@ -157,20 +264,35 @@ impl ClearanceField {
     }
 
     #[inline]
+    fn centre(&self, k: usize) -> (f64, f64) {
+        let (i, j) = (k % self.cols, k / self.cols);
+        (
+            self.x0 + (i as f64 + 0.5) * self.spacing,
+            self.y0 + (j as f64 + 0.5) * self.spacing,
+        )
+    }
+
+    #[inline]
     fn lower_bound(&self, x: f64, y: f64) -> f64 {
         let (k, nx, ny) = self.cell(x, y);
         let (dx, dy) = (x - nx, y - ny);
-        self.values[k] - (dx * dx + dy * dy).sqrt()
+        f64::from(self.values[k]) - (dx * dx + dy * dy).sqrt()
     }
 
-    /// The exact distance from (x, y) to the obstacles when the cell's candidates
-    /// decide it, else None.
+    /// The exact distance from (x, y) to the nearest box when the cell's candidates
+    /// decide it (infinity: no box is that near), else None.
     #[inline]
     fn exact(&self, x: f64, y: f64) -> Option<f64> {
-        let (k, nx, ny) = self.cell(x, y);
-        let (a, b) = (self.cand_start[k] as usize, self.cand_start[k + 1] as usize);
-        if a == b || (x - nx).abs() > 0.5 * self.spacing || (y - ny).abs() > 0.5 * self.spacing {
+        if self.cand_start.is_empty() {
             return None;
+        }
+        let (k, nx, ny) = self.cell(x, y);
+        if (x - nx).abs() > 0.5 * self.spacing || (y - ny).abs() > 0.5 * self.spacing {
+            return None;
+        }
+        let (a, b) = (self.cand_start[k] as usize, self.cand_start[k + 1] as usize);
+        if a == b {
+            return self.none_near[k].then_some(f64::INFINITY);
         }
         let d = self.cand_ids[a..b]
             .iter()
@@ -180,11 +302,121 @@ impl ClearanceField {
     }
 }
 
+/// Exact Euclidean distance from every cell centre of `r` to the nearest occupied pixel
+/// square or the map's outside, in map units (rounded down), field order (row 0 at the
+/// bottom). Felzenszwalb–Huttenlocher in half-pixel units: the nearest point of a closed
+/// pixel square to a cell centre lies on the half-pixel lattice, so the distance to the
+/// squares is the lattice distance to their lattice points, separable into a vertical
+/// pass (per column, nearest occupied row) and a horizontal lower envelope of parabolas.
+fn raster_distances(r: &Raster, cancel: &mut dyn FnMut() -> bool) -> Result<Vec<f32>> {
+    let (rows, cols) = (r.rows, r.cols);
+    let occ = |row: usize, c: usize| r.cells[row * cols + c];
+    let field_row = |row: usize| rows - 1 - row;
+    let mut values = vec![0f32; rows * cols];
+    // Pass 1, top to bottom: rows to the nearest occupied cell at or above, stored in place.
+    let mut run = vec![f32::INFINITY; cols];
+    for row in 0..rows {
+        if row % 256 == 0 {
+            poll(cancel)?;
+        }
+        let out = &mut values[field_row(row) * cols..][..cols];
+        for c in 0..cols {
+            run[c] = if occ(row, c) { 0.0 } else { run[c] + 1.0 };
+            out[c] = run[c];
+        }
+    }
+    // Pass 2, bottom to top: the nearer of above and below, then the horizontal envelope.
+    run.fill(f32::INFINITY);
+    let m = 2 * cols + 1;
+    let mut vd = vec![f64::INFINITY; cols]; // vertical distance to column c's squares, half-pixels
+    let mut f = vec![f64::INFINITY; m];
+    let mut v = vec![0usize; m];
+    let mut z = vec![0f64; m + 1];
+    for row in (0..rows).rev() {
+        if row % 64 == 0 {
+            poll(cancel)?;
+        }
+        let j = field_row(row);
+        let out = &mut values[j * cols..][..cols];
+        for c in 0..cols {
+            run[c] = if occ(row, c) { 0.0 } else { run[c] + 1.0 };
+            let n = f64::from(run[c].min(out[c]));
+            vd[c] = if n == 0.0 { 0.0 } else { 2.0 * n - 1.0 };
+        }
+        // Lattice position X = 2c + 1 is column c's centre line, X = 2c its left edge
+        // (shared with column c - 1).
+        for (x, fx) in f.iter_mut().enumerate() {
+            let d = if x % 2 == 1 {
+                vd[x / 2]
+            } else {
+                let left = if x >= 2 { vd[x / 2 - 1] } else { f64::INFINITY };
+                let right = if x / 2 < cols {
+                    vd[x / 2]
+                } else {
+                    f64::INFINITY
+                };
+                left.min(right)
+            };
+            *fx = d * d;
+        }
+        // Lower envelope of the parabolas (X' - X)^2 + f(X) over finite f.
+        let mut k: isize = -1;
+        for q in 0..m {
+            if !f[q].is_finite() {
+                continue;
+            }
+            let qf = q as f64;
+            loop {
+                if k < 0 {
+                    k = 0;
+                    v[0] = q;
+                    z[0] = f64::NEG_INFINITY;
+                    z[1] = f64::INFINITY;
+                    break;
+                }
+                let p = v[k as usize];
+                let pf = p as f64;
+                let s = ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf));
+                if s <= z[k as usize] {
+                    k -= 1;
+                } else {
+                    k += 1;
+                    v[k as usize] = q;
+                    z[k as usize] = s;
+                    z[k as usize + 1] = f64::INFINITY;
+                    break;
+                }
+            }
+        }
+        let jf = j as f64;
+        let mut e = 0usize;
+        for (c, o) in out.iter_mut().enumerate() {
+            let x = (2 * c + 1) as f64;
+            let mut d2 = f64::INFINITY;
+            if k >= 0 {
+                while z[e + 1] < x {
+                    e += 1;
+                }
+                let p = v[e] as f64;
+                d2 = (x - p) * (x - p) + f[v[e]];
+            }
+            let cf = c as f64;
+            let outside = (cf + 0.5)
+                .min(cols as f64 - cf - 0.5)
+                .min(jf + 0.5)
+                .min(rows as f64 - jf - 0.5);
+            *o = f32_down((0.5 * d2.sqrt()).min(outside) * r.resolution);
+        }
+    }
+    Ok(values)
+}
+
 /// Obstacles, map bounds and the acceleration structures over them.
 #[derive(Clone)]
 pub struct World {
     bounds: [f64; 4],
-    obstacles: Compound,
+    boxes: Option<BoxIndex>,
+    others: Option<Compound>,
     field: ClearanceField,
     obstacle_count: usize,
 }
@@ -198,110 +430,161 @@ impl std::fmt::Debug for World {
     }
 }
 
+fn check_raster(bounds: &[f64; 4], r: &Raster) -> Result<()> {
+    check_positive("resolution", r.resolution)?;
+    if !(MIN_EXTENT..=MAX_COORDINATE).contains(&r.resolution) {
+        return Err(invalid(
+            "resolution",
+            r.resolution,
+            &format!("must be in [{MIN_EXTENT:e}, {MAX_COORDINATE:e}] map units per cell"),
+        ));
+    }
+    check_magnitude("origin.x", r.origin[0])?;
+    check_magnitude("origin.y", r.origin[1])?;
+    if r.rows == 0 || r.cols == 0 || r.rows.checked_mul(r.cols) != Some(r.cells.len()) {
+        return Err(invalid(
+            "occupancy",
+            format!("{} cells", r.cells.len()),
+            &format!(
+                "must be a non-empty rows x cols grid ({} x {})",
+                r.rows, r.cols
+            ),
+        ));
+    }
+    if r.rows > MAX_SIDE || r.cols > MAX_SIDE || r.cells.len() > MAX_CELLS {
+        return Err(invalid(
+            "occupancy",
+            format!("{} x {} cells", r.rows, r.cols),
+            &format!("must have at most {MAX_SIDE} rows and columns and {MAX_CELLS} cells"),
+        ));
+    }
+    let extent = [
+        r.origin[0],
+        r.origin[1],
+        r.origin[0] + r.cols as f64 * r.resolution,
+        r.origin[1] + r.rows as f64 * r.resolution,
+    ];
+    for (k, name) in ["xmin", "ymin", "xmax", "ymax"].iter().enumerate() {
+        check_magnitude(&format!("raster extent {name}"), extent[k])?;
+        let tol = 1e-9 * extent[k].abs().max(r.resolution);
+        if (extent[k] - bounds[k]).abs() > tol {
+            return Err(invalid(
+                "bounds",
+                format!("{bounds:?}"),
+                &format!("must equal the raster's extent {extent:?} (origin + cells x resolution)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl World {
     /// Builds the world from an optional raster and optional primitives. Everything
-    /// outside `bounds` (`[xmin, ymin, xmax, ymax]`) is an obstacle.
+    /// outside `bounds` (`[xmin, ymin, xmax, ymax]`) is an obstacle. A raster must
+    /// cover `bounds` exactly.
     pub fn new(bounds: [f64; 4], raster: Option<&Raster>, shapes: &Shapes) -> Result<World> {
+        World::build(bounds, raster, shapes, &mut || false)
+    }
+
+    /// `new` with a cancel hook, polled every few milliseconds of the build: once it
+    /// returns true the build stops with `Error::Cancelled`.
+    pub fn build(
+        bounds: [f64; 4],
+        raster: Option<&Raster>,
+        shapes: &Shapes,
+        cancel: &mut dyn FnMut() -> bool,
+    ) -> Result<World> {
         for (k, name) in ["xmin", "ymin", "xmax", "ymax"].iter().enumerate() {
-            if !bounds[k].is_finite() {
-                return Err(invalid(
-                    &format!("bounds.{name}"),
-                    bounds[k],
-                    "must be finite",
-                ));
-            }
+            check_magnitude(&format!("bounds.{name}"), bounds[k])?;
         }
-        if bounds[2] <= bounds[0] || bounds[3] <= bounds[1] {
+        let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+        let scale = bounds.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(w > 0.0 && h > 0.0) {
             return Err(invalid(
                 "bounds",
                 format!("{bounds:?}"),
                 "must have xmax > xmin and ymax > ymin",
             ));
         }
-        let mut parts: Vec<(Isometry2<f64>, SharedShape)> = Vec::new();
-        let mut spacing = (bounds[2] - bounds[0]).max(bounds[3] - bounds[1]) / 512.0;
-        if let Some(r) = raster {
-            check_positive("resolution", r.resolution)?;
-            if r.cells.len() != r.rows * r.cols || r.rows == 0 || r.cols == 0 {
-                return Err(invalid(
-                    "occupancy",
-                    format!("{} cells", r.cells.len()),
-                    &format!(
-                        "must be a non-empty rows x cols grid ({} x {})",
-                        r.rows, r.cols
-                    ),
-                ));
-            }
-            spacing = r.resolution;
-            for rect in merge_occupied_cells(r) {
-                push_box(&mut parts, rect);
-            }
+        if w.min(h) < MIN_EXTENT.max(1e-6 * scale) {
+            return Err(invalid(
+                "bounds",
+                format!("{bounds:?}"),
+                &format!(
+                    "must span at least {MIN_EXTENT:e} map units and a millionth of the \
+                     coordinates' magnitude on both axes"
+                ),
+            ));
         }
+        let mut spacing = w.max(h) / 512.0;
+        let mut boxes: Vec<[f64; 4]> = Vec::new();
+        if let Some(r) = raster {
+            check_raster(&bounds, r)?;
+            spacing = r.resolution;
+            boxes = merge_occupied_cells_cancellable(r, cancel)?;
+        }
+        let raster_boxes = boxes.len();
         for (k, rect) in shapes.rectangles.iter().enumerate() {
-            if rect.iter().any(|v| !v.is_finite()) || rect[2] <= rect[0] || rect[3] <= rect[1] {
+            let ok = rect
+                .iter()
+                .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE);
+            if !ok || rect[2] <= rect[0] || rect[3] <= rect[1] {
                 return Err(invalid(
                     &format!("rectangles[{k}]"),
                     format!("{rect:?}"),
-                    "must be finite [xmin, ymin, xmax, ymax] with xmax > xmin and ymax > ymin",
+                    &format!(
+                        "must be [xmin, ymin, xmax, ymax] of finite numbers of magnitude at most \
+                         {MAX_COORDINATE:e} with xmax > xmin and ymax > ymin"
+                    ),
                 ));
             }
-            push_box(&mut parts, *rect);
+            boxes.push(*rect);
         }
+        let mut parts: Vec<(Isometry2<f64>, SharedShape)> = Vec::new();
         for (k, c) in shapes.circles.iter().enumerate() {
-            if c.iter().any(|v| !v.is_finite()) || c[2] <= 0.0 {
+            let ok = c.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE);
+            if !ok || c[2] <= 0.0 {
                 return Err(invalid(
                     &format!("circles[{k}]"),
                     format!("{c:?}"),
-                    "must be finite [cx, cy, r] with r > 0",
+                    &format!(
+                        "must be [cx, cy, r] of finite numbers of magnitude at most \
+                         {MAX_COORDINATE:e} with r > 0"
+                    ),
                 ));
             }
             parts.push((Isometry2::translation(c[0], c[1]), SharedShape::ball(c[2])));
         }
         for (k, poly) in shapes.polygons.iter().enumerate() {
-            let pts: Vec<Point2<f64>> = poly.iter().map(|p| Point2::new(p[0], p[1])).collect();
-            let shape = if pts.len() >= 3 && pts.iter().all(|p| p.x.is_finite() && p.y.is_finite())
-            {
-                SharedShape::convex_hull(&pts)
-            } else {
-                None
-            };
-            let shape = shape.ok_or_else(|| {
+            let pts = convex_ccw(&format!("polygons[{k}]"), poly)?;
+            let shape = SharedShape::convex_polyline(pts).ok_or_else(|| {
                 invalid(
                     &format!("polygons[{k}]"),
                     format!("{poly:?}"),
-                    "must be at least 3 finite points with non-zero area",
+                    "is degenerate",
                 )
             })?;
             parts.push((Isometry2::identity(), shape));
         }
-        let obstacle_count = parts.len();
-        // Thick walls just outside the bounds make "stay inside the map" one more contact.
-        let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
-        let t = w.max(h);
-        push_box(
-            &mut parts,
-            [bounds[0] - t, bounds[1] - t, bounds[2] + t, bounds[1]],
-        );
-        push_box(
-            &mut parts,
-            [bounds[0] - t, bounds[3], bounds[2] + t, bounds[3] + t],
-        );
-        push_box(&mut parts, [bounds[0] - t, bounds[1], bounds[0], bounds[3]]);
-        push_box(&mut parts, [bounds[2], bounds[1], bounds[2] + t, bounds[3]]);
-        let obstacles = Compound::new(parts);
-        let rect_of: Vec<Option<[f64; 4]>> = obstacles
-            .shapes()
-            .iter()
-            .map(|(iso, shape)| {
-                let c = shape.as_cuboid().filter(|_| iso.rotation.angle() == 0.0)?;
-                let (t, h) = (iso.translation.vector, c.half_extents);
-                Some([t.x - h.x, t.y - h.y, t.x + h.x, t.y + h.y])
-            })
-            .collect();
-        let field = ClearanceField::build(bounds, spacing, &obstacles, &rect_of);
+        poll(cancel)?;
+        let obstacle_count = boxes.len() + parts.len();
+        let others = (!parts.is_empty()).then(|| Compound::new(parts));
+        let index = (!boxes.is_empty())
+            .then(|| BoxIndex::new(bounds, BUCKET_CELLS * spacing, std::mem::take(&mut boxes)));
+        poll(cancel)?;
+        let field = build_field(
+            bounds,
+            spacing,
+            raster,
+            index.as_ref(),
+            raster_boxes,
+            others.as_ref(),
+            cancel,
+        )?;
         Ok(World {
             bounds,
-            obstacles,
+            boxes: index,
+            others,
             field,
             obstacle_count,
         })
@@ -312,7 +595,7 @@ impl World {
         self.bounds
     }
 
-    /// Number of parry shapes the obstacles became (merged rectangles, circles, polygons).
+    /// Number of shapes the obstacles became (merged rectangles, circles, polygons).
     pub fn obstacle_count(&self) -> usize {
         self.obstacle_count
     }
@@ -322,26 +605,110 @@ impl World {
         x >= self.bounds[0] && x <= self.bounds[2] && y >= self.bounds[1] && y <= self.bounds[3]
     }
 
-    /// Exact distance from the footprint at `s` to the nearest obstacle (0 when touching).
-    pub fn clearance(&self, robot: &Robot, s: &State) -> f64 {
-        let id = Isometry2::identity();
-        if let Some(ball) = robot.shape().as_ball() {
-            let d = self.field.exact(s.x, s.y).unwrap_or_else(|| {
-                self.obstacles
-                    .distance_to_point(&id, &Point2::new(s.x, s.y), true)
-            });
-            return (d - ball.radius).max(0.0);
-        }
-        // A query parry cannot answer counts as contact: conservative.
-        parry2d::query::distance(&s.isometry(), robot.shape().as_ref(), &id, &self.obstacles)
-            .unwrap_or(0.0)
+    /// Distance from (x, y) to the map's outside (0 outside the bounds).
+    #[inline]
+    fn outside_distance(&self, x: f64, y: f64) -> f64 {
+        let b = &self.bounds;
+        (x - b[0])
+            .min(b[2] - x)
+            .min(y - b[1])
+            .min(b[3] - y)
+            .max(0.0)
     }
 
-    /// Exact distance from (x, y) to the nearest obstacle as parry computes it,
-    /// bypassing the field's candidate lists (for tests and benches).
+    /// Exact distance from the point (x, y) to the nearest obstacle or the outside.
+    #[inline]
+    fn point_distance(&self, x: f64, y: f64) -> f64 {
+        let d = self.outside_distance(x, y);
+        if d <= 0.0 {
+            return 0.0;
+        }
+        if let Some(e) = self.field.exact(x, y) {
+            return d.min(e);
+        }
+        self.searched_point_distance(x, y, d)
+    }
+
+    /// `point_distance` without the candidate lists, capped at `cap`.
+    fn searched_point_distance(&self, x: f64, y: f64, cap: f64) -> f64 {
+        let mut d = cap;
+        if let Some(ix) = &self.boxes {
+            d = ix.point_distance(x, y, d);
+        }
+        if let Some(o) = &self.others {
+            d = d.min(o.distance_to_point(&Isometry2::identity(), &Point2::new(x, y), true));
+        }
+        d
+    }
+
+    /// Exact distance from the footprint at `s` to the nearest obstacle or the map's
+    /// outside (0 when touching).
+    pub fn clearance(&self, robot: &Robot, s: &State) -> f64 {
+        if let Some(ball) = robot.shape().as_ball() {
+            return (self.point_distance(s.x, s.y) - ball.radius).max(0.0);
+        }
+        let iso = s.isometry();
+        let shape = robot.shape().as_ref();
+        let aabb = shape.compute_aabb(&iso);
+        let b = &self.bounds;
+        let mut d = (aabb.mins.x - b[0])
+            .min(b[2] - aabb.maxs.x)
+            .min(aabb.mins.y - b[1])
+            .min(b[3] - aabb.maxs.y);
+        if d <= 0.0 {
+            return 0.0;
+        }
+        let id = Isometry2::identity();
+        if let Some(o) = &self.others {
+            // A query parry cannot answer counts as contact: conservative.
+            d = d.min(parry2d::query::distance(&iso, shape, &id, o).unwrap_or(0.0));
+        }
+        if let Some(ix) = &self.boxes {
+            // Boxes farther than m from the footprint's bounding box are farther than m from
+            // the footprint: search within m (from a lower bound up), widen if none is nearer.
+            let lb = self.field.lower_bound(s.x, s.y) - robot.bounding_radius();
+            let mut m = lb.max(0.0) + self.field.spacing;
+            let mut ids = Vec::new();
+            loop {
+                let before = d;
+                let reach = m.min(before);
+                let near = [
+                    aabb.mins.x - reach,
+                    aabb.mins.y - reach,
+                    aabb.maxs.x + reach,
+                    aabb.maxs.y + reach,
+                ];
+                ix.ids_near([near[0], near[1]], [near[2], near[3]], &mut ids);
+                let foot = [aabb.mins.x, aabb.mins.y, aabb.maxs.x, aabb.maxs.y];
+                for &k in &ids {
+                    let r = &ix.boxes[k as usize];
+                    if box_box_distance(&foot, r) >= d {
+                        continue;
+                    }
+                    let half = Vector2::new(0.5 * (r[2] - r[0]), 0.5 * (r[3] - r[1]));
+                    let at = Isometry2::translation(0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]));
+                    let q = parry2d::query::distance(&iso, shape, &at, &Cuboid::new(half));
+                    d = d.min(q.unwrap_or(0.0));
+                }
+                // Done when the nearest box found is within the searched reach, or the
+                // search covered everything nearer than the bound it started from.
+                if d <= reach || m >= before {
+                    break;
+                }
+                m *= 4.0;
+            }
+        }
+        d.max(0.0)
+    }
+
+    /// Exact distance from (x, y) to the nearest obstacle or the outside, bypassing the
+    /// field's candidate lists (for tests and benches).
     pub fn parry_point_distance(&self, x: f64, y: f64) -> f64 {
-        self.obstacles
-            .distance_to_point(&Isometry2::identity(), &Point2::new(x, y), true)
+        let d = self.outside_distance(x, y);
+        if d <= 0.0 {
+            return 0.0;
+        }
+        self.searched_point_distance(x, y, d)
     }
 
     /// True when the footprint at pose `s` touches no obstacle and stays in the map.
@@ -414,58 +781,182 @@ impl World {
     }
 }
 
-fn push_box(parts: &mut Vec<(Isometry2<f64>, SharedShape)>, r: [f64; 4]) {
-    let half = Vector2::new(0.5 * (r[2] - r[0]), 0.5 * (r[3] - r[1]));
-    let centre = Isometry2::translation(0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]));
-    parts.push((centre, SharedShape::cuboid(half.x, half.y)));
+/// The clearance field over `bounds` at `spacing` (the raster's cells when there is one).
+fn build_field(
+    bounds: [f64; 4],
+    spacing: f64,
+    raster: Option<&Raster>,
+    boxes: Option<&BoxIndex>,
+    raster_boxes: usize,
+    others: Option<&Compound>,
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<ClearanceField> {
+    let (cols, rows) = match raster {
+        Some(r) => (r.cols, r.rows),
+        None => (
+            (((bounds[2] - bounds[0]) / spacing).ceil() as usize).max(1),
+            (((bounds[3] - bounds[1]) / spacing).ceil() as usize).max(1),
+        ),
+    };
+    let mut field = ClearanceField {
+        x0: bounds[0],
+        y0: bounds[1],
+        spacing,
+        cols,
+        rows,
+        values: Vec::new(),
+        cand_start: Vec::new(),
+        cand_ids: Vec::new(),
+        none_near: Vec::new(),
+        rects: Vec::new(),
+    };
+    let outside = |x: f64, y: f64| {
+        (x - bounds[0])
+            .min(bounds[2] - x)
+            .min(y - bounds[1])
+            .min(bounds[3] - y)
+            .max(0.0)
+    };
+    // Boxes the transform does not cover: vector rectangles (or all, without a raster).
+    let vector_boxes = boxes.is_some_and(|b| b.boxes.len() > raster_boxes);
+    field.values = match raster {
+        Some(r) => raster_distances(r, cancel)?,
+        None => (0..cols * rows)
+            .map(|k| {
+                let (x, y) = field.centre(k);
+                f32_down(outside(x, y))
+            })
+            .collect(),
+    };
+    if vector_boxes || others.is_some() {
+        let id = Isometry2::identity();
+        for k in 0..cols * rows {
+            if k % 4096 == 0 {
+                poll(cancel)?;
+            }
+            let (x, y) = field.centre(k);
+            // The stored value rounds down: recompute the cap exactly.
+            let mut d = match raster {
+                Some(_) => f64::from(field.values[k]),
+                None => outside(x, y),
+            };
+            if vector_boxes {
+                d = boxes.map_or(d, |b| b.point_distance(x, y, d));
+            }
+            if let Some(o) = others {
+                d = d.min(o.distance_to_point(&id, &Point2::new(x, y), true));
+            }
+            field.values[k] = f32_down(d);
+        }
+    }
+    let Some(boxes) = boxes else {
+        return Ok(field);
+    };
+    if cols * rows > CANDIDATE_MAX_CELLS {
+        return Ok(field);
+    }
+    let half_diagonal = spacing * std::f64::consts::FRAC_1_SQRT_2;
+    let n = cols * rows;
+    field.cand_start = Vec::with_capacity(n + 1);
+    field.none_near = vec![false; n];
+    let mut rect_index: Vec<Option<u32>> = vec![None; boxes.boxes.len()];
+    let mut found: Vec<u32> = Vec::new();
+    let id = Isometry2::identity();
+    for k in 0..n {
+        if k % 4096 == 0 {
+            poll(cancel)?;
+        }
+        field.cand_start.push(field.cand_ids.len() as u32);
+        let d = f64::from(field.values[k]);
+        if d > CANDIDATE_RANGE * spacing {
+            continue;
+        }
+        let (x, y) = field.centre(k);
+        // The stored value is below the true distance by at most an f32 rounding.
+        let reach = d * (1.0 + 1e-6) + 2.0 * half_diagonal + 1e-12;
+        if let Some(o) = others {
+            if o.distance_to_point(&id, &Point2::new(x, y), true) <= reach {
+                continue; // a circle or polygon is near: search
+            }
+        }
+        boxes.ids_near([x - reach, y - reach], [x + reach, y + reach], &mut found);
+        found.retain(|&b| box_distance(&boxes.boxes[b as usize], x, y) <= reach);
+        if found.is_empty() {
+            field.none_near[k] = true;
+        } else if found.len() <= MAX_CANDIDATES {
+            for &part in &found {
+                let r = *rect_index[part as usize].get_or_insert_with(|| {
+                    field.rects.push(boxes.boxes[part as usize]);
+                    (field.rects.len() - 1) as u32
+                });
+                field.cand_ids.push(r);
+            }
+        }
+    }
+    field.cand_start.push(field.cand_ids.len() as u32);
+    Ok(field)
 }
 
 /// Merges occupied pixels into few axis-aligned rectangles (world coordinates):
 /// runs along each row, stacked with identical runs of the rows below.
 pub fn merge_occupied_cells(r: &Raster) -> Vec<[f64; 4]> {
-    // (c0, c1) -> (first row, last row) of an open stack of identical runs.
-    let mut open: Vec<(usize, usize, usize, usize)> = Vec::new();
-    let mut done: Vec<(usize, usize, usize, usize)> = Vec::new();
+    merge_occupied_cells_cancellable(r, &mut || false).unwrap_or_default()
+}
+
+fn merge_occupied_cells_cancellable(
+    r: &Raster,
+    cancel: &mut dyn FnMut() -> bool,
+) -> Result<Vec<[f64; 4]>> {
+    // (c0, c1, first row, last row) of stacks of identical runs; `open` is sorted by c0.
+    let mut open: Vec<[u32; 4]> = Vec::new();
+    let mut next: Vec<[u32; 4]> = Vec::new();
+    let mut done: Vec<[u32; 4]> = Vec::new();
     for row in 0..r.rows {
+        if row % 256 == 0 {
+            poll(cancel)?;
+        }
         let line = &r.cells[row * r.cols..(row + 1) * r.cols];
-        let mut runs = Vec::new();
+        let mut p = 0; // merge-join of this row's runs with the open stacks, both by c0
         let mut c = 0;
         while c < r.cols {
-            if line[c] {
-                let start = c;
-                while c < r.cols && line[c] {
-                    c += 1;
-                }
-                runs.push((start, c));
-            } else {
+            if !line[c] {
+                c += 1;
+                continue;
+            }
+            let start = c;
+            while c < r.cols && line[c] {
                 c += 1;
             }
-        }
-        let mut next = Vec::with_capacity(runs.len());
-        for &(c0, c1) in &runs {
-            if let Some(k) = open.iter().position(|o| o.0 == c0 && o.1 == c1) {
-                let o = open.swap_remove(k);
-                next.push((c0, c1, o.2, row));
+            let (c0, c1) = (start as u32, c as u32);
+            while p < open.len() && open[p][0] < c0 {
+                done.push(open[p]);
+                p += 1;
+            }
+            if p < open.len() && open[p][0] == c0 && open[p][1] == c1 {
+                next.push([c0, c1, open[p][2], row as u32]);
+                p += 1;
             } else {
-                next.push((c0, c1, row, row));
+                next.push([c0, c1, row as u32, row as u32]);
             }
         }
-        done.append(&mut open);
-        open = next;
+        done.extend_from_slice(&open[p..]);
+        std::mem::swap(&mut open, &mut next);
+        next.clear();
     }
     done.append(&mut open);
-    done.sort_unstable_by_key(|o| (o.2, o.0));
+    done.sort_unstable_by_key(|o| (o[2], o[0]));
     let (res, ox, oy) = (r.resolution, r.origin[0], r.origin[1]);
-    done.iter()
-        .map(|&(c0, c1, top, bottom)| {
+    Ok(done
+        .iter()
+        .map(|&[c0, c1, top, bottom]| {
             [
-                ox + c0 as f64 * res,
-                oy + (r.rows - 1 - bottom) as f64 * res,
-                ox + c1 as f64 * res,
-                oy + (r.rows - top) as f64 * res,
+                ox + f64::from(c0) * res,
+                oy + (r.rows - 1 - bottom as usize) as f64 * res,
+                ox + f64::from(c1) * res,
+                oy + (r.rows - top as usize) as f64 * res,
             ]
         })
-        .collect()
+        .collect())
 }
 
 #[cfg(test)]
@@ -609,8 +1100,9 @@ mod tests {
                 let x = 1.5 + (k % 211) as f64 * 0.1013;
                 let y = -1.5 + (k / 211) as f64 * 0.1609;
                 let parry = w.parry_point_distance(x, y);
-                if let Some(d) = w.field.exact(x, y) {
+                if w.field.exact(x, y).is_some() {
                     answered += 1;
+                    let d = w.point_distance(x, y);
                     assert!((d - parry).abs() < 1e-12, "({x}, {y}): {d} vs {parry}");
                 }
             }
@@ -654,5 +1146,270 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("bounds.xmax"), "{e}");
+    }
+    /// A pseudo-random raster (xorshift), `density` in [0, 1].
+    fn noise(rows: usize, cols: usize, density: f64, seed: u64) -> Vec<bool> {
+        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        (0..rows * cols)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x % 10_000) as f64 / 10_000.0 < density
+            })
+            .collect()
+    }
+
+    /// Distance from (x, y) to the closed pixel squares and the outside, by brute force.
+    fn brute_point_distance(r: &Raster, x: f64, y: f64) -> f64 {
+        let (x0, y0) = (r.origin[0], r.origin[1]);
+        let (x1, y1) = (
+            x0 + r.cols as f64 * r.resolution,
+            y0 + r.rows as f64 * r.resolution,
+        );
+        let mut d = (x - x0).min(x1 - x).min(y - y0).min(y1 - y).max(0.0);
+        for row in 0..r.rows {
+            for c in 0..r.cols {
+                if r.cells[row * r.cols + c] {
+                    let sq = [
+                        x0 + c as f64 * r.resolution,
+                        y0 + (r.rows - 1 - row) as f64 * r.resolution,
+                        x0 + (c + 1) as f64 * r.resolution,
+                        y0 + (r.rows - row) as f64 * r.resolution,
+                    ];
+                    d = d.min(box_distance(&sq, x, y));
+                }
+            }
+        }
+        d
+    }
+
+    #[test]
+    fn distance_transform_equals_brute_force() {
+        for (seed, (rows, cols, density)) in [
+            (9, 13, 0.1),
+            (17, 5, 0.4),
+            (23, 31, 0.02),
+            (6, 6, 0.0),
+            (7, 4, 1.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let cells = noise(rows, cols, density, seed as u64 + 1);
+            let r = Raster {
+                cells: &cells,
+                rows,
+                cols,
+                resolution: 0.25,
+                origin: [-3.0, 1.5],
+            };
+            let values = raster_distances(&r, &mut || false).unwrap();
+            for j in 0..rows {
+                for i in 0..cols {
+                    let (x, y) = (
+                        -3.0 + (i as f64 + 0.5) * 0.25,
+                        1.5 + (j as f64 + 0.5) * 0.25,
+                    );
+                    let want = brute_point_distance(&r, x, y);
+                    let got = f64::from(values[j * cols + i]);
+                    assert!(got <= want, "({i}, {j}) {got} > {want}");
+                    assert!(
+                        want - got <= 1e-6 * want + 1e-12,
+                        "({i}, {j}) {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn point_and_footprint_distances_equal_brute_force() {
+        let (rows, cols) = (24, 30);
+        let cells = noise(rows, cols, 0.08, 5);
+        let r = Raster {
+            cells: &cells,
+            rows,
+            cols,
+            resolution: 0.5,
+            origin: [1.0, 2.0],
+        };
+        let w = World::new([1.0, 2.0, 16.0, 14.0], Some(&r), &Shapes::default()).unwrap();
+        let robots = [
+            Robot::new(
+                Footprint::Rectangle {
+                    length: 1.7,
+                    width: 0.6,
+                },
+                BUNDLED_LIMITS,
+            )
+            .unwrap(),
+            Robot::new(
+                Footprint::Polygon {
+                    vertices: vec![[2.0, 0.0], [3.0, 0.5], [2.0, 1.0]],
+                },
+                BUNDLED_LIMITS,
+            )
+            .unwrap(),
+        ];
+        let squares: Vec<[f64; 4]> = (0..rows * cols)
+            .filter(|&k| cells[k])
+            .map(|k| {
+                let (row, c) = (k / cols, k % cols);
+                [
+                    1.0 + c as f64 * 0.5,
+                    2.0 + (rows - 1 - row) as f64 * 0.5,
+                    1.0 + (c + 1) as f64 * 0.5,
+                    2.0 + (rows - row) as f64 * 0.5,
+                ]
+            })
+            .collect();
+        for k in 0..600 {
+            let x = 1.0 + (k * 37 % 601) as f64 * 0.025;
+            let y = 2.0 + (k * 53 % 479) as f64 * 0.025;
+            let want = brute_point_distance(&r, x, y);
+            assert!((w.point_distance(x, y) - want).abs() < 1e-12, "({x}, {y})");
+            assert!(
+                (w.parry_point_distance(x, y) - want).abs() < 1e-12,
+                "({x}, {y})"
+            );
+            let s = State::new(x, y, k as f64 * 0.37, 0.0, 0.0);
+            for robot in &robots {
+                let iso = s.isometry();
+                let shape = robot.shape().as_ref();
+                let a = shape.compute_aabb(&iso);
+                let b = w.bounds();
+                let mut want = (a.mins.x - b[0])
+                    .min(b[2] - a.maxs.x)
+                    .min(a.mins.y - b[1])
+                    .min(b[3] - a.maxs.y)
+                    .max(0.0);
+                for q in &squares {
+                    let half = Vector2::new(0.5 * (q[2] - q[0]), 0.5 * (q[3] - q[1]));
+                    let at = Isometry2::translation(0.5 * (q[0] + q[2]), 0.5 * (q[1] + q[3]));
+                    let d = parry2d::query::distance(&iso, shape, &at, &Cuboid::new(half)).unwrap();
+                    want = want.min(d);
+                }
+                let got = w.clearance(robot, &s);
+                assert!((got - want).abs() < 1e-9, "({x}, {y}): {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_footprint_far_from_its_reference_point_stays_inside() {
+        // Issue 10, defect 5: a triangle 25 units ahead on a 10 x 10 map.
+        let w = World::new([0.0, 0.0, 10.0, 10.0], None, &Shapes::default()).unwrap();
+        let r = Robot::new(
+            Footprint::Polygon {
+                vertices: vec![[25.0, 0.0], [26.0, 0.0], [25.0, 1.0]],
+            },
+            BUNDLED_LIMITS,
+        )
+        .unwrap();
+        for k in 0..400 {
+            let s = State::new(
+                0.1 + (k % 20) as f64 * 0.5,
+                0.1 + (k / 20) as f64 * 0.5,
+                k as f64 * 0.1,
+                0.0,
+                0.0,
+            );
+            assert!(!w.pose_free(&r, &s), "{s:?}");
+        }
+        // On a 100 x 100 map it fits where the triangle is inside, and only there.
+        let w = World::new([0.0, 0.0, 100.0, 100.0], None, &Shapes::default()).unwrap();
+        assert!(w.pose_free(&r, &State::new(50.0, 50.0, 0.0, 0.0, 0.0)));
+        assert!(!w.pose_free(&r, &State::new(74.5, 50.0, 0.0, 0.0, 0.0)));
+        assert!(w.pose_free(&r, &State::new(73.9, 50.0, 0.0, 0.0, 0.0)));
+    }
+
+    #[test]
+    fn magnitudes_the_geometry_cannot_represent_are_rejected() {
+        // Issue 10, defect 1: these panicked inside parry.
+        for b in [[0.0, 0.0, 1e155, 1e155], [-1.0, -9.66e170, 0.0, 0.0]] {
+            let e = World::new(b, None, &Shapes::default())
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("bounds.") && e.contains("magnitude"), "{e}");
+        }
+        let cells = vec![false; 4];
+        let r = Raster {
+            cells: &cells,
+            rows: 2,
+            cols: 2,
+            resolution: 1e155,
+            origin: [0.0, 0.0],
+        };
+        let e = World::new([0.0, 0.0, 2e155, 2e155], Some(&r), &Shapes::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bounds.xmax") || e.contains("resolution"), "{e}");
+        let shapes = Shapes {
+            circles: vec![[1.0, 1.0, 1e200]],
+            ..Default::default()
+        };
+        let e = World::new([0.0, 0.0, 10.0, 10.0], None, &shapes)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("circles[0]"), "{e}");
+        let e = World::new([0.0, 0.0, 1e-9, 1.0], None, &Shapes::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bounds"), "{e}");
+        let e = World::new(
+            [0.0, 0.0, 3.0, 2.0],
+            Some(&Raster {
+                resolution: 1.0,
+                ..r
+            }),
+            &Shapes::default(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("bounds"), "{e}");
+    }
+
+    #[test]
+    fn building_polls_the_cancel_hook() {
+        let cells = noise(300, 300, 0.1, 3);
+        let r = Raster {
+            cells: &cells,
+            rows: 300,
+            cols: 300,
+            resolution: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let mut calls = 0;
+        let e = World::build(
+            [0.0, 0.0, 300.0, 300.0],
+            Some(&r),
+            &Shapes::default(),
+            &mut || {
+                calls += 1;
+                calls > 3
+            },
+        )
+        .unwrap_err();
+        assert_eq!(e, Error::Cancelled);
+        assert!(World::new([0.0, 0.0, 300.0, 300.0], Some(&r), &Shapes::default()).is_ok());
+    }
+
+    #[test]
+    fn non_convex_polygons_are_rejected_not_hulled() {
+        let shapes = Shapes {
+            polygons: vec![vec![
+                [0.0, 0.0],
+                [4.0, 0.0],
+                [2.0, 1.0],
+                [4.0, 4.0],
+                [0.0, 4.0],
+            ]],
+            ..Default::default()
+        };
+        let e = World::new([0.0, 0.0, 10.0, 10.0], None, &shapes)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("polygons[0]") && e.contains("not convex"), "{e}");
     }
 }
