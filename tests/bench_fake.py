@@ -46,12 +46,24 @@ def load_problem(path: str | Path) -> Any:
     return real(path)
 
 
-def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) -> FakeResult:
+FAKE_PARAMS = {"time_limit", "max_iterations", "fake_sleep", "fake_fail"}
+
+
+def check_parameters(planner: str, params: dict[str, Any] | None = None) -> None:
+    """What ``mtrrt._core.check_parameters`` checks, for the fake's own parameters."""
     if planner not in ("rrt", "b2u-rrt", "mt-rrt"):
         raise ValueError(f"planner: unknown planner {planner!r}")
-    unknown = set(params) - {"time_limit", "max_iterations", "fake_sleep", "fake_fail"}
+    unknown = set(params or {}) - FAKE_PARAMS
     if unknown:
         raise ValueError(f"unknown parameter(s) {sorted(unknown)}")
+    for key in ("time_limit", "max_iterations"):
+        value = (params or {}).get(key)
+        if value is not None and (isinstance(value, (str, bool)) or not value > 0):
+            raise ValueError(f"{key} must be a number > 0, got {value!r}")
+
+
+def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) -> FakeResult:
+    check_parameters(planner, params)
     if params.get("fake_fail") and seed % 7 == 0:
         raise RuntimeError("fake planner failure")
     time.sleep(float(params.get("fake_sleep", 0.0)))

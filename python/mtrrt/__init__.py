@@ -3,8 +3,12 @@
 >>> import mtrrt
 >>> problem = mtrrt.load_problem("maps/maze.png")
 >>> result = mtrrt.plan(problem, planner="mt-rrt", seed=1)
+
+Bad input raises ValueError (MapError, ProblemError, SuiteError); a bug in the native
+core (a Rust panic) raises InternalError, a RuntimeError, never a ValueError.
 """
 
+from mtrrt._core import InternalError
 from mtrrt.maps import MapData, MapError, load_map, load_scen
 from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan
 from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
@@ -12,6 +16,7 @@ from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
 __all__ = [
     "PLANNERS",
     "Footprint",
+    "InternalError",
     "MapData",
     "MapError",
     "Problem",

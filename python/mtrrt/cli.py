@@ -4,13 +4,23 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import traceback
 from collections.abc import Sequence
 from typing import Any
 
 from mtrrt import _core
-from mtrrt.planning import PLANNERS, default_parameters, plan, result_to_json
-from mtrrt.problem import Footprint, load_problem
+from mtrrt.planning import PLANNERS, Result, default_parameters, plan, result_to_json
+from mtrrt.problem import Footprint, Problem, load_problem
+
+
+# Exit statuses (docs/RELIABILITY.md): argparse exits 2 on a bad command line itself.
+EXIT_SOLVED = 0
+EXIT_NOT_SOLVED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERNAL = 3
+EXIT_INTERRUPTED = 130
 
 
 def _param(text: str) -> tuple[str, float | int | str]:
@@ -98,6 +108,16 @@ def _run_plan(args: argparse.Namespace) -> int:
         from mtrrt.plotting import plot_result
 
         plot_result(problem, result, args.plot)
+    status = EXIT_SOLVED if result.solved else EXIT_NOT_SOLVED
+    try:
+        _report(args, problem, result)
+        sys.stdout.flush()  # a broken pipe shows here, not at exit
+    except BrokenPipeError:
+        _quiet_stdout()  # the reader went away (| head): the run's status stands
+    return status
+
+
+def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
     if args.json:
         json.dump(result_to_json(problem, result), sys.stdout)
         sys.stdout.write("\n")
@@ -105,8 +125,14 @@ def _run_plan(args: argparse.Namespace) -> int:
         s = result.stats
         verdict = "solved" if result.solved else f"not solved ({result.status})"
         print(f"{result.planner} on {args.map}, seed {result.seed}: {verdict}")
-        print(f"  time to first solution  {s['time_s'] * 1e3:.2f} ms")
-        print(f"  trajectory length       {s['trajectory_length']:.2f}")
+        if result.solved:
+            print(f"  time to first solution  {s['time_s'] * 1e3:.2f} ms")
+            print(f"  trajectory length       {s['trajectory_length']:.2f}")
+        else:
+            # No solution: no time to one and no length; how long it searched, and how near it came.
+            print(f"  no solution after       {s['time_s'] * 1e3:.2f} ms")
+            if "goal_distance" in s:
+                print(f"  closest to the goal     {s['goal_distance']:.2f}")
         print(f"  invalid connections     {int(s['invalid_connections'])}")
         print(
             f"  iterations {int(s['iterations'])}, nodes {int(s['nodes'])}, "
@@ -114,7 +140,6 @@ def _run_plan(args: argparse.Namespace) -> int:
         )
         if args.plot:
             print(f"  plot written to {args.plot}")
-    return 0 if result.solved else 1
 
 
 def _run_params(_: argparse.Namespace) -> int:
@@ -135,26 +160,51 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _quiet_stdout() -> None:
+    """After a broken pipe (`mtrrt plan maze | head -1`): point stdout at devnull, so the
+    interpreter's final flush does not fail again (the standard Python idiom)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Exit status: 0 solved, 1 not solved, 2 bad input, 3 internal error, 130 interrupted."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         if args.command == "plan":
-            return _run_plan(args)
-        if args.command == "params":
-            return _run_params(args)
-        from mtrrt.bench import cli as bench_cli
+            status = _run_plan(args)
+        elif args.command == "params":
+            status = _run_params(args)
+        else:
+            from mtrrt.bench import cli as bench_cli
 
-        return int(bench_cli.run(args))
-    except ValueError as exc:  # MapError, ProblemError and the native checks are all ValueErrors
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return 2
+            status = int(bench_cli.run(args))
+        sys.stdout.flush()  # a broken pipe shows here, not at exit
+        return status
+    except BrokenPipeError:
+        # The reader went away (| head of `params` or the bench table): not an error.
+        _quiet_stdout()
+        return EXIT_SOLVED
     except KeyboardInterrupt:
         print("mtrrt: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except _core.InternalError as exc:  # a Rust panic, caught at the binding
+        print(f"mtrrt: {exc}", file=sys.stderr)
+        return EXIT_INTERNAL
+    except ValueError as exc:  # MapError, ProblemError, SuiteError and the native checks
+        print(f"mtrrt: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:  # a file that cannot be read or written
+        print(f"mtrrt: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception:  # noqa: BLE001  (any other exception is a bug of ours, not bad input)
+        print("mtrrt: internal error (a bug in mtrrt, please report it):", file=sys.stderr)
+        traceback.print_exc()
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -20,6 +20,8 @@ import numpy as np
 import yaml
 from PIL import Image
 
+from mtrrt import _core
+
 __all__ = [
     "MapData",
     "MapError",
@@ -103,28 +105,21 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
 def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
     """Validate a convex, non-degenerate polygon and return it counter-clockwise as (K, 2).
 
-    Strictly convex: collinear or repeated vertices are rejected, so every edge has a
-    well-defined outward normal (separating-axis tests rely on it).
+    The geometric criterion (strictly convex, simple, every vertex turning by at least
+    2e-4 rad, coordinates of magnitude at most 1e12) lives in the Rust core, the one place
+    footprints and obstacles are checked, so Python and Rust never disagree.
     """
     try:
         poly = np.array(vertices, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         poly = np.empty((0,))
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
         raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
-    edges = np.roll(poly, -1, axis=0) - poly
-    following = np.roll(edges, -1, axis=0)
-    cross = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
-    scale = float(np.max(np.abs(poly))) or 1.0
-    if np.any(np.abs(cross) <= 1e-12 * scale * scale):
-        raise error(f"{field} is degenerate (repeated or collinear vertices): {vertices!r}{where}")
-    if not (np.all(cross > 0) or np.all(cross < 0)):
-        raise error(f"{field} is not convex: {vertices!r}{where}")
-    # Same-sign turns can still wind twice (a pentagram); a simple convex polygon turns once.
-    turning = np.arctan2(cross, np.einsum("ij,ij->i", edges, following)).sum()
-    if abs(abs(turning) - 2 * math.pi) > 1e-6:
-        raise error(f"{field} is not convex (self-intersecting): {vertices!r}{where}")
-    return poly if cross[0] > 0 else poly[::-1].copy()
+    try:
+        ccw = _core.convex_polygon(poly.tolist(), field)
+    except ValueError as exc:
+        raise error(f"{exc}{where}") from None
+    return np.array(ccw, dtype=np.float64)
 
 
 def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field: str) -> np.ndarray:
@@ -362,6 +357,10 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
     if not path.exists():
         raise MapError(f"image file not found: {path}{of}")
     try:
+        # verify() checks the file's own integrity (PNG: every chunk's CRC, the zlib
+        # stream's end) without decoding; the image must then be reopened to decode.
+        with Image.open(path) as img:
+            img.verify()
         with Image.open(path) as img:
             img.load()
             if img.mode in ("I", "I;16", "I;16B", "I;16L", "I;16N"):

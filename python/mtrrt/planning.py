@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from mtrrt import _core
-from mtrrt.maps import MapData
+from mtrrt.maps import MapData, MapError
 from mtrrt.problem import Problem, ProblemError, Robot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
@@ -61,18 +61,26 @@ def native_world(map_data: MapData) -> _core.World:
     key = id(map_data)
     world = _worlds.get(key)
     if world is None:
-        world = _core.World(
-            map_data.bounds,
-            occupancy=None if map_data.occupancy is None else np.ascontiguousarray(map_data.occupancy, dtype=bool),
-            resolution=map_data.resolution,
-            origin=map_data.origin,
-            rectangles=np.ascontiguousarray(map_data.rectangles, dtype=np.float64).reshape(-1, 4),
-            circles=np.ascontiguousarray(map_data.circles, dtype=np.float64).reshape(-1, 3),
-            polygons=[np.ascontiguousarray(p, dtype=np.float64) for p in map_data.polygons],
-        )
+        try:
+            world = _build_world(map_data)
+        except ValueError as exc:  # the core's checks (bounds, magnitudes, shapes)
+            raise MapError(f"{exc}{f' in {map_data.source}' if map_data.source else ''}") from None
         _worlds[key] = world
         weakref.finalize(map_data, _worlds.pop, key, None)
     return world
+
+
+def _build_world(map_data: MapData) -> _core.World:
+    """The native world (without the GIL; Ctrl-C interrupts it with KeyboardInterrupt)."""
+    return _core.World(
+        map_data.bounds,
+        occupancy=None if map_data.occupancy is None else np.ascontiguousarray(map_data.occupancy, dtype=bool),
+        resolution=map_data.resolution,
+        origin=map_data.origin,
+        rectangles=np.ascontiguousarray(map_data.rectangles, dtype=np.float64).reshape(-1, 4),
+        circles=np.ascontiguousarray(map_data.circles, dtype=np.float64).reshape(-1, 3),
+        polygons=[np.ascontiguousarray(p, dtype=np.float64) for p in map_data.polygons],
+    )
 
 
 def native_robot(robot: Robot) -> _core.Robot:
@@ -133,9 +141,14 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
     def clean(x: float) -> float | None:
         return float(x) if math.isfinite(x) else None
 
-    stats = dict(result.stats)
+    stats: dict[str, Any] = dict(result.stats)
     for key in ("invalid_connections", "iterations", "nodes", "collision_checks"):
         stats[key] = int(stats[key])
+    if not result.solved:
+        # No solution: no time to it and no length (the run's own time is elapsed_s).
+        stats["elapsed_s"] = stats.get("time_s")
+        stats["time_s"] = None
+        stats["trajectory_length"] = None
     return {
         "solved": result.solved,
         "status": result.status,

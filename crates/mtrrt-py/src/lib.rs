@@ -16,6 +16,47 @@ fn value_error(e: Error) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+pyo3::create_exception!(
+    _core,
+    InternalError,
+    pyo3::exceptions::PyRuntimeError,
+    "A bug in mtrrt's native core (a Rust panic), never bad input: please report it."
+);
+
+/// Runs `f`, turning a Rust panic into `InternalError`: the one place the bindings
+/// catch panics, so none reaches Python as a PanicException (or as bad input).
+fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        InternalError::new_err(format!(
+            "internal error in {what}: {msg} (a bug in mtrrt, please report it)"
+        ))
+    })
+}
+
+/// A cancel hook for long native calls without the GIL: every ~50 ms it takes the GIL
+/// and checks for signals; a pending KeyboardInterrupt is kept in `interrupt`.
+fn signal_poller(interrupt: &mut Option<PyErr>) -> impl FnMut() -> bool + '_ {
+    let mut last = Instant::now();
+    move || {
+        if last.elapsed() < Duration::from_millis(50) {
+            return false;
+        }
+        last = Instant::now();
+        match Python::with_gil(|py| py.check_signals()) {
+            Ok(()) => false,
+            Err(e) => {
+                *interrupt = Some(e);
+                true
+            }
+        }
+    }
+}
+
 fn rows<const N: usize>(field: &str, a: Option<PyReadonlyArray2<f64>>) -> PyResult<Vec<[f64; N]>> {
     let Some(a) = a else { return Ok(Vec::new()) };
     let a = a.as_array();
@@ -69,6 +110,8 @@ impl PyWorld {
             (a.iter().copied().collect(), a.nrows(), a.ncols())
         });
         let b = [bounds.0, bounds.1, bounds.2, bounds.3];
+        // Built without the GIL, polling Ctrl-C like planning does.
+        let mut interrupt: Option<PyErr> = None;
         let world = py.allow_threads(|| {
             let raster = cells.as_ref().map(|(c, r, k)| Raster {
                 cells: c,
@@ -77,10 +120,16 @@ impl PyWorld {
                 resolution,
                 origin: [origin.0, origin.1],
             });
-            World::new(b, raster.as_ref(), &shapes)
+            let mut cancel = signal_poller(&mut interrupt);
+            guarded("World", || {
+                World::build(b, raster.as_ref(), &shapes, &mut cancel)
+            })
         });
+        if let Some(e) = interrupt {
+            return Err(e);
+        }
         Ok(PyWorld {
-            inner: Arc::new(world.map_err(value_error)?),
+            inner: Arc::new(world?.map_err(value_error)?),
         })
     }
 
@@ -98,9 +147,11 @@ impl PyWorld {
     }
 
     /// True when the footprint at (x, y, theta) is inside the map and touches no obstacle.
-    fn state_valid(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> bool {
-        self.inner
-            .pose_free(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+    fn state_valid(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> PyResult<bool> {
+        guarded("World.state_valid", || {
+            self.inner
+                .pose_free(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+        })
     }
 
     /// True when holding (v, omega) for `duration` from (x, y, theta) keeps the footprint free.
@@ -114,20 +165,24 @@ impl PyWorld {
         v: f64,
         omega: f64,
         duration: f64,
-    ) -> bool {
-        self.inner.motion_free(
-            &robot.inner,
-            &State::new(x, y, theta, 0.0, 0.0),
-            v,
-            omega,
-            duration,
-        )
+    ) -> PyResult<bool> {
+        guarded("World.motion_valid", || {
+            self.inner.motion_free(
+                &robot.inner,
+                &State::new(x, y, theta, 0.0, 0.0),
+                v,
+                omega,
+                duration,
+            )
+        })
     }
 
     /// Exact distance from the footprint at (x, y, theta) to the nearest obstacle.
-    fn clearance(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> f64 {
-        self.inner
-            .clearance(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+    fn clearance(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> PyResult<f64> {
+        guarded("World.clearance", || {
+            self.inner
+                .clearance(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+        })
     }
 }
 
@@ -198,8 +253,9 @@ impl PyRobot {
             a_omega,
             dt,
         };
+        let footprint = footprint_from(footprint)?;
         Ok(PyRobot {
-            inner: Robot::new(footprint_from(footprint)?, limits).map_err(value_error)?,
+            inner: guarded("Robot", || Robot::new(footprint, limits))?.map_err(value_error)?,
         })
     }
 
@@ -332,7 +388,8 @@ fn plan<'py>(
         heading,
     };
     let w = world.inner.clone();
-    let problem = Problem::new(&w, &robot.inner, start, region).map_err(value_error)?;
+    let problem =
+        guarded("plan", || Problem::new(&w, &robot.inner, start, region))?.map_err(value_error)?;
     let mut interrupt: Option<PyErr> = None;
     let result = py.allow_threads(|| {
         let mut last = Instant::now();
@@ -349,11 +406,14 @@ fn plan<'py>(
                 }
             }
         };
-        mtrrt_core::solve(&problem, planner, &params, seed, &mut cancel)
+        guarded("plan", || {
+            mtrrt_core::solve(&problem, planner, &params, seed, &mut cancel)
+        })
     });
     if let Some(e) = interrupt {
         return Err(e);
     }
+    let result = result?;
     outcome_dict(py, &result.map_err(value_error)?)
 }
 
@@ -377,6 +437,32 @@ fn default_parameters(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// Checks a planner name and a parameter dict as `plan` would, without planning:
+/// raises ValueError naming the field and the value (bench suites check up front).
+#[pyfunction]
+#[pyo3(signature = (planner, params=None))]
+fn check_parameters(planner: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    mtrrt_core::planner_by_name(planner).map_err(value_error)?;
+    params_from(params).map(|_| ())
+}
+
+/// The one polygon check (footprints and obstacles): the vertices counter-clockwise,
+/// or ValueError naming `field`, the vertices and what is wrong.
+#[pyfunction]
+fn convex_polygon(vertices: Vec<[f64; 2]>, field: &str) -> PyResult<Vec<[f64; 2]>> {
+    let pts = guarded("convex_polygon", || {
+        mtrrt_core::polygon::convex_ccw(field, &vertices)
+    })?
+    .map_err(value_error)?;
+    Ok(pts.iter().map(|p| [p.x, p.y]).collect())
+}
+
+/// Panics inside the guard (tests: a panic must surface as InternalError).
+#[pyfunction]
+fn _debug_panic(message: &str) -> PyResult<()> {
+    guarded("_debug_panic", || panic!("{message}"))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
@@ -384,6 +470,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(planner_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(default_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(check_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(convex_polygon, m)?)?;
+    m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
+    m.add("InternalError", m.py().get_type::<InternalError>())?;
     m.add("PLANNERS", mtrrt_core::PLANNERS.to_vec())?;
     Ok(())
 }

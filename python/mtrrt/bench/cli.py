@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     from .database import BenchDatabase, read_runs
     from .figures import figure2, figure3
     from .ompl_log import write_logs
-    from .runner import Backend, illustrate, load_problems, run_suite
+    from .runner import Backend, illustrate, load_problems, run_suite, validate_suite
     from .stats import compute_table, peers_markdown, to_csv, to_markdown
     from .suite import SuiteError, load_suite
 
@@ -95,6 +95,9 @@ def run(args: argparse.Namespace) -> int:
             )
         if args.no_peers:
             suite = suite.without_peers()
+        backend = Backend.from_module(args.backend) if args.backend else Backend()
+        # The whole suite is checked before the first run: a bad entry is bad input (exit 2).
+        validate_suite(suite, backend)
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
@@ -105,7 +108,6 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or Path("out") / "bench" / suite.name
     db_path = args.db or out / f"{suite.name}.db"
     figures_dir = args.figures or out
-    backend = Backend.from_module(args.backend) if args.backend else Backend()
 
     peers_note = f" + {len(suite.peers)} OMPL peers x {max(p.runs for p in suite.peers)} runs" if suite.peers else ""
     print(

@@ -26,10 +26,11 @@ from typing import Any
 
 from .database import BenchDatabase, Status, SuiteIds
 from .progress import Progress
-from .suite import Suite
+from .suite import Suite, SuiteError
 
 __all__ = [
     "Backend",
+    "validate_suite",
     "BenchOutcome",
     "Job",
     "derive_seed",
@@ -48,11 +49,15 @@ class Backend:
     plan: str = "mtrrt:plan"
     native_world: str = "mtrrt.planning:native_world"
     native_robot: str = "mtrrt.planning:native_robot"
+    check_parameters: str = "mtrrt._core:check_parameters"  # "" skips the check
 
     @classmethod
     def from_module(cls, module: str) -> Backend:
-        """All four functions from one module (e.g. a stand-in for tests)."""
-        return cls(*(f"{module}:{name}" for name in ("load_problem", "plan", "native_world", "native_robot")))
+        """All the functions from one module (e.g. a stand-in for tests); a module
+        without ``check_parameters`` gets no parameter check."""
+        names = ("load_problem", "plan", "native_world", "native_robot")
+        check = f"{module}:check_parameters" if hasattr(importlib.import_module(module), "check_parameters") else ""
+        return cls(*(f"{module}:{name}" for name in names), check_parameters=check)
 
     def resolve(self, name: str) -> Callable[..., Any]:
         module, _, attr = getattr(self, name).partition(":")
@@ -128,6 +133,57 @@ def jobs(suite: Suite) -> list[Job]:
                         )
                     )
     return out
+
+
+# Parameters an OMPL peer reads (peers.solve_peer), checked like ours.
+_PEER_PARAMS = ("time_limit", "goal_bias")
+
+
+def validate_suite(suite: Suite, backend: Backend | None = None) -> None:
+    """Check the whole suite before its first run, so a bad entry fails at once with exit 2
+    rather than after the bench: every map or problem loads and has a start and a goal, its
+    world builds, and every planner name and parameter value passes the native parameter
+    table. Raises SuiteError naming the field, the value and the file."""
+    backend = backend or Backend()
+    where = f" in {suite.source}" if suite.source else ""
+    load = backend.resolve("load_problem")
+    world = backend.resolve("native_world")
+    robot = backend.resolve("native_robot")
+    for i, m in enumerate(suite.maps):
+        field = f"maps[{i}] ({m.key})"
+        try:
+            problem = load(str(m.path))
+            for name in ("start", "goal"):
+                if getattr(problem, name, None) is None:
+                    raise SuiteError(
+                        f"has no {name}: give it in {m.path.stem}.problem.yaml beside the map, or name a problem file"
+                    )
+            world(problem.map)
+            robot(problem.robot)
+        except (ValueError, OSError) as exc:
+            raise SuiteError(f"{field}: {exc}{where}") from None
+    check = backend.resolve("check_parameters") if backend.check_parameters else None
+    for p in suite.planners:
+        field = f"planner {p.label!r}"
+        if p.peer:
+            unknown = sorted(set(p.params) - set(_PEER_PARAMS))
+            if unknown:
+                raise SuiteError(
+                    f"{field}: {unknown[0]} is not a parameter of the OMPL peers "
+                    f"(they read {', '.join(_PEER_PARAMS)}){where}"
+                )
+            if check is not None:
+                try:
+                    check("rrt", dict(p.params))
+                except ValueError as exc:
+                    raise SuiteError(f"{field}: {exc}{where}") from None
+            continue
+        if check is None:
+            continue
+        try:
+            check(p.planner, dict(p.params))
+        except ValueError as exc:
+            raise SuiteError(f"{field}: {exc}{where}") from None
 
 
 # -- worker side -------------------------------------------------------------------

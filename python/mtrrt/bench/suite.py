@@ -149,8 +149,15 @@ def find_suite(spec: str | Path | None) -> Path:
 def load_suite(spec: str | Path | None = None) -> Suite:
     """Load a suite by path or name (see :func:`find_suite`)."""
     path = find_suite(spec)
-    text = path.read_text(encoding="utf-8")
-    return parse_suite(text, source=path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SuiteError(f"cannot read {path}: {exc}") from None
+    try:
+        return parse_suite(text, source=path)
+    except SuiteError as exc:
+        message = str(exc)
+        raise SuiteError(message if str(path) in message else f"{message} (in {path})") from None
 
 
 def _resolve_map(entry: str, source: Path | None) -> Path:
