@@ -326,89 +326,136 @@ fn raster_distances(r: &Raster, cancel: &mut dyn FnMut() -> bool) -> Result<Vec<
         }
     }
     // Pass 2, bottom to top: the nearer of above and below, then the horizontal envelope.
+    // Only the edge lines X = 2c (shared by columns c - 1 and c) need parabolas: a square's
+    // centre line is nearest only to its own column's centre, which takes vd[c] directly.
     run.fill(f32::INFINITY);
-    let m = 2 * cols + 1;
+    let m = cols + 1;
     let mut vd = vec![f64::INFINITY; cols]; // vertical distance to column c's squares, half-pixels
-    let mut f = vec![f64::INFINITY; m];
+    let mut f = vec![f64::INFINITY; m]; // squared vertical distance at edge line X = 2e
     let mut v = vec![0usize; m];
     let mut z = vec![0f64; m + 1];
+    let mut d2row = vec![0f64; cols];
     for row in (0..rows).rev() {
         if row % 64 == 0 {
             poll(cancel)?;
         }
         let j = field_row(row);
         let out = &mut values[j * cols..][..cols];
+        let line = &r.cells[row * cols..][..cols];
         for c in 0..cols {
-            run[c] = if occ(row, c) { 0.0 } else { run[c] + 1.0 };
+            run[c] = if line[c] { 0.0 } else { run[c] + 1.0 };
             let n = f64::from(run[c].min(out[c]));
             vd[c] = if n == 0.0 { 0.0 } else { 2.0 * n - 1.0 };
         }
-        // Lattice position X = 2c + 1 is column c's centre line, X = 2c its left edge
-        // (shared with column c - 1).
-        for (x, fx) in f.iter_mut().enumerate() {
-            let d = if x % 2 == 1 {
-                vd[x / 2]
-            } else {
-                let left = if x >= 2 { vd[x / 2 - 1] } else { f64::INFINITY };
-                let right = if x / 2 < cols {
-                    vd[x / 2]
-                } else {
-                    f64::INFINITY
-                };
-                left.min(right)
-            };
-            *fx = d * d;
+        f[0] = vd[0] * vd[0];
+        for e in 1..cols {
+            let d = vd[e - 1].min(vd[e]);
+            f[e] = d * d;
         }
-        // Lower envelope of the parabolas (X' - X)^2 + f(X) over finite f.
-        let mut k: isize = -1;
-        for q in 0..m {
-            if !f[q].is_finite() {
+        f[cols] = vd[cols - 1] * vd[cols - 1];
+        // Most cells find their nearest edge line within a few columns: scan outwards
+        // while a nearer one can remain (offsets 1, 3, 5, ... half-pixels). Cells still
+        // open after LOCAL_SCAN steps take the lower envelope of all parabolas instead.
+        let mut open = false;
+        let far = (2 * LOCAL_SCAN + 1) as f64;
+        let mut was_open = false;
+        for c in 0..cols {
+            // Far from every square vertically, next to a cell the scan could not settle:
+            // the envelope answers this one too (a speed choice only; both are exact).
+            if was_open && vd[c] > far {
+                d2row[c] = f64::NAN;
+                open = true;
                 continue;
             }
-            let qf = q as f64;
-            loop {
-                if k < 0 {
-                    k = 0;
-                    v[0] = q;
-                    z[0] = f64::NEG_INFINITY;
-                    z[1] = f64::INFINITY;
+            let mut best = vd[c] * vd[c];
+            let mut t = 0;
+            while t < LOCAL_SCAN {
+                let h = (2 * t + 1) as f64;
+                if h * h >= best {
                     break;
                 }
-                let p = v[k as usize];
-                let pf = p as f64;
-                let s = ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf));
-                if s <= z[k as usize] {
-                    k -= 1;
-                } else {
-                    k += 1;
-                    v[k as usize] = q;
-                    z[k as usize] = s;
-                    z[k as usize + 1] = f64::INFINITY;
-                    break;
+                if t <= c {
+                    best = best.min(h * h + f[c - t]);
                 }
+                if c + 1 + t <= cols {
+                    best = best.min(h * h + f[c + 1 + t]);
+                }
+                t += 1;
             }
+            was_open = t == LOCAL_SCAN && far * far < best;
+            if was_open {
+                best = f64::NAN; // open
+                open = true;
+            }
+            d2row[c] = best;
+        }
+        if open {
+            lower_envelope(&f, &vd, &mut v, &mut z, &mut d2row);
         }
         let jf = j as f64;
-        let mut e = 0usize;
         for (c, o) in out.iter_mut().enumerate() {
-            let x = (2 * c + 1) as f64;
-            let mut d2 = f64::INFINITY;
-            if k >= 0 {
-                while z[e + 1] < x {
-                    e += 1;
-                }
-                let p = v[e] as f64;
-                d2 = (x - p) * (x - p) + f[v[e]];
-            }
             let cf = c as f64;
             let outside = (cf + 0.5)
                 .min(cols as f64 - cf - 0.5)
                 .min(jf + 0.5)
                 .min(rows as f64 - jf - 0.5);
-            *o = f32_down((0.5 * d2.sqrt()).min(outside) * r.resolution);
+            *o = f32_down((0.5 * d2row[c].sqrt()).min(outside) * r.resolution);
         }
     }
     Ok(values)
+}
+
+/// Columns the distance transform scans on either side of a cell before it takes the
+/// lower envelope of the whole row.
+const LOCAL_SCAN: usize = 12;
+
+/// Felzenszwalb–Huttenlocher's lower envelope of the parabolas (X - 2e)^2 + f[e] (finite f
+/// only), evaluated at X = 2c + 1 for the cells c whose `d2[c]` is NaN, with their own
+/// column's centre line (`vd[c]`^2) too.
+fn lower_envelope(f: &[f64], vd: &[f64], v: &mut [usize], z: &mut [f64], d2: &mut [f64]) {
+    let mut k: isize = -1;
+    for (q, &fq) in f.iter().enumerate() {
+        if !fq.is_finite() {
+            continue;
+        }
+        let qx = 2.0 * q as f64;
+        loop {
+            if k < 0 {
+                k = 0;
+                v[0] = q;
+                z[0] = f64::NEG_INFINITY;
+                z[1] = f64::INFINITY;
+                break;
+            }
+            let p = v[k as usize];
+            let px = 2.0 * p as f64;
+            let s = ((fq + qx * qx) - (f[p] + px * px)) / (2.0 * (qx - px));
+            if s <= z[k as usize] {
+                k -= 1;
+            } else {
+                k += 1;
+                v[k as usize] = q;
+                z[k as usize] = s;
+                z[k as usize + 1] = f64::INFINITY;
+                break;
+            }
+        }
+    }
+    if k < 0 {
+        return; // no edge line has a square: the open cells keep infinity
+    }
+    let mut e = 0usize;
+    for (c, d) in d2.iter_mut().enumerate() {
+        if !d.is_nan() {
+            continue;
+        }
+        let x = (2 * c + 1) as f64;
+        while z[e + 1] < x {
+            e += 1;
+        }
+        let px = 2.0 * v[e] as f64;
+        *d = ((x - px) * (x - px) + f[v[e]]).min(vd[c] * vd[c]);
+    }
 }
 
 /// Obstacles, map bounds and the acceleration structures over them.
@@ -944,7 +991,6 @@ fn merge_occupied_cells_cancellable(
         next.clear();
     }
     done.append(&mut open);
-    done.sort_unstable_by_key(|o| (o[2], o[0]));
     let (res, ox, oy) = (r.resolution, r.origin[0], r.origin[1]);
     Ok(done
         .iter()
@@ -1186,17 +1232,28 @@ mod tests {
 
     #[test]
     fn distance_transform_equals_brute_force() {
-        for (seed, (rows, cols, density)) in [
+        // Small and wide rasters: the local scan and the whole-row envelope both answer.
+        let cases = [
             (9, 13, 0.1),
             (17, 5, 0.4),
             (23, 31, 0.02),
             (6, 6, 0.0),
             (7, 4, 1.0),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let cells = noise(rows, cols, density, seed as u64 + 1);
+            (12, 90, 0.004),
+            (40, 70, 0.001),
+            (3, 200, 0.01),
+            (80, 80, 0.0),
+            (61, 90, 0.0005),
+        ];
+        for (seed, (rows, cols, density)) in cases.into_iter().enumerate() {
+            let mut cells = noise(rows, cols, density, seed as u64 + 1);
+            if seed == 7 {
+                cells.fill(false);
+                cells[2] = true; // one pixel at the far left of the top row
+            }
+            if seed == 8 {
+                cells[40 * 80 + 40] = true; // one pixel in the middle, far from the border
+            }
             let r = Raster {
                 cells: &cells,
                 rows,
