@@ -14,7 +14,6 @@ from mtrrt import _core
 from mtrrt.planning import PLANNERS, Result, default_parameters, plan, result_to_json
 from mtrrt.problem import Footprint, Problem, load_problem
 
-
 # Exit statuses (docs/RELIABILITY.md): argparse exits 2 on a bad command line itself.
 EXIT_SOLVED = 0
 EXIT_NOT_SOLVED = 1

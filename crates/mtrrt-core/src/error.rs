@@ -38,6 +38,12 @@ pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, expected: &str
     }
 }
 
+/// A number as an error message shows it: Debug's form, so 1e155 reads "1e155", not
+/// 156 digits.
+pub(crate) fn shown(value: f64) -> String {
+    format!("{value:?}")
+}
+
 /// Checks that `value` is finite and inside `[lo, hi]`.
 pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
     if value.is_finite() && value >= lo && value <= hi {
@@ -45,7 +51,7 @@ pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f
     } else {
         Err(invalid(
             field,
-            value,
+            shown(value),
             &format!("must be a finite number in [{lo}, {hi}]"),
         ))
     }
@@ -56,6 +62,6 @@ pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(invalid(field, value, "must be a finite number > 0"))
+        Err(invalid(field, shown(value), "must be a finite number > 0"))
     }
 }

@@ -1,7 +1,7 @@
 //! Polygon and magnitude checks shared by footprints and obstacles: one criterion and
 //! one message, which the Python package asks for too (`mtrrt._core.convex_polygon`).
 
-use crate::error::{invalid, Result};
+use crate::error::{invalid, shown, Result};
 use nalgebra::Point2;
 use parry2d::shape::ConvexPolygon;
 
@@ -20,7 +20,7 @@ pub fn check_magnitude(field: &str, value: f64) -> Result<f64> {
     } else {
         Err(invalid(
             field,
-            value,
+            shown(value),
             &format!("must be a finite number of magnitude at most {MAX_COORDINATE:e} map units"),
         ))
     }
@@ -29,11 +29,11 @@ pub fn check_magnitude(field: &str, value: f64) -> Result<f64> {
 /// Validates a strictly convex, simple polygon (either orientation) and returns its
 /// vertices counter-clockwise. Every way to fail names `field` and the vertices.
 pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
-    let shown = || format!("{vertices:?}");
+    let listed = || format!("{vertices:?}");
     if vertices.len() < 3 {
         return Err(invalid(
             field,
-            shown(),
+            listed(),
             "must have at least 3 [x, y] vertices",
         ));
     }
@@ -44,7 +44,7 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
     {
         return Err(invalid(
             field,
-            shown(),
+            listed(),
             &format!(
                 "must have finite coordinates of magnitude at most {MAX_COORDINATE:e} map units"
             ),
@@ -68,7 +68,7 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
         if e1.norm() == 0.0 || e2.norm() == 0.0 {
             return Err(invalid(
                 field,
-                shown(),
+                listed(),
                 "must not repeat a vertex (a polygon with distinct vertices)",
             ));
         }
@@ -76,14 +76,14 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
         if turn < 0.0 && turn.abs() >= MIN_TURN {
             return Err(invalid(
                 field,
-                shown(),
+                listed(),
                 "is not convex (split a non-convex obstacle into convex polygons)",
             ));
         }
         if turn < MIN_TURN {
             return Err(invalid(
                 field,
-                shown(),
+                listed(),
                 &format!(
                     "is degenerate: the turn at a vertex is {turn:.3e} rad, less than {MIN_TURN:e} \
                      (collinear, nearly collinear or repeated vertices)"
@@ -95,8 +95,8 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
     if (total - std::f64::consts::TAU).abs() > 1e-6 {
         return Err(invalid(
             field,
-            shown(),
-            "is not a simple convex polygon (its boundary winds more than once)",
+            listed(),
+            "is not a simple convex polygon (self-intersecting: its boundary winds more than once)",
         ));
     }
     // The criterion above is at least as strict as parry's; check that parry agrees.
@@ -104,7 +104,7 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
         Some(p) if p.points().len() == n => Ok(pts),
         _ => Err(invalid(
             field,
-            shown(),
+            listed(),
             "is degenerate (collinear, nearly collinear or repeated vertices)",
         )),
     }

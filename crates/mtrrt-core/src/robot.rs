@@ -160,7 +160,7 @@ fn check_size(field: &str, value: f64) -> Result<f64> {
     if value > MAX_COORDINATE {
         return Err(invalid(
             field,
-            value,
+            crate::error::shown(value),
             &format!("must be at most {MAX_COORDINATE:e} map units"),
         ));
     }

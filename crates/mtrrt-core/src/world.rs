@@ -477,17 +477,22 @@ impl std::fmt::Debug for World {
     }
 }
 
-fn check_raster(bounds: &[f64; 4], r: &Raster) -> Result<()> {
+fn check_resolution(r: &Raster) -> Result<()> {
     check_positive("resolution", r.resolution)?;
     if !(MIN_EXTENT..=MAX_COORDINATE).contains(&r.resolution) {
         return Err(invalid(
             "resolution",
-            r.resolution,
+            crate::error::shown(r.resolution),
             &format!("must be in [{MIN_EXTENT:e}, {MAX_COORDINATE:e}] map units per cell"),
         ));
     }
     check_magnitude("origin.x", r.origin[0])?;
     check_magnitude("origin.y", r.origin[1])?;
+    Ok(())
+}
+
+fn check_raster(bounds: &[f64; 4], r: &Raster) -> Result<()> {
+    check_resolution(r)?;
     if r.rows == 0 || r.cols == 0 || r.rows.checked_mul(r.cols) != Some(r.cells.len()) {
         return Err(invalid(
             "occupancy",
@@ -541,6 +546,10 @@ impl World {
         shapes: &Shapes,
         cancel: &mut dyn FnMut() -> bool,
     ) -> Result<World> {
+        if let Some(r) = raster {
+            // A raster's bounds follow from its resolution: name that first.
+            check_resolution(r)?;
+        }
         for (k, name) in ["xmin", "ymin", "xmax", "ymax"].iter().enumerate() {
             check_magnitude(&format!("bounds.{name}"), bounds[k])?;
         }
@@ -1401,7 +1410,7 @@ mod tests {
         let e = World::new([0.0, 0.0, 2e155, 2e155], Some(&r), &Shapes::default())
             .unwrap_err()
             .to_string();
-        assert!(e.contains("bounds.xmax") || e.contains("resolution"), "{e}");
+        assert!(e.contains("resolution") && e.contains("1e155"), "{e}");
         let shapes = Shapes {
             circles: vec![[1.0, 1.0, 1e200]],
             ..Default::default()

@@ -55,9 +55,14 @@ class Backend:
     def from_module(cls, module: str) -> Backend:
         """All the functions from one module (e.g. a stand-in for tests); a module
         without ``check_parameters`` gets no parameter check."""
-        names = ("load_problem", "plan", "native_world", "native_robot")
         check = f"{module}:check_parameters" if hasattr(importlib.import_module(module), "check_parameters") else ""
-        return cls(*(f"{module}:{name}" for name in names), check_parameters=check)
+        return cls(
+            load_problem=f"{module}:load_problem",
+            plan=f"{module}:plan",
+            native_world=f"{module}:native_world",
+            native_robot=f"{module}:native_robot",
+            check_parameters=check,
+        )
 
     def resolve(self, name: str) -> Callable[..., Any]:
         module, _, attr = getattr(self, name).partition(":")
