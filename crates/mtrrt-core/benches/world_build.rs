@@ -25,7 +25,9 @@ impl Xs {
 /// 10 % of the pixels occupied, independently.
 pub fn noise(side: usize) -> Vec<bool> {
     let mut r = Xs(0x2545_F491_4F6C_DD1D);
-    (0..side * side).map(|_| r.next().is_multiple_of(10)).collect()
+    (0..side * side)
+        .map(|_| r.next().is_multiple_of(10))
+        .collect()
 }
 
 /// 2000 random axis-aligned blocks of 10..110 pixels a side.

@@ -178,8 +178,15 @@ impl BoxIndex {
     /// min(cap, distance from (x, y) to the nearest box), searching rings of buckets
     /// outwards until no nearer box can remain.
     fn point_distance(&self, x: f64, y: f64, cap: f64) -> f64 {
-        let (bi, bj) = (self.bucket_x(x) as isize, self.bucket_y(y) as isize);
         let mut best = cap;
+        if self.boxes.len() <= BRUTE_FORCE_BOXES {
+            // A few boxes: a scan of all beats visiting rings of mostly empty buckets.
+            for b in &self.boxes {
+                best = best.min(box_distance(b, x, y));
+            }
+            return best;
+        }
+        let (bi, bj) = (self.bucket_x(x) as isize, self.bucket_y(y) as isize);
         let rings = self.nx.max(self.ny) as isize;
         for k in 0..=rings {
             // Every point of ring k is at least (k - 1) buckets away.
@@ -250,6 +257,8 @@ const CANDIDATE_RANGE: f64 = 24.0;
 const CANDIDATE_MAX_CELLS: usize = 1 << 21;
 /// Bucket side of the box index, in field cells.
 const BUCKET_CELLS: f64 = 8.0;
+/// Up to this many boxes, a point's distance is a scan of them all.
+const BRUTE_FORCE_BOXES: usize = 48;
 
 impl ClearanceField {
     /// The cell holding (x, y) (clamped to the grid) and its centre.
@@ -884,6 +893,8 @@ fn build_field(
             })
             .collect(),
     };
+    // Distance to the circles and polygons at each centre, kept for the candidate pass.
+    let mut others_at: Vec<f32> = Vec::new();
     if vector_boxes || others.is_some() {
         let id = Isometry2::identity();
         for k in 0..cols * rows {
@@ -900,7 +911,11 @@ fn build_field(
                 d = boxes.map_or(d, |b| b.point_distance(x, y, d));
             }
             if let Some(o) = others {
-                d = d.min(o.distance_to_point(&id, &Point2::new(x, y), true));
+                let e = o.distance_to_point(&id, &Point2::new(x, y), true);
+                if cols * rows <= CANDIDATE_MAX_CELLS {
+                    others_at.push(f32_down(e));
+                }
+                d = d.min(e);
             }
             field.values[k] = f32_down(d);
         }
@@ -917,7 +932,6 @@ fn build_field(
     field.none_near = vec![false; n];
     let mut rect_index: Vec<Option<u32>> = vec![None; boxes.boxes.len()];
     let mut found: Vec<u32> = Vec::new();
-    let id = Isometry2::identity();
     for k in 0..n {
         if k % 4096 == 0 {
             poll(cancel)?;
@@ -930,10 +944,8 @@ fn build_field(
         let (x, y) = field.centre(k);
         // The stored value is below the true distance by at most an f32 rounding.
         let reach = d * (1.0 + 1e-6) + 2.0 * half_diagonal + 1e-12;
-        if let Some(o) = others {
-            if o.distance_to_point(&id, &Point2::new(x, y), true) <= reach {
-                continue; // a circle or polygon is near: search
-            }
+        if others.is_some() && f64::from(others_at[k]) <= reach {
+            continue; // a circle or polygon is near: search
         }
         boxes.ids_near([x - reach, y - reach], [x + reach, y + reach], &mut found);
         found.retain(|&b| box_distance(&boxes.boxes[b as usize], x, y) <= reach);
