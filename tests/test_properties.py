@@ -172,7 +172,9 @@ def test_solved_paths_and_trees_pass_the_independent_checker(case: tuple) -> Non
     r = mtrrt.plan(problem, planner, seed=seed, **p)
     if r.solved:
         assert problem.start is not None and problem.goal is not None
-        bad = check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius)
+        bad = check_path(
+            problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius
+        )
         assert bad == [], bad[:5]
     for t in r.trees:
         if t.kind != "rooted" and problem.robot.footprint.kind != "disk":
@@ -248,7 +250,8 @@ SEEDS: dict[str, bytes] = {
     ".json": b'{"bounds": [0, 0, 5, 5], "shapes": [{"type": "circle", "center": [2, 2], "radius": 1e3}]}',
     ".map": b"type octile\nheight 3\nwidth 4\nmap\n..@.\n.T..\n....\n",
     ".scen": b"version 1\n0\tm.map\t4\t3\t0\t0\t3\t2\t3.5\n",
-    "ros": b"image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+    "ros": b"image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+    b"occupied_thresh: 0.65\nfree_thresh: 0.2\n",
     "problem": b"map: m.pgm\nstart: [0.5, 0.5, 0]\ngoal: [3.5, 2.5]\ngoal_radius: 1\n"
     b"robot: {footprint: {type: disk, radius: 0.2}, v_max: 2}\nplanner: {n_v: 3}\n",
     "suite": b"name: s\nmaps: [m.pgm]\nplanners: [rrt, {planner: mt-rrt, label: m, params: {n_v: 3}}]\n"

@@ -65,7 +65,9 @@ def test_a_panic_is_an_internal_error_not_bad_input() -> None:
     assert issubclass(mtrrt.InternalError, RuntimeError)
 
 
-def test_the_cli_exits_3_on_an_internal_error(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+def test_the_cli_exits_3_on_an_internal_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     def panicking_plan(*args: object, **kw: object) -> None:
         _core._debug_panic("simulated bug")
 
@@ -225,9 +227,7 @@ def test_unsolved_output_has_no_time_or_length() -> None:
 
 def test_a_broken_pipe_is_not_bad_input() -> None:
     # `mtrrt plan maze | head -1`: the reader closes after one line.
-    proc = subprocess.Popen(
-        [*CLI, "plan", "maze", "--planner", "rrt"], stdout=subprocess.PIPE, stderr=subprocess.PIPE
-    )
+    proc = subprocess.Popen([*CLI, "plan", "maze", "--planner", "rrt"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stdout is not None and proc.stderr is not None
     proc.stdout.close()  # before anything is read: every write fails
     err = proc.stderr.read().decode()
