@@ -83,10 +83,12 @@ import numpy as np, sys
 from mtrrt import _core
 occ = np.zeros((4000, 4000), dtype=bool)
 occ[::7, ::5] = True
+rng = np.random.default_rng(0)
+circles = np.c_[rng.uniform(0, 4000, (400, 2)), rng.uniform(1, 5, 400)]
 print("building", flush=True)
 try:
-    # A circle makes every one of the 16 M cells ask parry: seconds of work.
-    _core.World((0.0, 0.0, 4000.0, 4000.0), occupancy=occ, circles=np.array([[2000.0, 2000.0, 5.0]]))
+    # Circles make every one of the 16 M cells ask parry: many seconds of work.
+    _core.World((0.0, 0.0, 4000.0, 4000.0), occupancy=occ, circles=circles)
     print("built", flush=True)
 except KeyboardInterrupt:
     print("interrupted", flush=True)

@@ -159,6 +159,19 @@ const NAMES: [&str; 18] = [
     "",
 ];
 
+/// One small scene for every plan case (built once: building is `world_case`'s job).
+fn world() -> &'static World {
+    static WORLD: std::sync::OnceLock<World> = std::sync::OnceLock::new();
+    WORLD.get_or_init(|| {
+        let shapes = Shapes {
+            rectangles: vec![[4.0, 0.0, 5.0, 6.0]],
+            circles: vec![[7.0, 7.0, 1.0]],
+            ..Default::default()
+        };
+        World::new([0.0, 0.0, 10.0, 10.0], None, &shapes).expect("a valid scene")
+    })
+}
+
 /// What the Python loaders hand the core: parameters, robot, start and goal, a short plan.
 pub fn native_case(data: &[u8]) {
     let mut b = Bytes(data);
@@ -182,21 +195,14 @@ pub fn native_case(data: &[u8]) {
     params.guided_extensions = params.guided_extensions.min(50);
     params.n_v = params.n_v.min(8);
     params.n_omega = params.n_omega.min(8);
-    let shapes = Shapes {
-        rectangles: vec![[4.0, 0.0, 5.0, 6.0]],
-        circles: vec![[7.0, 7.0, 1.0]],
-        ..Default::default()
-    };
-    let Ok(world) = World::new([0.0, 0.0, 10.0, 10.0], None, &shapes) else {
-        return;
-    };
+    let world = world();
     let start = State::new(b.f64(), b.f64(), b.f64(), b.f64(), b.f64());
     let goal = GoalRegion {
         centre: [b.f64(), b.f64()],
         radius: b.f64(),
         heading: (b.u8() % 2 == 0).then(|| (b.f64(), b.f64())),
     };
-    let Ok(problem) = Problem::new(&world, &r, start, goal) else {
+    let Ok(problem) = Problem::new(world, &r, start, goal) else {
         return;
     };
     let planner = ["rrt", "b2u-rrt", "mt-rrt", "nope"][b.below(4)];
