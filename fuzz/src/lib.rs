@@ -30,8 +30,16 @@ impl Bytes<'_> {
     pub fn f64(&mut self) -> f64 {
         match self.u8() % 8 {
             0 => f64::from_bits(u64::from_le_bytes(std::array::from_fn(|_| self.u8()))),
-            1 => [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e308, -1e308, 1e155, 1e-300, 0.0]
-                [usize::from(self.u8() % 8)],
+            1 => [
+                f64::NAN,
+                f64::INFINITY,
+                -f64::INFINITY,
+                1e308,
+                -1e308,
+                1e155,
+                1e-300,
+                0.0,
+            ][usize::from(self.u8() % 8)],
             2 => f64::from(self.u8() as i8) * 1e12,
             _ => f64::from(i16::from_le_bytes([self.u8(), self.u8()])) / 64.0,
         }
@@ -94,7 +102,9 @@ pub fn world_case(data: &[u8]) {
         rectangles: (0..b.below(4))
             .map(|_| [b.f64(), b.f64(), b.f64(), b.f64()])
             .collect(),
-        circles: (0..b.below(4)).map(|_| [b.f64(), b.f64(), b.f64()]).collect(),
+        circles: (0..b.below(4))
+            .map(|_| [b.f64(), b.f64(), b.f64()])
+            .collect(),
         polygons: (0..b.below(3))
             .map(|_| (0..b.below(7)).map(|_| [b.f64(), b.f64()]).collect())
             .collect(),
@@ -108,15 +118,10 @@ pub fn world_case(data: &[u8]) {
     };
     let with_raster = b.u8() % 2 == 0;
     let mut polls = 0;
-    let built = World::build(
-        bounds,
-        with_raster.then_some(&raster),
-        &shapes,
-        &mut || {
-            polls += 1;
-            false
-        },
-    );
+    let built = World::build(bounds, with_raster.then_some(&raster), &shapes, &mut || {
+        polls += 1;
+        false
+    });
     let Ok(world) = built else { return };
     let Some(r) = robot(&mut b) else { return };
     let wb = world.bounds();
@@ -186,7 +191,12 @@ pub fn native_case(data: &[u8]) {
         pairs.push((name, value));
     }
     let params = PlannerParams::from_pairs(pairs.into_iter());
-    let _ = mtrrt_core::polygon::convex_ccw("fuzz", &(0..b.below(9)).map(|_| [b.f64(), b.f64()]).collect::<Vec<_>>());
+    let _ = mtrrt_core::polygon::convex_ccw(
+        "fuzz",
+        &(0..b.below(9))
+            .map(|_| [b.f64(), b.f64()])
+            .collect::<Vec<_>>(),
+    );
     let Some(r) = robot(&mut b) else { return };
     let Ok(mut params) = params else { return };
     // Keep runs short: the budget, not the fuzzer, is what would stop a long search.

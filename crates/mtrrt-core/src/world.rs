@@ -944,7 +944,7 @@ fn build_field(
         let (x, y) = field.centre(k);
         // The stored value is below the true distance by at most an f32 rounding.
         let reach = d * (1.0 + 1e-6) + 2.0 * half_diagonal + 1e-12;
-        if others.is_some() && f64::from(others_at[k]) <= reach {
+        if others_at.get(k).is_some_and(|&e| f64::from(e) <= reach) {
             continue; // a circle or polygon is near: search
         }
         boxes.ids_near([x - reach, y - reach], [x + reach, y + reach], &mut found);
