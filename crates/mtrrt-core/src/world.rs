@@ -709,6 +709,9 @@ impl World {
     /// Exact distance from the footprint at `s` to the nearest obstacle or the map's
     /// outside (0 when touching).
     pub fn clearance(&self, robot: &Robot, s: &State) -> f64 {
+        if !(s.x.is_finite() && s.y.is_finite() && s.theta.is_finite()) {
+            return 0.0; // no pose at all: contact, conservatively (found by fuzzing: a NaN hung it)
+        }
         if let Some(ball) = robot.shape().as_ball() {
             return (self.point_distance(s.x, s.y) - ball.radius).max(0.0);
         }
@@ -734,7 +737,8 @@ impl World {
             let lb = self.field.lower_bound(s.x, s.y) - robot.bounding_radius();
             let mut m = lb.max(0.0) + self.field.spacing;
             let mut ids = Vec::new();
-            loop {
+            // Each round widens the reach 4x: 64 rounds outgrow any map the checks admit.
+            for _ in 0..64 {
                 let before = d;
                 let reach = m.min(before);
                 let near = [
@@ -778,7 +782,7 @@ impl World {
 
     /// True when the footprint at pose `s` touches no obstacle and stays in the map.
     pub fn pose_free(&self, robot: &Robot, s: &State) -> bool {
-        if !self.contains(s.x, s.y) {
+        if !self.contains(s.x, s.y) || !s.theta.is_finite() {
             return false;
         }
         self.field.lower_bound(s.x, s.y) - robot.bounding_radius() > CONTACT_EPS
@@ -1489,5 +1493,34 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("polygons[0]") && e.contains("not convex"), "{e}");
+    }
+
+    #[test]
+    fn a_pose_that_is_not_a_number_is_contact_not_a_hang() {
+        // Found by the world_build fuzz target: a NaN heading looped forever in `clearance`.
+        let shapes = Shapes {
+            rectangles: vec![[4.0, 4.0, 5.0, 5.0]],
+            ..Default::default()
+        };
+        let w = World::new([0.0, 0.0, 10.0, 10.0], None, &shapes).unwrap();
+        let rect = Robot::new(
+            Footprint::Rectangle {
+                length: 1.0,
+                width: 0.5,
+            },
+            BUNDLED_LIMITS,
+        )
+        .unwrap();
+        for r in [rect, disk(0.5)] {
+            for s in [
+                State::new(2.0, 2.0, f64::NAN, 0.0, 0.0),
+                State::new(f64::NAN, 2.0, 0.0, 0.0, 0.0),
+                State::new(2.0, 2.0, f64::INFINITY, 0.0, 0.0),
+            ] {
+                assert_eq!(w.clearance(&r, &s), 0.0);
+                assert!(!w.pose_free(&r, &s));
+                assert!(!w.motion_free(&r, &s, 1.0, 0.5, 0.5));
+            }
+        }
     }
 }
