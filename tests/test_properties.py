@@ -263,7 +263,7 @@ SEEDS: dict[str, bytes] = {
 def mutated(draw: st.DrawFn, seed: bytes) -> bytes:
     data = bytearray(seed)
     for _ in range(draw(st.integers(1, 6))):
-        op = draw(st.sampled_from(["flip", "zero", "cut", "insert", "dup"]))
+        op = draw(st.sampled_from(["flip", "zero", "cut", "insert", "dup", "number"]))
         i = draw(st.integers(0, max(0, len(data) - 1)))
         if op == "flip" and data:
             data[i] ^= 1 << draw(st.integers(0, 7))
@@ -274,8 +274,10 @@ def mutated(draw: st.DrawFn, seed: bytes) -> bytes:
             del data[i : i + draw(st.integers(1, 32))]
         elif op == "insert":
             data[i:i] = draw(st.binary(min_size=1, max_size=16))
-        else:
+        elif op == "dup":
             data[i:i] = data[i : i + draw(st.integers(1, 16))]
+        else:  # a hostile number where text may expect one
+            data[i:i] = draw(st.sampled_from([b"1" + b"0" * 400, b"-1e400", b".nan", b"1e155", b"-0", b"0x10"]))
     return bytes(data)
 
 

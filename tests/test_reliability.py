@@ -253,6 +253,17 @@ def test_a_ros_yaml_may_name_an_image_anywhere(tmp_path: Path) -> None:
     assert load_map(rel).occupancy is not None and load_map(absolute).occupancy is not None
 
 
+def test_a_400_digit_integer_is_a_map_error_not_an_overflow(tmp_path: Path) -> None:
+    # Found while fuzzing the loaders: float() of a huge YAML integer raised OverflowError.
+    scene = write(tmp_path / "s.yaml", "bounds: [0, 0, 1" + "0" * 400 + ", 1]\nshapes: []\n")
+    with pytest.raises(MapError, match="bounds"):
+        load_map(scene)
+    (tmp_path / "m.pgm").write_bytes(b"P5\n4 4\n255\n" + bytes([255] * 16))
+    problem = write(tmp_path / "p.problem.yaml", "map: m.pgm\nstart: [1" + "0" * 400 + ", 0, 0]\ngoal: [1, 1]\n")
+    with pytest.raises(ProblemError, match="start"):
+        load_problem(problem)
+
+
 def test_the_docs_list_the_exit_statuses() -> None:
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert "3 internal error" in readme

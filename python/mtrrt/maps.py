@@ -63,13 +63,21 @@ _Loader.add_implicit_resolver(
 )
 
 
+def _exists(path: Path) -> bool:
+    """Path.exists() that answers False for a name the OS cannot even look up (too long, NUL)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
     """Parse a YAML or JSON file whose top level must be a mapping (shared with mtrrt.problem)."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise error(f"file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: a NUL in the name
         raise error(f"cannot read {path}: {exc}") from None
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, Loader=_Loader)
@@ -81,8 +89,15 @@ def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
 
 
 def _is_number(value: object) -> TypeGuard[SupportsFloat]:
-    """A real number that is not a bool (YAML `true` must not pass as 1)."""
-    return isinstance(value, Real) and not isinstance(value, bool)
+    """A real number that is not a bool (YAML `true` must not pass as 1) and that a float
+    can hold (a 400-digit YAML integer is not one: float() would raise OverflowError)."""
+    if not isinstance(value, Real) or isinstance(value, bool):
+        return False
+    try:
+        float(value)
+    except OverflowError:
+        return False
+    return True
 
 
 def _finite_number(value: object, field: str, where: str, *, positive: bool = False) -> float:
@@ -291,7 +306,7 @@ def load_map(path: PathLike) -> MapData:
         if "map" in data:
             raise MapError(f"{p} is a problem file (it has 'map:'); load it with mtrrt.problem.load_problem")
         raise MapError(f"{p} is neither a ROS map YAML (needs 'image:') nor a vector scene (needs 'shapes:')")
-    if not p.exists():
+    if not _exists(p):
         raise MapError(f"file not found: {p}")
     raise MapError(
         f"unknown map extension {p.suffix!r} of {p}; expected one of "
@@ -354,7 +369,7 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
     alpha channel is ignored, so a transparent pixel counts by its colour alone.
     """
     of = f" (the image of {source})" if source != str(path) else ""
-    if not path.exists():
+    if not _exists(path):
         raise MapError(f"image file not found: {path}{of}")
     try:
         # verify() checks the file's own integrity (PNG: every chunk's CRC, the zlib
@@ -371,7 +386,7 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
                 values, full = np.asarray(img.convert("L"), dtype=np.float64), 255.0
     except MapError:
         raise
-    except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
+    except Exception as exc:  # noqa: BLE001  (a decoder fed a damaged file may raise anything)
         raise MapError(f"cannot read image {path}{of}: {exc}") from None
     if values.size == 0:
         raise MapError(f"empty map: image {path} has no pixels{of}")

@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from mtrrt.maps import MapData, _convex_ccw, _is_number, _read_mapping, load_map
+from mtrrt.maps import MapData, _convex_ccw, _exists, _is_number, _read_mapping, load_map
 
 __all__ = [
     "DEFAULT_GOAL_RADIUS",
@@ -219,7 +219,7 @@ def _is_problem_file(path: Path) -> bool:
     name = path.name.lower()
     if name.endswith(PROBLEM_SUFFIXES):
         return True
-    if path.suffix.lower() in (".yaml", ".yml", ".json") and path.exists():
+    if path.suffix.lower() in (".yaml", ".yml", ".json") and _exists(path):
         data = _read_mapping(path, ProblemError)
         return "map" in data and "image" not in data and "shapes" not in data
     return False
@@ -262,12 +262,12 @@ def load_problem(path: str | os.PathLike[str]) -> Problem:
     copy shipped inside the package, so an installed wheel needs no checkout.
     """
     p = Path(path)
-    if not p.exists() and not p.suffix and p.parent == Path(".") and (BUNDLED_MAPS / f"{p.name}.png").exists():
+    if not _exists(p) and not p.suffix and p.parent == Path(".") and (BUNDLED_MAPS / f"{p.name}.png").exists():
         p = BUNDLED_MAPS / f"{p.name}.png"  # a bare bundled name: room, clutter, maze
     if _is_problem_file(p):
         return _parse_problem(p, None)
     map_data = load_map(p)
     beside = p.with_name(p.name[: len(p.name) - len(p.suffix)] + ".problem.yaml")
-    if beside.exists():
+    if _exists(beside):
         return _parse_problem(beside, map_data)
     return Problem(map=map_data, start=None, goal=None)

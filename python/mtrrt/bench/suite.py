@@ -134,13 +134,13 @@ def find_suite(spec: str | Path | None) -> Path:
     ``mtrrt/data/benches/`` inside the installed package."""
     spec = DEFAULT_SUITE if spec is None else spec
     path = Path(spec)
-    if path.suffix in (".yaml", ".yml") and path.is_file():
+    if path.suffix in (".yaml", ".yml") and _exists(path) and path.is_file():
         return path.resolve()
     name = path.name if path.suffix not in (".yaml", ".yml") else path.stem
     candidates = [Path.cwd() / f"{name}.yaml", Path.cwd() / "benches" / f"{name}.yaml"]
     candidates += [d / f"{name}.yaml" for d in _package_data_dirs()]
     for candidate in candidates:
-        if candidate.is_file():
+        if _exists(candidate) and candidate.is_file():
             return candidate.resolve()
     tried = ", ".join(str(c) for c in [path, *candidates])
     raise SuiteError(f"suite {str(spec)!r} not found (tried {tried})")
@@ -160,7 +160,22 @@ def load_suite(spec: str | Path | None = None) -> Suite:
         raise SuiteError(message if str(path) in message else f"{message} (in {path})") from None
 
 
+def _exists(path: Path) -> bool:
+    """Path.exists() that answers False for a name the OS cannot look up (too long, NUL)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def _resolve_map(entry: str, source: Path | None) -> Path:
+    try:
+        return _resolve_map_path(entry, source)
+    except (OSError, ValueError, RuntimeError) as exc:  # a NUL byte, ~nosuchuser, a loop
+        raise SuiteError(f"map {entry!r} is not a usable path: {exc}") from None
+
+
+def _resolve_map_path(entry: str, source: Path | None) -> Path:
     p = Path(entry).expanduser()
     if p.is_absolute():
         return p
@@ -168,7 +183,7 @@ def _resolve_map(entry: str, source: Path | None) -> Path:
         return (Path.cwd() / p).resolve()
     base = source.parent
     for root in (base, base.parent):
-        if (root / p).exists():
+        if _exists(root / p):
             return (root / p).resolve()
     return (base / p).resolve()  # reported missing below
 
@@ -245,7 +260,7 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
         if not isinstance(key, str) or not key:
             raise SuiteError(f"maps[{i}] must be a path or {{path: ..., name: ...}}, got {entry!r}")
         path = _resolve_map(key, source)
-        if check_maps and not path.exists():
+        if check_maps and not _exists(path):
             raise SuiteError(f"maps[{i}]: {key!r} not found (resolved to {path})")
         if mname is None:
             mname = Path(key).name.split(".")[0]
