@@ -160,6 +160,42 @@ def _raster_hits(
     return hits
 
 
+def _convex_parts(poly: np.ndarray) -> list[np.ndarray]:
+    """A convex polygon as itself; a simple non-convex one as triangles by ear clipping (this
+    checker's own, sharing no code with the core). Their union is the polygon, so overlapping
+    the polygon's interior is overlapping some part's interior."""
+    p = [tuple(v) for v in np.asarray(poly, dtype=np.float64)]
+    area2 = sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(p, p[1:] + p[:1], strict=True))
+    if area2 < 0:
+        p.reverse()
+
+    def cross(o: tuple, a: tuple, b: tuple) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    n = len(p)
+    if all(cross(p[i - 1], p[i], p[(i + 1) % n]) > 0 for i in range(n)):
+        return [np.array(p)]
+    parts, idx = [], list(range(n))
+    while len(idx) > 3:
+        m = len(idx)
+        for k in range(m):
+            a, b, c = p[idx[k - 1]], p[idx[k]], p[idx[(k + 1) % m]]
+            if cross(a, b, c) <= 0:
+                continue
+            inside = any(
+                q not in (a, b, c) and cross(a, b, q) >= 0 and cross(b, c, q) >= 0 and cross(c, a, q) >= 0
+                for q in (p[j] for j in idx)
+            )
+            if not inside:
+                parts.append(np.array([a, b, c]))
+                del idx[k]
+                break
+        else:
+            raise ValueError(f"cannot triangulate {poly!r}")
+    parts.append(np.array([p[j] for j in idx]))
+    return parts
+
+
 def _shape_hits(map: MapData, robot: Robot, body: np.ndarray | None, poses: np.ndarray) -> np.ndarray:
     """Footprint overlaps a vector obstacle (rectangle, circle or convex polygon)."""
     hits = np.zeros(len(poses), dtype=bool)
@@ -171,7 +207,8 @@ def _shape_hits(map: MapData, robot: Robot, body: np.ndarray | None, poses: np.n
         verts = _place(body, poses)
         lo, hi = verts.min(1), verts.max(1)
     rect_polys = [np.array([[a, b], [c, b], [c, d], [a, d]], dtype=np.float64) for a, b, c, d in map.rectangles]
-    for poly in rect_polys + [np.asarray(p, dtype=np.float64) for p in map.polygons]:
+    parts = [part for p in map.polygons for part in _convex_parts(p)]
+    for poly in rect_polys + parts:
         near = np.nonzero(np.all(hi > poly.min(0), 1) & np.all(lo < poly.max(0), 1) & ~hits)[0]
         if not len(near):
             continue

@@ -287,13 +287,13 @@ ERROR_CASES = {
         "bounds: [0, 0, 5, 5]\nshapes: [{type: circle, center: [1, 1]}]\n",
         "needs exactly the keys",
     ),
-    "vec_nonconvex": (
+    "vec_self_intersecting": (
         "bad.yaml",
         (
             "bounds: [0, 0, 5, 5]\nshapes:\n- {type: circle, center: [1, 1], radius: 1}\n"
-            "- {type: polygon, vertices: [[0, 0], [4, 0], [1, 1], [0, 4]]}\n"
+            "- {type: polygon, vertices: [[0, 0], [4, 4], [4, 0], [0, 4]]}\n"
         ),
-        "shapes[1] (polygon) is not convex",
+        "shapes[1] (polygon) is not a simple polygon (self-intersecting",
     ),
     "vec_degenerate": (
         "bad.yaml",
@@ -359,8 +359,11 @@ def test_scen_errors(tmp_path: Path, case: str) -> None:
 
 
 def test_mapdata_validates_in_memory() -> None:
-    with pytest.raises(MapError, match="polygons\\[0\\] is not convex"):
-        MapData.from_shapes((0, 0, 5, 5), polygons=([[0, 0], [4, 0], [1, 1], [0, 4]],))
+    with pytest.raises(MapError, match="polygons\\[0\\] is not a simple polygon"):
+        MapData.from_shapes((0, 0, 5, 5), polygons=([[0, 0], [4, 4], [4, 0], [0, 4]],))
+    # A non-convex simple polygon is kept as it is (the core splits it), never hulled.
+    arrow = MapData.from_shapes((0, 0, 5, 5), polygons=([[0, 0], [4, 0], [1, 1], [0, 4]],))
+    assert arrow.polygons[0].tolist() == [[0, 0], [4, 0], [1, 1], [0, 4]]
     with pytest.raises(MapError, match="circles"):
         MapData.from_shapes((0, 0, 5, 5), circles=[[1, 1, -1]])
     with pytest.raises(MapError, match="empty map"):

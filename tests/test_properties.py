@@ -67,6 +67,17 @@ def convex_polygons(draw: st.DrawFn, scale: float = 1.0, offset: float = 0.0) ->
 
 
 @st.composite
+def star_polygons(draw: st.DrawFn) -> list[list[float]]:
+    """A simple, usually non-convex polygon: radii varying around the centre (the core splits it)."""
+    k = draw(st.integers(4, 9))
+    gaps = [draw(st.floats(0.5, 1.0)) for _ in range(k)]
+    total = sum(gaps)
+    angles = np.cumsum([g / total * 2 * math.pi for g in gaps])
+    radii = [draw(st.floats(0.6, 2.0)) for _ in range(k)]
+    return [[r * math.cos(t), r * math.sin(t)] for r, t in zip(radii, angles, strict=True)]
+
+
+@st.composite
 def robots(draw: st.DrawFn) -> Robot:
     kind = draw(st.sampled_from(["disk", "rectangle", "polygon"]))
     if kind == "disk":
@@ -109,7 +120,7 @@ def scenes(draw: st.DrawFn) -> MapData:
     for _ in range(draw(st.integers(0, 3))):
         circles.append([draw(st.floats(0, w)), draw(st.floats(0, h)), draw(st.floats(0.2, 2.5))])
     for _ in range(draw(st.integers(0, 3))):
-        p = np.array(draw(convex_polygons(scale=2.0)))
+        p = np.array(draw(st.one_of(convex_polygons(scale=2.0), star_polygons())))
         p += [draw(st.floats(2, w - 2)), draw(st.floats(2, h - 2))]
         polys.append(p.tolist())
     return MapData.from_shapes((0.0, 0.0, w, h), rects, circles, tuple(polys))
@@ -232,12 +243,19 @@ def test_python_and_rust_accept_the_same_polygons(vertices: list[tuple[float, fl
     assert python_ok == rust_ok
     if python_ok:
         native_robot(Robot(fp, 0.0, 1.0, 1.0, 1.0, 1.0, 0.5))  # the stored (ccw) form is accepted too
+    # Obstacles: simple polygons (convex or not); the loaders and the native world agree.
     try:
         MapData.from_shapes((-1e12, -1e12, 1e12, 1e12), polygons=(vertices,))
         map_ok = True
     except MapError:
         map_ok = False
-    assert map_ok == python_ok
+    try:
+        _core.World((-1e12, -1e12, 1e12, 1e12), polygons=[np.array(vertices, dtype=np.float64)])
+        world_ok = True
+    except ValueError:
+        world_ok = False
+    assert map_ok == world_ok
+    assert map_ok or not python_ok  # every convex footprint polygon is a valid obstacle
 
 
 # -- loaders fed random and mutated bytes --------------------------------------------

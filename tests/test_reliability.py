@@ -204,9 +204,14 @@ def test_python_and_rust_agree_on_the_issues_polygons(tmp_path: Path) -> None:
         load_map(scene)
 
 
-def test_a_non_convex_obstacle_is_rejected_never_hulled() -> None:
-    with pytest.raises(ValueError, match="not convex"):
-        _core.World((0, 0, 10, 10), polygons=[np.array([[0, 0], [4, 0], [2, 1], [4, 4], [0, 4]], dtype=float)])
+def test_a_non_convex_obstacle_is_split_never_hulled() -> None:
+    notched = [[0, 0], [4, 0], [4, 1.5], [2, 2], [4, 2.5], [4, 4], [0, 4]]
+    m = MapData.from_shapes((-1, -1, 10, 10), polygons=(notched,))
+    world, robot = mtrrt.planning.native_world(m), _core.Robot({"type": "disk", "radius": 0.1}, 0, 1, 1, 1, 1, 0.5)
+    assert world.state_valid(robot, 3.7, 2.0, 0.0)  # in the notch: the hull would fill it
+    assert not world.state_valid(robot, 1.0, 2.0, 0.0) and not world.state_valid(robot, 3.5, 3.5, 0.0)
+    with pytest.raises(ValueError, match="self-intersecting"):
+        _core.World((0, 0, 10, 10), polygons=[np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float)])
 
 
 # -- defect 9: unsolved output -------------------------------------------------------

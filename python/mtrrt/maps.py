@@ -11,6 +11,7 @@ import json
 import math
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
@@ -118,12 +119,24 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
 
 
 def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
-    """Validate a convex, non-degenerate polygon and return it counter-clockwise as (K, 2).
+    """Validate a convex, non-degenerate polygon (a footprint) and return it counter-clockwise as (K, 2).
 
     The geometric criterion (strictly convex, simple, every vertex turning by at least
     2e-4 rad, coordinates of magnitude at most 1e12) lives in the Rust core, the one place
     footprints and obstacles are checked, so Python and Rust never disagree.
     """
+    return _native_polygon(vertices, field, where, error, _core.convex_polygon)
+
+
+def _simple_ccw(vertices: object, field: str, where: str = "") -> np.ndarray:
+    """Validate an obstacle polygon: simple (convex or not; the core splits a non-convex one
+    into triangles), checked in Rust like footprints; counter-clockwise as (K, 2)."""
+    return _native_polygon(vertices, field, where, MapError, _core.simple_polygon)
+
+
+def _native_polygon(
+    vertices: object, field: str, where: str, error: type[ValueError], check: Callable[..., list[list[float]]]
+) -> np.ndarray:
     try:
         poly = np.array(vertices, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
@@ -131,7 +144,7 @@ def _convex_ccw(vertices: object, field: str, where: str = "", error: type[Value
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
         raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
     try:
-        ccw = _core.convex_polygon(poly.tolist(), field)
+        ccw = check(poly.tolist(), field)
     except ValueError as exc:
         raise error(f"{exc}{where}") from None
     return np.array(ccw, dtype=np.float64)
@@ -189,7 +202,7 @@ class MapData:
         circles = _frozen_array(self.circles, np.float64, (3,), "circles")
         if not np.isfinite(circles).all() or np.any(circles[:, 2] <= 0):
             raise MapError(f"circles must be finite with radius > 0{where}")
-        polys = tuple(_convex_ccw(p, f"polygons[{i}]", where) for i, p in enumerate(self.polygons))
+        polys = tuple(_simple_ccw(p, f"polygons[{i}]", where) for i, p in enumerate(self.polygons))
         for p in polys:
             p.setflags(write=False)
         set_(self, "rectangles", rects)
@@ -244,7 +257,7 @@ class MapData:
             np.asarray(rectangles, dtype=np.float64),
             np.asarray(circles, dtype=np.float64),
             tuple(np.asarray(p, dtype=np.float64) for p in polygons),
-            "vector shapes (rectangles, circles, convex polygons) are obstacles",
+            "vector shapes (rectangles, circles, simple polygons) are obstacles",
         )
 
     @property
@@ -439,7 +452,7 @@ def _read_lines(path: Path, encoding: str) -> list[str]:
         return path.read_text(encoding=encoding).splitlines()
     except FileNotFoundError:
         raise MapError(f"file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise MapError(f"cannot read {path}: {exc}") from None
 
 
@@ -517,7 +530,7 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
             centre = _finite_vector(shape["center"], 2, f"{field}.center", where)
             circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
         else:
-            polys.append(_convex_ccw(shape["vertices"], f"{field} (polygon)", where))
+            polys.append(_simple_ccw(shape["vertices"], f"{field} (polygon)", where))
     return MapData.from_shapes(
         (xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path)
     )

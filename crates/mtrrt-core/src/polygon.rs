@@ -110,6 +110,131 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
     }
 }
 
+/// Validates a simple polygon (convex or not; either orientation): distinct vertices, every
+/// turn at least `MIN_TURN` from straight and from folding back, no two edges meeting except
+/// neighbours at their shared vertex. Returns the vertices counter-clockwise.
+pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
+    let listed = || format!("{vertices:?}");
+    if vertices.len() < 3 {
+        return Err(invalid(
+            field,
+            listed(),
+            "must have at least 3 [x, y] vertices",
+        ));
+    }
+    if vertices
+        .iter()
+        .flatten()
+        .any(|v| !v.is_finite() || v.abs() > MAX_COORDINATE)
+    {
+        return Err(invalid(
+            field,
+            listed(),
+            &format!(
+                "must have finite coordinates of magnitude at most {MAX_COORDINATE:e} map units"
+            ),
+        ));
+    }
+    let mut pts: Vec<Point2<f64>> = vertices.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let n = pts.len();
+    let area2: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum();
+    if area2 < 0.0 {
+        pts.reverse();
+    }
+    for i in 0..n {
+        let (a, b, c) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
+        let (e1, e2) = (b - a, c - b);
+        if e1.norm() == 0.0 || e2.norm() == 0.0 {
+            return Err(invalid(field, listed(), "must not repeat a vertex"));
+        }
+        let turn = e1.perp(&e2).atan2(e1.dot(&e2)).abs();
+        if !(MIN_TURN..=std::f64::consts::PI - MIN_TURN).contains(&turn) {
+            return Err(invalid(
+                field,
+                listed(),
+                &format!(
+                    "is degenerate: the turn at a vertex is {turn:.3e} rad from straight or from                      folding back, less than {MIN_TURN:e} (collinear or repeated vertices, or a spike)"
+                ),
+            ));
+        }
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if !adjacent && segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]) {
+                return Err(invalid(
+                    field,
+                    listed(),
+                    "is not a simple polygon (self-intersecting: two edges cross or touch)",
+                ));
+            }
+        }
+    }
+    Ok(pts)
+}
+
+fn orient(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> f64 {
+    (b - a).perp(&(c - a))
+}
+
+/// Closed segments ab and cd share a point.
+fn segments_meet(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>, d: Point2<f64>) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    let on = |p: Point2<f64>, q: Point2<f64>, r: Point2<f64>| {
+        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+    };
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    (d1 == 0.0 && on(c, d, a))
+        || (d2 == 0.0 && on(c, d, b))
+        || (d3 == 0.0 && on(a, b, c))
+        || (d4 == 0.0 && on(a, b, d))
+}
+
+/// Splits a simple counter-clockwise polygon into triangles whose union is the polygon
+/// (ear clipping); None if rounding leaves no ear, which `simple_ccw`'s checks make rare.
+pub fn triangulate(pts: &[Point2<f64>]) -> Option<Vec<[Point2<f64>; 3]>> {
+    let mut idx: Vec<usize> = (0..pts.len()).collect();
+    let mut out = Vec::with_capacity(pts.len().saturating_sub(2));
+    while idx.len() > 3 {
+        let m = idx.len();
+        let ear = (0..m).find(|&k| {
+            let (a, b, c) = (
+                pts[idx[(k + m - 1) % m]],
+                pts[idx[k]],
+                pts[idx[(k + 1) % m]],
+            );
+            if orient(a, b, c) <= 0.0 {
+                return false; // reflex (or flat) corner
+            }
+            // No other vertex inside the triangle or on its boundary.
+            idx.iter().all(|&q| {
+                let p = pts[q];
+                p == a
+                    || p == b
+                    || p == c
+                    || orient(a, b, p) < 0.0
+                    || orient(b, c, p) < 0.0
+                    || orient(c, a, p) < 0.0
+            })
+        })?;
+        let (a, b, c) = (idx[(ear + m - 1) % m], idx[ear], idx[(ear + 1) % m]);
+        out.push([pts[a], pts[b], pts[c]]);
+        idx.remove(ear);
+    }
+    out.push([pts[idx[0]], pts[idx[1]], pts[idx[2]]]);
+    Some(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,5 +284,74 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("repeat"), "{e}");
+    }
+
+    #[test]
+    fn triangles_of_a_simple_polygon_cover_it_exactly() {
+        // An L, a comb and a star: the triangles' areas add up to the polygon's.
+        let star: Vec<[f64; 2]> = (0..10)
+            .map(|k| {
+                let (a, r) = (
+                    k as f64 * std::f64::consts::PI / 5.0,
+                    if k % 2 == 0 { 3.0 } else { 1.0 },
+                );
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        let shapes: [Vec<[f64; 2]>; 3] = [
+            vec![
+                [0.0, 0.0],
+                [4.0, 0.0],
+                [4.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 3.0],
+                [0.0, 3.0],
+            ],
+            vec![
+                [0.0, 0.0],
+                [5.0, 0.0],
+                [5.0, 3.0],
+                [4.0, 3.0],
+                [4.0, 1.0],
+                [3.0, 1.0],
+                [3.0, 3.0],
+                [2.0, 3.0],
+                [2.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 3.0],
+                [0.0, 3.0],
+            ],
+            star,
+        ];
+        for v in shapes {
+            let mut w = v.clone();
+            w.reverse();
+            for input in [v, w] {
+                let pts = simple_ccw("p", &input).unwrap();
+                let n = pts.len();
+                let area: f64 = (0..n)
+                    .map(|i| pts[i].coords.perp(&pts[(i + 1) % n].coords))
+                    .sum::<f64>()
+                    / 2.0;
+                let tris = triangulate(&pts).unwrap();
+                assert_eq!(tris.len(), n - 2);
+                let sum: f64 = tris.iter().map(|t| orient(t[0], t[1], t[2]) / 2.0).sum();
+                assert!(tris.iter().all(|t| orient(t[0], t[1], t[2]) > 0.0));
+                assert!((sum - area).abs() < 1e-9 * area, "{sum} vs {area}");
+            }
+        }
+    }
+
+    #[test]
+    fn self_intersecting_polygons_are_rejected() {
+        let bowtie = [[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]];
+        let e = simple_ccw("shapes[3]", &bowtie).unwrap_err().to_string();
+        assert!(
+            e.contains("shapes[3]") && e.contains("self-intersecting"),
+            "{e}"
+        );
+        let touching = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 0.0], [0.0, 4.0]];
+        let e = simple_ccw("p", &touching).unwrap_err().to_string();
+        assert!(e.contains("self-intersecting"), "{e}");
     }
 }

@@ -18,7 +18,7 @@
 //!   query per cell.
 
 use crate::error::{check_positive, invalid, Error, Result};
-use crate::polygon::{check_magnitude, convex_ccw, MAX_COORDINATE};
+use crate::polygon::{check_magnitude, convex_ccw, simple_ccw, triangulate, MAX_COORDINATE};
 use crate::robot::{propagate, Robot, State, Turn};
 use nalgebra::{Isometry2, Point2, Vector2};
 use parry2d::query::PointQuery;
@@ -621,15 +621,26 @@ impl World {
             parts.push((Isometry2::translation(c[0], c[1]), SharedShape::ball(c[2])));
         }
         for (k, poly) in shapes.polygons.iter().enumerate() {
-            let pts = convex_ccw(&format!("polygons[{k}]"), poly)?;
-            let shape = SharedShape::convex_polyline(pts).ok_or_else(|| {
+            let field = format!("polygons[{k}]");
+            if let Ok(pts) = convex_ccw(&field, poly) {
+                if let Some(shape) = SharedShape::convex_polyline(pts) {
+                    parts.push((Isometry2::identity(), shape));
+                    continue;
+                }
+            }
+            // Not convex: a simple polygon is split into triangles, their union exactly it
+            // (never its hull); anything else is an error naming what is wrong.
+            let pts = simple_ccw(&field, poly)?;
+            let triangles = triangulate(&pts).ok_or_else(|| {
                 invalid(
-                    &format!("polygons[{k}]"),
+                    &field,
                     format!("{poly:?}"),
-                    "is degenerate",
+                    "could not be split into triangles (nearly degenerate)",
                 )
             })?;
-            parts.push((Isometry2::identity(), shape));
+            for [a, b, c] in triangles {
+                parts.push((Isometry2::identity(), SharedShape::triangle(a, b, c)));
+            }
         }
         poll(cancel)?;
         let obstacle_count = boxes.len() + parts.len();
@@ -1478,21 +1489,38 @@ mod tests {
     }
 
     #[test]
-    fn non_convex_polygons_are_rejected_not_hulled() {
+    fn non_convex_polygons_are_split_not_hulled() {
+        // A square with a notch cut into its right side: the notch stays free.
+        let notched = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 1.5],
+            [2.0, 2.0],
+            [4.0, 2.5],
+            [4.0, 4.0],
+            [0.0, 4.0],
+        ];
         let shapes = Shapes {
-            polygons: vec![vec![
-                [0.0, 0.0],
-                [4.0, 0.0],
-                [2.0, 1.0],
-                [4.0, 4.0],
-                [0.0, 4.0],
-            ]],
+            polygons: vec![notched],
             ..Default::default()
         };
-        let e = World::new([0.0, 0.0, 10.0, 10.0], None, &shapes)
+        let w = World::new([-1.0, -1.0, 10.0, 10.0], None, &shapes).unwrap();
+        let r = disk(0.1);
+        let at = |x, y| w.pose_free(&r, &State::new(x, y, 0.0, 0.0, 0.0));
+        assert!(at(3.7, 2.0), "inside the notch, which the hull would fill");
+        assert!(!at(1.0, 2.0) && !at(3.5, 0.5) && !at(3.5, 3.5));
+        assert!(at(4.5, 2.0));
+        let bowtie = Shapes {
+            polygons: vec![vec![[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]]],
+            ..Default::default()
+        };
+        let e = World::new([-1.0, -1.0, 10.0, 10.0], None, &bowtie)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("polygons[0]") && e.contains("not convex"), "{e}");
+        assert!(
+            e.contains("polygons[0]") && e.contains("self-intersecting"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -457,6 +457,18 @@ fn convex_polygon(vertices: Vec<[f64; 2]>, field: &str) -> PyResult<Vec<[f64; 2]
     Ok(pts.iter().map(|p| [p.x, p.y]).collect())
 }
 
+/// The obstacle polygon check: a simple polygon (convex or not, split into triangles by the
+/// world), its vertices counter-clockwise, or ValueError naming `field` and what is wrong.
+#[pyfunction]
+fn simple_polygon(vertices: Vec<[f64; 2]>, field: &str) -> PyResult<Vec<[f64; 2]>> {
+    let pts = guarded("simple_polygon", || {
+        mtrrt_core::polygon::convex_ccw(field, &vertices)
+            .or_else(|_| mtrrt_core::polygon::simple_ccw(field, &vertices))
+    })?
+    .map_err(value_error)?;
+    Ok(pts.iter().map(|p| [p.x, p.y]).collect())
+}
+
 /// Panics inside the guard (tests: a panic must surface as InternalError).
 #[pyfunction]
 fn _debug_panic(message: &str) -> PyResult<()> {
@@ -472,6 +484,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(check_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(convex_polygon, m)?)?;
+    m.add_function(wrap_pyfunction!(simple_polygon, m)?)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     m.add("InternalError", m.py().get_type::<InternalError>())?;
     m.add("PLANNERS", mtrrt_core::PLANNERS.to_vec())?;

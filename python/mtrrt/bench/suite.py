@@ -151,7 +151,7 @@ def load_suite(spec: str | Path | None = None) -> Suite:
     path = find_suite(spec)
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise SuiteError(f"cannot read {path}: {exc}") from None
     try:
         return parse_suite(text, source=path)
