@@ -54,7 +54,7 @@ pub struct Shapes {
     pub rectangles: Vec<[f64; 4]>,
     /// `[cx, cy, r]`.
     pub circles: Vec<[f64; 3]>,
-    /// Convex polygons, world vertices.
+    /// Simple polygons (convex or not: a non-convex one is split into triangles), world vertices.
     pub polygons: Vec<Vec<[f64; 2]>>,
 }
 
