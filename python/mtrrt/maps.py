@@ -11,6 +11,7 @@ import json
 import math
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
@@ -19,6 +20,8 @@ from typing import Any, SupportsFloat, TypeGuard
 import numpy as np
 import yaml
 from PIL import Image
+
+from mtrrt import _core
 
 __all__ = [
     "MapData",
@@ -61,13 +64,21 @@ _Loader.add_implicit_resolver(
 )
 
 
+def _exists(path: Path) -> bool:
+    """Path.exists() that answers False for a name the OS cannot even look up (too long, NUL)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
     """Parse a YAML or JSON file whose top level must be a mapping (shared with mtrrt.problem)."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise error(f"file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: a NUL in the name
         raise error(f"cannot read {path}: {exc}") from None
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, Loader=_Loader)
@@ -79,8 +90,15 @@ def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
 
 
 def _is_number(value: object) -> TypeGuard[SupportsFloat]:
-    """A real number that is not a bool (YAML `true` must not pass as 1)."""
-    return isinstance(value, Real) and not isinstance(value, bool)
+    """A real number that is not a bool (YAML `true` must not pass as 1) and that a float
+    can hold (a 400-digit YAML integer is not one: float() would raise OverflowError)."""
+    if not isinstance(value, Real) or isinstance(value, bool):
+        return False
+    try:
+        float(value)
+    except OverflowError:
+        return False
+    return True
 
 
 def _finite_number(value: object, field: str, where: str, *, positive: bool = False) -> float:
@@ -101,30 +119,35 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
 
 
 def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
-    """Validate a convex, non-degenerate polygon and return it counter-clockwise as (K, 2).
+    """Validate a convex, non-degenerate polygon (a footprint) and return it counter-clockwise as (K, 2).
 
-    Strictly convex: collinear or repeated vertices are rejected, so every edge has a
-    well-defined outward normal (separating-axis tests rely on it).
+    The geometric criterion (strictly convex, simple, every vertex turning by at least
+    2e-4 rad, coordinates of magnitude at most 1e12) lives in the Rust core, the one place
+    footprints and obstacles are checked, so Python and Rust never disagree.
     """
+    return _native_polygon(vertices, field, where, error, _core.convex_polygon)
+
+
+def _simple_ccw(vertices: object, field: str, where: str = "") -> np.ndarray:
+    """Validate an obstacle polygon: simple (convex or not; the core splits a non-convex one
+    into triangles), checked in Rust like footprints; counter-clockwise as (K, 2)."""
+    return _native_polygon(vertices, field, where, MapError, _core.simple_polygon)
+
+
+def _native_polygon(
+    vertices: object, field: str, where: str, error: type[ValueError], check: Callable[..., list[list[float]]]
+) -> np.ndarray:
     try:
         poly = np.array(vertices, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         poly = np.empty((0,))
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
         raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
-    edges = np.roll(poly, -1, axis=0) - poly
-    following = np.roll(edges, -1, axis=0)
-    cross = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
-    scale = float(np.max(np.abs(poly))) or 1.0
-    if np.any(np.abs(cross) <= 1e-12 * scale * scale):
-        raise error(f"{field} is degenerate (repeated or collinear vertices): {vertices!r}{where}")
-    if not (np.all(cross > 0) or np.all(cross < 0)):
-        raise error(f"{field} is not convex: {vertices!r}{where}")
-    # Same-sign turns can still wind twice (a pentagram); a simple convex polygon turns once.
-    turning = np.arctan2(cross, np.einsum("ij,ij->i", edges, following)).sum()
-    if abs(abs(turning) - 2 * math.pi) > 1e-6:
-        raise error(f"{field} is not convex (self-intersecting): {vertices!r}{where}")
-    return poly if cross[0] > 0 else poly[::-1].copy()
+    try:
+        ccw = check(poly.tolist(), field)
+    except ValueError as exc:
+        raise error(f"{exc}{where}") from None
+    return np.array(ccw, dtype=np.float64)
 
 
 def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field: str) -> np.ndarray:
@@ -179,7 +202,7 @@ class MapData:
         circles = _frozen_array(self.circles, np.float64, (3,), "circles")
         if not np.isfinite(circles).all() or np.any(circles[:, 2] <= 0):
             raise MapError(f"circles must be finite with radius > 0{where}")
-        polys = tuple(_convex_ccw(p, f"polygons[{i}]", where) for i, p in enumerate(self.polygons))
+        polys = tuple(_simple_ccw(p, f"polygons[{i}]", where) for i, p in enumerate(self.polygons))
         for p in polys:
             p.setflags(write=False)
         set_(self, "rectangles", rects)
@@ -234,7 +257,7 @@ class MapData:
             np.asarray(rectangles, dtype=np.float64),
             np.asarray(circles, dtype=np.float64),
             tuple(np.asarray(p, dtype=np.float64) for p in polygons),
-            "vector shapes (rectangles, circles, convex polygons) are obstacles",
+            "vector shapes (rectangles, circles, simple polygons) are obstacles",
         )
 
     @property
@@ -296,7 +319,7 @@ def load_map(path: PathLike) -> MapData:
         if "map" in data:
             raise MapError(f"{p} is a problem file (it has 'map:'); load it with mtrrt.problem.load_problem")
         raise MapError(f"{p} is neither a ROS map YAML (needs 'image:') nor a vector scene (needs 'shapes:')")
-    if not p.exists():
+    if not _exists(p):
         raise MapError(f"file not found: {p}")
     raise MapError(
         f"unknown map extension {p.suffix!r} of {p}; expected one of "
@@ -359,9 +382,13 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
     alpha channel is ignored, so a transparent pixel counts by its colour alone.
     """
     of = f" (the image of {source})" if source != str(path) else ""
-    if not path.exists():
+    if not _exists(path):
         raise MapError(f"image file not found: {path}{of}")
     try:
+        # verify() checks the file's own integrity (PNG: every chunk's CRC, the zlib
+        # stream's end) without decoding; the image must then be reopened to decode.
+        with Image.open(path) as img:
+            img.verify()
         with Image.open(path) as img:
             img.load()
             if img.mode in ("I", "I;16", "I;16B", "I;16L", "I;16N"):
@@ -372,7 +399,7 @@ def _read_gray(path: Path, source: str) -> tuple[np.ndarray, float]:
                 values, full = np.asarray(img.convert("L"), dtype=np.float64), 255.0
     except MapError:
         raise
-    except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
+    except Exception as exc:  # noqa: BLE001  (a decoder fed a damaged file may raise anything)
         raise MapError(f"cannot read image {path}{of}: {exc}") from None
     if values.size == 0:
         raise MapError(f"empty map: image {path} has no pixels{of}")
@@ -425,7 +452,7 @@ def _read_lines(path: Path, encoding: str) -> list[str]:
         return path.read_text(encoding=encoding).splitlines()
     except FileNotFoundError:
         raise MapError(f"file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise MapError(f"cannot read {path}: {exc}") from None
 
 
@@ -503,7 +530,7 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
             centre = _finite_vector(shape["center"], 2, f"{field}.center", where)
             circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
         else:
-            polys.append(_convex_ccw(shape["vertices"], f"{field} (polygon)", where))
+            polys.append(_simple_ccw(shape["vertices"], f"{field} (polygon)", where))
     return MapData.from_shapes(
         (xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path)
     )

@@ -11,6 +11,7 @@ pub mod model;
 pub mod outcome;
 pub mod params;
 pub mod planners;
+pub mod polygon;
 pub mod problem;
 pub mod robot;
 pub mod sampling;

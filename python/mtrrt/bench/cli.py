@@ -104,6 +104,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from .executors import ExecutorError, make_executor
+    from .runner import Backend, validate_suite
     from .suite import SuiteError, load_suite
 
     err = sys.stderr
@@ -125,6 +126,9 @@ def run(args: argparse.Namespace) -> int:
             )
         if args.no_peers:
             suite = suite.without_peers()
+        backend = Backend.from_module(args.backend) if args.backend else Backend()
+        # The whole suite is checked before the first run: a bad entry is bad input (exit 2).
+        validate_suite(suite, backend)
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
@@ -156,7 +160,6 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor) -> int:
     out = args.out or Path("out") / "bench" / suite.name
     db_path = args.db or out / f"{suite.name}.db"
     figures_dir = args.figures or out
-    backend = Backend.from_module(args.backend) if args.backend else Backend()
 
     peers_note = f" + {len(suite.peers)} OMPL peers x {max(p.runs for p in suite.peers)} runs" if suite.peers else ""
     print(
