@@ -116,9 +116,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--work", type=Path, default=Path("/tmp/mtrrt-ompl-cpp"), help="where exports go")
     parser.add_argument("--out", type=Path, help="the Markdown file (default docs/results/ompl-cpp-<suite>.md)")
     parser.add_argument("--driver-args", default="", help="extra driver options, e.g. '--cell 20'")
+    parser.add_argument("--table-only", action="store_true", help="rewrite the table from the CSV of an earlier run")
     args = parser.parse_args(argv)
 
-    if not args.driver.exists():
+    if not args.driver.exists() and not args.table_only:
         raise SystemExit(f"{args.driver} not built: run `make -C {HERE}`")
     name, problems, suite_limit = suite_problems(args.suite, args.variant)
     budget = args.time_limit or float(suite_limit or 10.0)
@@ -126,6 +127,10 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out or ROOT / "docs" / "results" / f"ompl-cpp-{label}.md"
     extra = shlex.split(args.driver_args)
     rows: list[dict[str, str]] = []
+    if args.table_only:
+        with out.with_suffix(".csv").open(encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+        problems = []
     for path in problems:
         header = export(path, args.work / label / path.name.removesuffix(".problem.yaml"))
         for planner in args.planners:
@@ -139,11 +144,13 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append(row)
                 print(f"{row['problem']} {planner} seed {seed}: solved={row['solved']} {row['time_s']} s", flush=True)
     out.parent.mkdir(parents=True, exist_ok=True)
-    with out.with_suffix(".csv").open("w", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=[*FIELDS, "cell", "selection", "pruning"], extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
-    cmdline = " ".join(["python", "benches/ompl_cpp/run.py", *(argv if argv is not None else sys.argv[1:])])
+    if not args.table_only:
+        with out.with_suffix(".csv").open("w", newline="", encoding="utf-8") as f:
+            writer = csv.DictWriter(f, fieldnames=[*FIELDS, "cell", "selection", "pruning"], extrasaction="ignore")
+            writer.writeheader()
+            writer.writerows(rows)
+    given = [a for a in (argv if argv is not None else sys.argv[1:]) if a != "--table-only"]
+    cmdline = " ".join(["python", "benches/ompl_cpp/run.py", *given])
     lines = [
         f"# OMPL control planners in C++ on the `{label}` suite",
         "",
@@ -153,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         "(the machine is shared, so wall time would measure the neighbours; the CSV has both); a failed "
         "run counts as the "
         "budget in the 'all' median. Length = sum of |v| dt along the returned path (re-propagated). "
-        "SST keeps optimising until the budget: its final cost is the best xy chord length by then. "
+        "SST keeps optimising until the budget: its final cost is its best path's length by then. "
         "KPIECE1 projects on (x, y) with square cells of the size shown (map units). Raw runs: "
         f"`{out.with_suffix('.csv').name}`.",
         "",
