@@ -21,8 +21,9 @@ neighbouring cells stays inside their two squares, so a path of safe cells is a
 collision-free polyline for the disk. A unicycle with v_min <= 0 <= v_max follows any
 polyline exactly: it stops at each corner (v = 0 is allowed), turns on the spot and drives
 the straight piece, with any speed profile that respects a_v and a_omega. So the problem
-is solvable. The reported geodesic is that polyline's length (8-connected moves, lengths 1
-and 17/12 cells), an upper bound of the true shortest path within a few per cent.
+is solvable. The reported geodesic is the shortest such polyline's length (8-connected
+moves of 1 and 17/12 cells): an upper bound on the disk's shortest path, longer by the
+grid's detours (up to ~8 % on open diagonals) and the dilation's conservatism.
 """
 
 from __future__ import annotations
