@@ -80,7 +80,8 @@ def rasterise(map_data: MapData, cell: float) -> np.ndarray:
     y0 = ymin + np.arange(rows) * cell  # bottom edges, row counted from the bottom
     lx, ly = x0[None, :], y0[:, None]
     hx, hy = lx + cell, ly + cell
-    occ = np.zeros((rows, cols), dtype=bool)
+    # The last column and row may stick out of the bounds: a cell holding outside points is blocked.
+    occ = (hx > xmax + 1e-12) | (hy > ymax + 1e-12)
     for x_lo, y_lo, x_hi, y_hi in map_data.rectangles:
         occ |= (lx <= x_hi) & (hx >= x_lo) & (ly <= y_hi) & (hy >= y_lo)
     for cx, cy, r in map_data.circles:
