@@ -392,12 +392,7 @@ def problem_text(scene: Scene, disk: bool, proofs: Proofs, note: str) -> str:
         f"  footprint: {footprint}",
     ]
     lines += [f"  {k}: {_num(v)}" for k, v in LIMITS.items()]
-    lines += [
-        "planner:   # lengths scaled to v_max dt = 0.05 m: connect_radius = 3 v_max dt, sigma = v_max dt / 2",
-        f"  connect_radius: {_num(3 * STEP)}",
-        f"  gmm_sigma_x: {_num(STEP / 2)}",
-        f"  gmm_sigma_y: {_num(STEP / 2)}",
-    ]
+    lines.append("# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2.")
     return "\n".join(lines) + "\n"
 
 

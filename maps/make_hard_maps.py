@@ -432,9 +432,12 @@ def problem_text(spec: Hard, start: Point, heading: float, goal: Point, geodesic
     ]
     lines += [f"  {k}: {_fmt(r[k])}" for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")]
     if spec.planner:
-        lines.append("planner:   # lengths scaled to this map: connect_radius = 3 v_max dt, sigma = v_max dt / 2")
-        lines += [f"  {k}: {_fmt(v)}" for k, v in spec.planner.items()]
+        lines.append(PLANNER_NOTE)
     return "\n".join(lines) + "\n"
+
+
+# The planners' lengths default to the robot's step, so the problem files need no planner section.
+PLANNER_NOTE = "# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2."
 
 
 def build(spec: Hard) -> tuple[str, Proof]:

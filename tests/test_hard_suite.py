@@ -80,9 +80,8 @@ def test_hard_problem_loads_with_free_start_and_goal(name: str) -> None:
     geodesic = float(match.group(1))
     assert geodesic >= math.dist(problem.start[:2], problem.goal) - 1e-6
     assert geodesic >= 35 * robot.v_max * robot.dt, "at least 35 full-speed steps"
-    # Planner lengths scaled to the map (the defaults are in pixels of the paper's maps).
-    if problem.map.resolution != 1.0 or robot.v_max * robot.dt != 10.0:
-        assert problem.params["connect_radius"] == pytest.approx(3 * robot.v_max * robot.dt, rel=1e-3)
+    # Planner lengths default to the robot's step, so no problem file restates them.
+    assert "connect_radius" not in problem.params
 
 
 def test_hard_mazes_match_the_generator() -> None:
