@@ -392,7 +392,9 @@ def problem_text(scene: Scene, disk: bool, proofs: Proofs, note: str) -> str:
         f"  footprint: {footprint}",
     ]
     lines += [f"  {k}: {_num(v)}" for k, v in LIMITS.items()]
-    lines.append("# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2.")
+    lines.append(
+        "# Planner lengths default to this robot's step: connect_radius = 3 v_max dt, GMM sigma = v_max dt / 2."
+    )
     return "\n".join(lines) + "\n"
 
 

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 import yaml
 
+import mtrrt
 from mtrrt.bench.suite import load_suite
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Problem, Robot, load_problem
@@ -58,7 +59,7 @@ def test_hard_suite_validates_and_lists_every_problem() -> None:
     suite = load_suite(ROOT / "benches" / "hard.yaml")
     assert suite.name == "hard" and suite.runs == 20
     assert [m.name for m in suite.maps] == list(HARD_NAMES)
-    assert {p.label for p in suite.ours} == {"rrt", "b2u-rrt", "mt-rrt"}
+    assert {p.label for p in suite.ours} == set(mtrrt.PLANNERS)
     for p in suite.ours:
         assert p.params["time_limit"] == 2.0 and p.params["max_iterations"] >= 10**7
     assert all(m.path.is_file() for m in suite.maps)

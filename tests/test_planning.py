@@ -12,6 +12,7 @@ from checker import check_path, check_tree
 from conftest import BUNDLED
 
 SEEDS = range(100)
+ANYTIME = {p["name"] for p in mtrrt.planner_info() if p["anytime"]}
 
 
 def _violations(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
@@ -23,8 +24,10 @@ def _violations(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
 def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str, planner: str) -> None:
     problem = bundled[name]
     solved = 0
+    # An anytime planner (SST) improves until its budget ends: a smaller one keeps this quick.
+    budget = {"max_iterations": 120_000} if planner in ANYTIME else {}
     for seed in SEEDS:
-        r = mtrrt.plan(problem, planner, seed=seed)
+        r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **budget)
         if not r.solved:
             assert r.approximate and r.status in ("iteration limit", "time limit")
             continue

@@ -202,7 +202,8 @@ def test_the_same_seed_gives_the_same_bytes(case: tuple) -> None:
     assert [(t.kind, t.nodes.tobytes(), t.parents.tobytes()) for t in a.trees] == [
         (t.kind, t.nodes.tobytes(), t.parents.tobytes()) for t in b.trees
     ]
-    assert {k: v for k, v in a.stats.items() if k != "time_s"} == {k: v for k, v in b.stats.items() if k != "time_s"}
+    clock = {"time_s", "elapsed_s", "solution_time_s"}
+    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
 
 
 @budget(1700)

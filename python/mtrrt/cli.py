@@ -171,10 +171,10 @@ def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
             print(f"  time to first solution  {float(s['solution_time_s'] or 0.0) * 1e3:.2f} ms")
             print(f"  trajectory length       {float(s['trajectory_length'] or 0.0):.2f}")
         else:
-            print(f"  ran for                 {float(s['elapsed_s'] or 0.0) * 1e3:.2f} ms")
+            # No solution: no time to one and no length; how long it searched, and how near it came.
+            print(f"  no solution after       {float(s['elapsed_s'] or 0.0) * 1e3:.2f} ms")
             print(
-                f"  approximate path        {len(result.path)} states, ending "
-                f"{result.goal_distance:.3f} from the goal region"
+                f"  closest to the goal     {result.goal_distance:.3f} (approximate path of {len(result.path)} states)"
             )
         print(f"  invalid connections     {int(s['invalid_connections'])}")
         print(

@@ -86,12 +86,10 @@ impl PointIndex {
             self.next[prev as usize] = after;
         }
         self.count[s] -= 1;
-        if self.count[s] == 0 {
-            if self.kd.remove(&self.site_pos[s], u64::from(site)) == 0 {
-                // kiddo 5.3's `remove` can miss a point that sits on a split plane; the
-                // index must never keep an empty site, so it is rebuilt from the live ones.
-                self.rebuild();
-            }
+        // kiddo 5.3's `remove` can miss a point that sits on a split plane; the index must
+        // never keep an empty site, so it is rebuilt from the live ones then.
+        if self.count[s] == 0 && self.kd.remove(&self.site_pos[s], u64::from(site)) == 0 {
+            self.rebuild();
         }
         true
     }
@@ -309,6 +307,12 @@ impl Forest {
         self.trees.push(Some(Vec::new()));
         self.alive += 1;
         (t, self.add_node(t, NO_PARENT, p, born))
+    }
+
+    /// Sets the heading a root was checked at (a root has no edge to face along).
+    pub fn set_root_heading(&mut self, root: u32, theta: f64) {
+        debug_assert_eq!(self.parent[root as usize], NO_PARENT);
+        self.theta[root as usize] = theta;
     }
 
     /// Direction of the edge from node `from` to `p`.

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .executors import Executor
+    from .runner import Backend
     from .suite import Suite
 
 __all__ = ["add_parser", "main", "run"]
@@ -142,15 +143,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
     with executor:
-        return _bench(args, suite, executor)
+        return _bench(args, suite, executor, backend)
 
 
-def _bench(args: argparse.Namespace, suite: Suite, executor: Executor) -> int:
+def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: Backend) -> int:
     from .database import BenchDatabase, read_runs
     from .executors import ExecutorError
     from .figures import boxplots, figure2, figure3, planner_colors, solved_fraction
     from .ompl_log import write_logs
-    from .runner import Backend, illustrate, load_problems, run_suite
+    from .runner import illustrate, load_problems, run_suite
     from .stats import compute_table, peers_markdown, to_csv, to_markdown
 
     err = sys.stderr
