@@ -43,6 +43,8 @@ METRICS: tuple[tuple[str, str], ...] = (
     ("invalid_connections", "Invalid Connection"),
 )
 EXTRA_METRICS: tuple[tuple[str, str], ...] = (
+    ("extend_calls", "Extend calls"),
+    ("rooted_invalid", "Invalid connections (rooted tree)"),
     ("iterations", "Iterations"),
     ("graph_states", "Nodes"),
     ("collision_checks", "Collision checks"),
