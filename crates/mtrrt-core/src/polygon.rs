@@ -26,9 +26,9 @@ pub fn check_magnitude(field: &str, value: f64) -> Result<f64> {
     }
 }
 
-/// Validates a strictly convex, simple polygon (either orientation) and returns its
-/// vertices counter-clockwise. Every way to fail names `field` and the vertices.
-pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
+/// At least 3 finite vertices of bounded magnitude, as points ordered counter-clockwise
+/// (by the sign of the shoelace area): what both polygon checks start from.
+fn counter_clockwise(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
     let listed = || format!("{vertices:?}");
     if vertices.len() < 3 {
         return Err(invalid(
@@ -61,6 +61,15 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
     if area2 < 0.0 {
         pts.reverse();
     }
+    Ok(pts)
+}
+
+/// Validates a strictly convex, simple polygon (either orientation) and returns its
+/// vertices counter-clockwise. Every way to fail names `field` and the vertices.
+pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
+    let listed = || format!("{vertices:?}");
+    let pts = counter_clockwise(field, vertices)?;
+    let n = pts.len();
     let mut total = 0.0;
     for i in 0..n {
         let (a, b, c) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
@@ -115,37 +124,8 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
 /// neighbours at their shared vertex. Returns the vertices counter-clockwise.
 pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
     let listed = || format!("{vertices:?}");
-    if vertices.len() < 3 {
-        return Err(invalid(
-            field,
-            listed(),
-            "must have at least 3 [x, y] vertices",
-        ));
-    }
-    if vertices
-        .iter()
-        .flatten()
-        .any(|v| !v.is_finite() || v.abs() > MAX_COORDINATE)
-    {
-        return Err(invalid(
-            field,
-            listed(),
-            &format!(
-                "must have finite coordinates of magnitude at most {MAX_COORDINATE:e} map units"
-            ),
-        ));
-    }
-    let mut pts: Vec<Point2<f64>> = vertices.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let pts = counter_clockwise(field, vertices)?;
     let n = pts.len();
-    let area2: f64 = (0..n)
-        .map(|i| {
-            let (a, b) = (pts[i], pts[(i + 1) % n]);
-            a.x * b.y - b.x * a.y
-        })
-        .sum();
-    if area2 < 0.0 {
-        pts.reverse();
-    }
     for i in 0..n {
         let (a, b, c) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
         let (e1, e2) = (b - a, c - b);
