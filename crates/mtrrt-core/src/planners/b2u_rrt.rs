@@ -7,7 +7,7 @@
 //! probability `heuristic_probability` a sample is drawn from it. No two-point
 //! boundary value problem is solved: the start tree must drive the whole way.
 
-use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS};
+use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -20,29 +20,8 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "b2u-rrt",
     reference: "MT-RRT paper, Section V baseline (bidirectional-to-unidirectional RRT)",
     summary: "start and goal trees until they meet, then the goal tree guides the start tree",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE],
     params: &[
-        ParamSpec::real(
-            "connect_radius",
-            "lambda: distance at which the trees meet (0 = 3 v_max dt)",
-            0.0,
-            0.0,
-            1e12,
-        ),
-        ParamSpec::real(
-            "gmm_sigma_x",
-            "sigma_x of every GMM component in map units (0 = v_max dt / 2)",
-            0.0,
-            0.0,
-            1e12,
-        ),
-        ParamSpec::real(
-            "gmm_sigma_y",
-            "sigma_y of every GMM component in map units (0 = v_max dt / 2)",
-            0.0,
-            0.0,
-            1e12,
-        ),
         ParamSpec::real(
             "goal_tree_step",
             "step of the geometric goal tree (0 = v_max dt)",
@@ -61,22 +40,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
     anytime: false,
     solve: |s| solve(s),
 };
-
-/// lambda, or its default relative to one step's reach.
-pub(super) fn connect_radius<P: Propagator>(value: f64, model: &P) -> f64 {
-    if value > 0.0 {
-        value
-    } else {
-        3.0 * model.max_speed() * model.dt()
-    }
-}
-
-/// (sigma_x, sigma_y), each defaulting to half a step's reach.
-pub(super) fn gmm_sigma<P: Propagator>(p: &crate::params::Params, model: &P) -> [f64; 2] {
-    let auto = 0.5 * model.max_speed() * model.dt();
-    let pick = |x: f64| if x > 0.0 { x } else { auto };
-    [pick(p.real("gmm_sigma_x")), pick(p.real("gmm_sigma_y"))]
-}
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;

@@ -159,6 +159,47 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
 ];
 
+/// The heuristic guidance MT-RRT and B2U-RRT share: lambda and the GMM's spread.
+pub static GUIDANCE: &[ParamSpec] = &[
+    ParamSpec::real(
+        "connect_radius",
+        "lambda: distance at which a sample joins a tree and trees meet (0 = 3 v_max dt)",
+        0.0,
+        0.0,
+        1e12,
+    ),
+    ParamSpec::real(
+        "gmm_sigma_x",
+        "sigma_x of every GMM component in map units (0 = v_max dt / 2)",
+        0.0,
+        0.0,
+        1e12,
+    ),
+    ParamSpec::real(
+        "gmm_sigma_y",
+        "sigma_y of every GMM component in map units (0 = v_max dt / 2)",
+        0.0,
+        0.0,
+        1e12,
+    ),
+];
+
+/// lambda, or its default relative to one step's reach.
+pub(super) fn connect_radius<P: Propagator>(value: f64, model: &P) -> f64 {
+    if value > 0.0 {
+        value
+    } else {
+        3.0 * model.max_speed() * model.dt()
+    }
+}
+
+/// (sigma_x, sigma_y), each defaulting to half a step's reach.
+pub(super) fn gmm_sigma<P: Propagator>(p: &crate::params::Params, model: &P) -> [f64; 2] {
+    let auto = 0.5 * model.max_speed() * model.dt();
+    let pick = |x: f64| if x > 0.0 { x } else { auto };
+    [pick(p.real("gmm_sigma_x")), pick(p.real("gmm_sigma_y"))]
+}
+
 /// The planner called `name`.
 pub fn planner(name: &str) -> Result<&'static PlannerInfo> {
     PLANNERS

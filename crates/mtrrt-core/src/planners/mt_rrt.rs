@@ -23,8 +23,7 @@
 //!   (comes within one step of it); the tree is deleted once all are covered or after
 //!   `stall_after` guided Extends in a row cover nothing.
 
-use super::b2u_rrt::{connect_radius, gmm_sigma};
-use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS};
+use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -39,15 +38,8 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "mt-rrt",
     reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
     summary: "a rooted tree guided by many geometric heuristic trees met on the way",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE],
     params: &[
-        ParamSpec::real(
-            "connect_radius",
-            "lambda: distance at which a sample joins a tree and trees meet (0 = 3 v_max dt)",
-            0.0,
-            0.0,
-            1e12,
-        ),
         ParamSpec::choice(
             "contact",
             "sight: a contact needs the joining segment free; distance: lambda alone (paper)",
@@ -80,20 +72,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
             20,
             0,
             1 << 32,
-        ),
-        ParamSpec::real(
-            "gmm_sigma_x",
-            "sigma_x of every GMM component in map units (0 = v_max dt / 2)",
-            0.0,
-            0.0,
-            1e12,
-        ),
-        ParamSpec::real(
-            "gmm_sigma_y",
-            "sigma_y of every GMM component in map units (0 = v_max dt / 2)",
-            0.0,
-            0.0,
-            1e12,
         ),
         ParamSpec::choice(
             "gmm_selection",
