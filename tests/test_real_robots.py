@@ -199,3 +199,71 @@ def test_animation_is_small_and_bounded(tmp_path: Path, bundled: dict) -> None:
         animate(problem, r, tmp_path / "maze.avi")
     with pytest.raises(ValueError, match=r"frames must be"):
         animate(problem, r, tmp_path / "maze.gif", frames=1)
+
+
+# ----------------------------------------------------------------------------- tight accelerations
+
+DYNAMICS = Path(__file__).resolve().parents[1] / "maps" / "dynamics"
+
+
+@pytest.mark.parametrize("planner", mtrrt.PLANNERS)
+def test_tight_accelerations_solved_arriving_at_rest(planner: str) -> None:
+    # The dynamics suite's kinked corridor: a box, a·dt = 0.025 against a speed range of 1,
+    # the goal at rest (|v| <= 0.05) facing east. Before braking-aware trees and multi-step
+    # Extends, RRT and MT-RRT did not leave the first room here.
+    problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
+    r = mtrrt.plan(problem, planner, seed=1, max_iterations=3_000_000, time_limit=120.0, keep_trees=False)
+    assert r.solved, (r.status, r.stats["goal_distance"])
+    assert abs(r.path[-1, 3]) <= 0.05
+    assert not _check(problem, r)
+
+
+def _brakes_to_rest(problem: mtrrt.Problem, nodes: np.ndarray) -> np.ndarray:
+    """Which states (N, 5) can brake to rest with every pose free, under one of three
+    manoeuvres (turn rate toward 0, or as hard as allowed either way), re-simulated here
+    from the robot's limits alone."""
+    from checker import arc_end, collision_mask
+
+    rob = problem.robot
+    dv, dw = rob.a_v * rob.dt, rob.a_omega * rob.dt
+    ok = np.zeros(len(nodes), dtype=bool)
+    for target in (0.0, np.inf, -np.inf):
+        s = nodes.copy()
+        free = np.ones(len(nodes), dtype=bool)
+        while True:
+            moving = (s[:, 3] != 0) | (s[:, 4] != 0)
+            if not moving.any():
+                break
+            v = np.where(np.abs(s[:, 3]) <= dv, 0.0, s[:, 3] - np.sign(s[:, 3]) * dv)
+            goal_w = np.where(v == 0, 0.0, target)
+            w = np.clip(goal_w, np.maximum(s[:, 4] - dw, -rob.omega_max), np.minimum(s[:, 4] + dw, rob.omega_max))
+            end = arc_end(s[:, :3], v, w, rob.dt)
+            hit, out = collision_mask(problem.map, rob, end[moving])
+            free[np.nonzero(moving)[0][hit | out]] = False
+            s = np.column_stack([end, v, w])
+        ok |= free
+    return ok
+
+
+def test_stoppable_trees_hold_only_states_that_can_brake() -> None:
+    problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
+    stoppable = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500)
+    nodes = stoppable.trees[0].nodes
+    assert len(nodes) > 1000
+    assert _brakes_to_rest(problem, nodes).all()
+    # Without the test some nodes are inevitable collisions (the check above can fail).
+    unchecked = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500, stoppable="off")
+    assert not _brakes_to_rest(problem, unchecked.trees[0].nodes).all()
+
+
+def test_paper_extend_takes_one_step_per_sample() -> None:
+    problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
+    one = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400, extend_steps=1, stoppable="off", brake_to_goal="off")
+    many = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400)
+    # One node per successful Extend with the paper's Extend; several with extend_steps.
+    assert one.stats["nodes"] - 1 == one.stats["extend_calls"] - one.stats["rooted_invalid"]
+    assert many.stats["nodes"] - 1 > many.stats["extend_calls"] - many.stats["rooted_invalid"]
+    with pytest.raises(ValueError, match=r"extend_steps.*0"):
+        mtrrt.plan(problem, "rrt", extend_steps=0)
+    with pytest.raises(ValueError, match=r"stoppable.*maybe"):
+        mtrrt.plan(problem, "sst", stoppable="maybe")

@@ -28,7 +28,7 @@ def main() -> None:
     ap.add_argument("--planners", nargs="+", default=list(mtrrt.PLANNERS))
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--time-limit", type=float, default=5.0)
-    ap.add_argument("--param", action="append", default=[], help="[PLANNER:]NAME=VALUE")
+    ap.add_argument("--param", action="append", default=[], help="[PLANNER[,PLANNER...]:]NAME=VALUE")
     args = ap.parse_args()
     for path in args.problems:
         problem = mtrrt.load_problem(path)
@@ -36,7 +36,7 @@ def main() -> None:
             params: dict[str, Any] = {"time_limit": args.time_limit, "max_iterations": 10**9}
             for p in args.param:
                 scope, _, kv = p.rpartition(":")
-                if scope and scope != planner:
+                if scope and planner not in scope.split(","):
                     continue
                 k, _, v = kv.partition("=")
                 params[k] = _value(v)

@@ -4,6 +4,7 @@
 //! validity → world, tree) → outcome.
 //! Nothing below `planners` knows which planner is running.
 
+pub mod braking;
 pub mod controls;
 pub mod error;
 pub mod extend;

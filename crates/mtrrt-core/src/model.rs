@@ -40,6 +40,12 @@ pub trait Propagator {
     /// Fastest |v| the model allows (sets the scale of step-relative defaults).
     fn max_speed(&self) -> f64;
 
+    /// An upper bound of the distance `s` covers braking to rest (infinite when
+    /// unknown: the braking is then always simulated).
+    fn stopping_distance(&self, _s: &State) -> f64 {
+        f64::INFINITY
+    }
+
     /// True when `s` may stand still (v = omega = 0 is in its window).
     fn can_stop(&self, s: &State) -> bool {
         let w = self.window(s);
@@ -95,6 +101,15 @@ impl Propagator for Unicycle {
 
     fn max_speed(&self) -> f64 {
         self.limits.v_max.abs().max(self.limits.v_min.abs())
+    }
+
+    #[inline]
+    fn stopping_distance(&self, s: &State) -> f64 {
+        let l = &self.limits;
+        if l.v_min > 0.0 || l.v_max < 0.0 {
+            return f64::INFINITY; // never at rest
+        }
+        crate::braking::stopping_distance(s.v, l.a_v * l.dt, l.dt)
     }
 }
 

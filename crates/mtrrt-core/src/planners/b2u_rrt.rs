@@ -7,7 +7,7 @@
 //! probability `heuristic_probability` a sample is drawn from it. No two-point
 //! boundary value problem is solved: the start tree must drive the whole way.
 
-use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE};
+use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -20,7 +20,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "b2u-rrt",
     reference: "MT-RRT paper, Section V baseline (bidirectional-to-unidirectional RRT)",
     summary: "start and goal trees until they meet, then the goal tree guides the start tree",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE, STOPPING],
     params: &[
         ParamSpec::real(
             "goal_tree_step",

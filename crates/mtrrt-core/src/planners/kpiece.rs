@@ -14,7 +14,7 @@
 //! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
 //! CloseSamples).
 
-use super::{PlannerInfo, Search, BUDGETS};
+use super::{PlannerInfo, Search, BUDGETS, STOPPING};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -32,7 +32,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
     reference: "Sucan & Kavraki, WAFR 2008 (KPIECE1, as in OMPL's control::KPIECE1)",
     summary: "grid-guided exploration: expands from the least covered border cells of a projection",
-    groups: &[BUDGETS],
+    groups: &[BUDGETS, STOPPING],
     params: &[
         ParamSpec::real(
             "goal_bias",

@@ -5,6 +5,7 @@
 //! `Search` carries what every loop shares: budgets, the seeded RNG, counters, the
 //! model, the validity check and the control-grid Extend.
 
+use crate::braking::{brake, Check, TURN_TARGETS};
 use crate::controls::GridControls;
 use crate::error::{Error, Result};
 use crate::extend::{cheapest, CostWeights};
@@ -157,6 +158,29 @@ pub static EXTEND: &[ParamSpec] = &[
         0,
         65535,
     ),
+    ParamSpec::whole(
+        "extend_steps",
+        "steps an Extend may take toward its sample, re-choosing the cheapest control each step (paper: 1)",
+        10,
+        1,
+        100_000,
+    ),
+];
+
+/// Braking to rest (see `braking`): every planner reads it.
+pub static STOPPING: &[ParamSpec] = &[
+    ParamSpec::choice(
+        "stoppable",
+        "on: a state joins a tree only if it can brake to rest without collision; off: any free state (paper)",
+        "on",
+        SWITCH,
+    ),
+    ParamSpec::choice(
+        "brake_to_goal",
+        "on: a new node near the goal that brakes to rest inside it ends the search with that braking; off: paper",
+        "on",
+        SWITCH,
+    ),
 ];
 
 /// The heuristic guidance MT-RRT and B2U-RRT share: lambda and the GMM's spread.
@@ -288,6 +312,10 @@ pub struct Search<'a, P, V> {
     extend_checks: usize,
     retire_after: u16,
     free_sampling: bool,
+    extend_steps: usize,
+    stoppable: bool,
+    brake_to_goal: bool,
+    braking: Vec<State>,
     centre_clearance: f64,
     max_iterations: u64,
     max_nodes: u64,
@@ -301,10 +329,13 @@ pub struct Search<'a, P, V> {
     stopped: Option<Status>,
 }
 
+fn has(params: &Params, name: &str) -> bool {
+    params.names().contains(&name)
+}
+
 /// Reads the EXTEND group, falling back to the paper's Extend for planners without it.
 fn extend_settings(params: &Params) -> (GridControls, CostWeights, usize, u16, bool) {
-    let has = params.names().contains(&"n_v");
-    if !has {
+    if !has(params, "n_v") {
         return (
             GridControls::new(5, 5, false),
             CostWeights {
@@ -361,6 +392,18 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             extend_checks,
             retire_after,
             free_sampling,
+            extend_steps: if has(params, "extend_steps") {
+                params.count("extend_steps")
+            } else {
+                1
+            },
+            // A robot that never comes to rest (v_min > 0) has no braking to test.
+            stoppable: has(params, "stoppable")
+                && params.on("stoppable")
+                && problem.robot.limits.v_min <= 0.0
+                && problem.robot.limits.v_max >= 0.0,
+            brake_to_goal: has(params, "brake_to_goal") && params.on("brake_to_goal"),
+            braking: Vec::new(),
             centre_clearance: problem.robot.inscribed_radius(),
             max_iterations: params.whole("max_iterations"),
             max_nodes: params.whole("max_nodes"),
@@ -477,7 +520,6 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     ) -> Option<u32> {
         let near = tree.state(near_id);
         self.stats.extend_calls += 1;
-        let dt = self.model.dt();
         // The cheapest candidate first (the paper's Extend); the next ones in cost order
         // only when it collides and `extend_checks` allows.
         let first = cheapest(
@@ -489,7 +531,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             &self.weights,
         );
         self.stats.collision_checks += 1;
-        let mut found = self.valid.arc_free(&near, &first, dt).then_some(first);
+        let mut found = self.admissible(&near, &first).then_some(first);
         if found.is_none() && self.extend_checks > 1 {
             let mut ranked = std::mem::take(&mut self.ranked);
             crate::extend::ranked(
@@ -504,7 +546,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             // ranked[0] is `first` (same costs, same tie order).
             for (_, cand) in ranked.iter().skip(1).take(self.extend_checks - 1) {
                 self.stats.collision_checks += 1;
-                if self.valid.arc_free(&near, cand, dt) {
+                if self.admissible(&near, cand) {
                     found = Some(*cand);
                     break;
                 }
@@ -512,7 +554,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             self.ranked = ranked;
         }
         match found {
-            Some(new) => Some(self.add_node(tree, new, near_id)),
+            Some(new) => Some(self.grow(tree, near_id, new, target)),
             None => {
                 self.stats.rooted_invalid += 1;
                 self.invalid(near.position(), first.position());
@@ -524,6 +566,133 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 None
             }
         }
+    }
+
+    /// The step from `from` to `to` is free and (with `stoppable`) `to` can brake to rest.
+    fn admissible(&mut self, from: &State, to: &State) -> bool {
+        self.valid.arc_free(from, to, self.model.dt()) && self.can_stop(to)
+    }
+
+    /// True when `s` can brake to rest without collision (always with `stoppable` off):
+    /// at once when its clearance exceeds its stopping distance, else by simulating
+    /// the braking manoeuvres of `braking`, pose by pose.
+    pub fn can_stop(&mut self, s: &State) -> bool {
+        if !self.stoppable
+            || self.valid.clearance_bound(s.position()) > self.model.stopping_distance(s)
+        {
+            return true;
+        }
+        let mut out = std::mem::take(&mut self.braking);
+        let ok = TURN_TARGETS.iter().any(|&w| {
+            brake(
+                &self.model,
+                &self.valid,
+                s,
+                w,
+                Check::Poses,
+                &mut out,
+                &mut self.stats.collision_checks,
+            )
+        });
+        self.braking = out;
+        ok
+    }
+
+    /// With `brake_to_goal`: when braking `s` to rest passes through the goal region,
+    /// the number of braking states up to the first in it (left in `self.braking`).
+    fn braking_into_goal(&mut self, s: &State) -> Option<usize> {
+        let goal = self.problem.goal;
+        if !self.brake_to_goal {
+            return None;
+        }
+        let reach = self.model.stopping_distance(s) + goal.radius;
+        if !reach.is_finite() {
+            return None; // never comes to rest
+        }
+        let (dx, dy) = (s.x - goal.centre[0], s.y - goal.centre[1]);
+        if dx * dx + dy * dy > reach * reach {
+            return None;
+        }
+        let mut out = std::mem::take(&mut self.braking);
+        let mut hit = None;
+        for &w in &TURN_TARGETS {
+            // A braking that collides later still reaches the goal if its free prefix does.
+            brake(
+                &self.model,
+                &self.valid,
+                s,
+                w,
+                Check::Arcs,
+                &mut out,
+                &mut self.stats.collision_checks,
+            );
+            if let Some(k) = out.iter().position(|x| goal.contains(x)) {
+                hit = Some(k + 1);
+                break;
+            }
+        }
+        self.braking = out;
+        hit
+    }
+
+    /// Room left under the node budget.
+    fn node_room(&self) -> usize {
+        self.max_nodes.saturating_sub(self.stats.nodes + 1) as usize
+    }
+
+    /// `n` if it is in the goal, else the end of its braking chain when that reaches
+    /// the goal (the chain joins `tree`).
+    fn goal_from(&mut self, tree: &mut KinoTree, n: u32) -> Option<u32> {
+        let s = tree.state(n);
+        if self.in_goal(&s) {
+            return Some(n);
+        }
+        let k = self.braking_into_goal(&s)?;
+        if k > self.node_room() {
+            return None;
+        }
+        let chain = std::mem::take(&mut self.braking);
+        let mut at = n;
+        for st in &chain[..k] {
+            at = self.add_node(tree, *st, at);
+        }
+        self.braking = chain;
+        Some(at)
+    }
+
+    /// Adds `first` under `parent`, then keeps stepping toward `target` with the
+    /// cheapest control (up to `extend_steps` steps in all) while each step gets
+    /// closer and stays admissible. Returns the goal node once one is reached, else the
+    /// last node.
+    fn grow(&mut self, tree: &mut KinoTree, parent: u32, first: State, target: [f64; 2]) -> u32 {
+        let mut at = self.add_node(tree, first, parent);
+        if let Some(g) = self.goal_from(tree, at) {
+            return g;
+        }
+        for _ in 1..self.extend_steps {
+            let s = tree.state(at);
+            let next = cheapest(
+                &self.model,
+                &mut self.grid,
+                &mut self.rng,
+                &s,
+                target,
+                &self.weights,
+            );
+            let gap = |p: &State| (p.x - target[0]).hypot(p.y - target[1]);
+            if gap(&next) >= gap(&s) || self.node_room() == 0 {
+                break;
+            }
+            self.stats.collision_checks += 1;
+            if !self.admissible(&s, &next) {
+                break;
+            }
+            at = self.add_node(tree, next, at);
+            if let Some(g) = self.goal_from(tree, at) {
+                return g;
+            }
+        }
+        at
     }
 
     /// True when the footprint fits at (x, y) facing `theta`.
@@ -625,16 +794,22 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
             let omega = (at.omega + accel.1).clamp(w.omega[0], w.omega[1]);
             let next = self.model.propagate(&at, v, omega);
             self.stats.collision_checks += 1;
-            if !self.valid.arc_free(&at, &next, dt) {
+            if !self.valid.arc_free(&at, &next, dt) || !self.can_stop(&next) {
                 self.stats.rooted_invalid += 1;
                 self.invalid(at.position(), next.position());
                 return false;
             }
             out.push(next);
             if self.in_goal(&next) {
-                break;
+                return true;
             }
             at = next;
+        }
+        // With `brake_to_goal`, a motion whose braking reaches the goal ends there.
+        if let Some(k) = out.last().copied().and_then(|s| self.braking_into_goal(&s)) {
+            if out.len() + k <= room {
+                out.extend_from_slice(&self.braking[..k]);
+            }
         }
         true
     }

@@ -3,7 +3,8 @@
 //!
 //! Each iteration either handles one pending contact (Connect-Trees stage) or
 //! draws one uniform sample (Connect-Nodes stage):
-//! - within lambda of the rooted tree: Extend the rooted tree toward it;
+//! - within `join_radius` (lambda in the paper) of the rooted tree: Extend the rooted
+//!   tree toward it;
 //! - else within lambda of a heuristic tree: add it to the nearest one if the
 //!   straight edge is free;
 //! - else: plant a new heuristic tree there (if the footprint fits).
@@ -23,7 +24,7 @@
 //!   (comes within one step of it); the tree is deleted once all are covered or after
 //!   `stall_after` guided Extends in a row cover nothing.
 
-use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE};
+use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -38,7 +39,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "mt-rrt",
     reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
     summary: "a rooted tree guided by many geometric heuristic trees met on the way",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE],
+    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE, STOPPING],
     params: &[
         ParamSpec::choice(
             "contact",
@@ -86,6 +87,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1e12,
         ),
+        ParamSpec::real(
+            "join_radius",
+            "a sample this close to the rooted tree extends it (0 = the larger of lambda and extend_steps v_max dt; paper: lambda)",
+            0.0,
+            0.0,
+            1e12,
+        ),
         ParamSpec::whole(
             "initial_trees",
             "heuristic trees planted at random free states before the search",
@@ -125,6 +133,8 @@ struct Run<'s, 'a, P, V> {
     contacts: VecDeque<Contact>,
     counts: Counts,
     lambda: f64,
+    /// Samples this close to the rooted tree extend it (lambda in the paper).
+    join: f64,
     spacing: f64,
     sight: bool,
     follow: bool,
@@ -135,6 +145,11 @@ struct Run<'s, 'a, P, V> {
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
     let lambda = connect_radius(p.real("connect_radius"), &search.model);
+    let reach = search.model.max_speed() * search.model.dt();
+    let join = match p.real("join_radius") {
+        r if r > 0.0 => r,
+        _ => lambda.max(p.count("extend_steps") as f64 * reach),
+    };
     let sight = p.text("contact") == "sight";
     let spacing = match p.real("heuristic_spacing") {
         d if d > 0.0 => d,
@@ -148,6 +163,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         contacts: VecDeque::new(),
         counts: Counts::default(),
         lambda,
+        join,
         spacing,
         sight,
         follow,
@@ -236,7 +252,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
         let (near, d_root) = self.root.nearest(x);
-        if d_root < self.lambda {
+        if d_root < self.join {
             return self.extend_root(near, x);
         }
         match self.forest.nearest(x) {

@@ -12,7 +12,7 @@
 //! weighs heading and speed (one step's reach per radian, and per the speed range), so
 //! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
 
-use super::{PlannerInfo, Search, BUDGETS};
+use super::{PlannerInfo, Search, BUDGETS, STOPPING};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -27,7 +27,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "sst",
     reference: "Li, Littlefield & Bekris, IJRR 2016 (Stable Sparse RRT)",
     summary: "anytime, asymptotically near-optimal: sparse tree of locally cheapest nodes",
-    groups: &[BUDGETS],
+    groups: &[BUDGETS, STOPPING],
     params: &[
         ParamSpec::real(
             "goal_bias",

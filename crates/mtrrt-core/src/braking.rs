@@ -1,0 +1,212 @@
+//! Braking to rest, for any model: the test that keeps inevitable-collision states
+//! out of the trees (Fraichard & Asama, "Inevitable collision states", 2004), and the
+//! braking chain that reaches a goal asking to arrive at rest.
+//!
+//! A state whose every braking manoeuvre collides will collide whatever the planner
+//! does next; under tight accelerations most nodes near walls are of that kind, and
+//! Euclidean nearest neighbours pick them again and again. Braking here is one of a
+//! few manoeuvres (speed toward 0 as fast as the window allows, the turn rate toward
+//! a target), so the test is conservative: a state it rejects might still escape by
+//! another manoeuvre, a state it accepts never has to collide.
+
+use crate::model::Propagator;
+use crate::robot::State;
+use crate::validity::Validity;
+
+/// Turn-rate targets tried while braking: straight, then turning hard either way
+/// (clamped to each step's window).
+pub const TURN_TARGETS: [f64; 3] = [0.0, f64::INFINITY, f64::NEG_INFINITY];
+
+/// Longest braking manoeuvre simulated (a model that never comes to rest fails it).
+const MAX_STEPS: usize = 4096;
+
+/// The path length of braking from speed `v` when the speed drops by `dv` a step of
+/// `dt`: Σ max(|v| − k·dv, 0)·dt over k ≥ 1 (each step moves at its new speed).
+#[inline]
+pub fn stopping_distance(v: f64, dv: f64, dt: f64) -> f64 {
+    let v = v.abs();
+    if v == 0.0 {
+        return 0.0;
+    }
+    if dv <= 0.0 {
+        return f64::INFINITY;
+    }
+    let n = (v / dv).ceil() - 1.0; // steps that still move
+    (n * v - dv * n * (n + 1.0) / 2.0).max(0.0) * dt
+}
+
+/// How a braking manoeuvre is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Check {
+    /// Every step's swept arc: the states may join a tree.
+    Arcs,
+    /// The pose at each step only (steps are at most one step's reach apart): ~10×
+    /// cheaper, for the stoppable filter, whose answer only steers the search.
+    Poses,
+}
+
+/// Brakes `from` to rest (v = omega = 0), steering the turn rate toward
+/// `omega_target`; `out` gets the states. True when every step passes `check` and
+/// rest is reached; `checks` counts the checks made.
+pub fn brake<P: Propagator, V: Validity>(
+    model: &P,
+    valid: &V,
+    from: &State,
+    omega_target: f64,
+    check: Check,
+    out: &mut Vec<State>,
+    checks: &mut u64,
+) -> bool {
+    out.clear();
+    let dt = model.dt();
+    let mut at = *from;
+    for _ in 0..MAX_STEPS {
+        if at.v == 0.0 && at.omega == 0.0 {
+            return true;
+        }
+        let w = model.window(&at);
+        let v = 0.0f64.clamp(w.v[0], w.v[1]);
+        // Once stopped the turn rate comes to rest too; before that it steers.
+        let target = if v == 0.0 { 0.0 } else { omega_target };
+        let omega = target.clamp(w.omega[0], w.omega[1]);
+        let next = model.propagate(&at, v, omega);
+        *checks += 1;
+        let free = match check {
+            Check::Arcs => valid.arc_free(&at, &next, dt),
+            Check::Poses => valid.pose_free(&next),
+        };
+        if !free {
+            return false;
+        }
+        out.push(next);
+        at = next;
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Unicycle;
+    use crate::robot::Limits;
+
+    struct Open;
+    impl Validity for Open {
+        fn pose_free(&self, s: &State) -> bool {
+            s.x < 1.0
+        }
+        fn arc_free(&self, _: &State, to: &State, _: f64) -> bool {
+            to.x < 1.0 // a wall at x = 1
+        }
+        fn segment_free(&self, _: [f64; 2], _: [f64; 2]) -> bool {
+            true
+        }
+        fn clearance_bound(&self, _: [f64; 2]) -> f64 {
+            0.0
+        }
+    }
+
+    const TIGHT: Limits = Limits {
+        v_min: -0.5,
+        v_max: 0.5,
+        omega_max: 0.5,
+        a_v: 0.25,
+        a_omega: 0.25,
+        dt: 0.1,
+    };
+
+    #[test]
+    fn stopping_distance_matches_the_simulated_brake() {
+        let m = Unicycle { limits: TIGHT };
+        for v in [0.0, 0.01, 0.025, 0.3, 0.5, -0.4] {
+            let mut out = Vec::new();
+            let mut checks = 0;
+            let s = State::new(0.0, 0.0, 0.0, v, 0.0);
+            assert!(brake(
+                &m,
+                &Open,
+                &s,
+                0.0,
+                Check::Arcs,
+                &mut out,
+                &mut checks
+            ));
+            let end = out.last().copied().unwrap_or(s);
+            assert_eq!((end.v, end.omega), (0.0, 0.0));
+            let bound = stopping_distance(v, 0.025, 0.1);
+            assert!(end.x.abs() <= bound + 1e-12, "v {v}: {} > {bound}", end.x);
+            assert!(
+                end.x.abs() >= bound - 1e-12,
+                "v {v}: straight braking is the bound"
+            );
+        }
+    }
+
+    #[test]
+    fn braking_into_a_wall_fails_and_turning_changes_the_path() {
+        let m = Unicycle { limits: TIGHT };
+        let mut out = Vec::new();
+        let mut checks = 0;
+        // 0.5 m/s needs about 0.5 m: from x = 0.6 the wall at 1 is hit.
+        let fast = State::new(0.6, 0.0, 0.0, 0.5, 0.0);
+        assert!(!brake(
+            &m,
+            &Open,
+            &fast,
+            0.0,
+            Check::Arcs,
+            &mut out,
+            &mut checks
+        ));
+        let slow = State::new(0.6, 0.0, 0.0, 0.2, 0.0);
+        assert!(brake(
+            &m,
+            &Open,
+            &slow,
+            0.0,
+            Check::Poses,
+            &mut out,
+            &mut checks
+        ));
+        assert!(brake(
+            &m,
+            &Open,
+            &slow,
+            f64::INFINITY,
+            Check::Arcs,
+            &mut out,
+            &mut checks
+        ));
+        assert!(out.last().unwrap().theta > 0.0, "turned left while braking");
+        // Every step is inside the window of the one before.
+        let mut at = slow;
+        for s in &out {
+            let w = m.window(&at);
+            assert!(s.v >= w.v[0] - 1e-12 && s.v <= w.v[1] + 1e-12);
+            assert!(s.omega >= w.omega[0] - 1e-12 && s.omega <= w.omega[1] + 1e-12);
+            at = *s;
+        }
+    }
+
+    #[test]
+    fn a_robot_that_cannot_stop_never_brakes() {
+        let m = Unicycle {
+            limits: Limits {
+                v_min: 0.1,
+                ..TIGHT
+            },
+        };
+        let mut out = Vec::new();
+        let mut checks = 0;
+        let s = State::new(-1e9, 0.0, 0.0, 0.3, 0.0);
+        assert!(!brake(
+            &m,
+            &Open,
+            &s,
+            0.0,
+            Check::Arcs,
+            &mut out,
+            &mut checks
+        ));
+    }
+}
