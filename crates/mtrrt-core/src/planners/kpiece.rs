@@ -14,7 +14,7 @@
 //! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
 //! CloseSamples).
 
-use super::{PlannerInfo, Search, BUDGETS, STOPPING};
+use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -32,8 +32,11 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
     reference: "Sucan & Kavraki, WAFR 2008 (KPIECE1, as in OMPL's control::KPIECE1)",
     summary: "grid-guided exploration: expands from the least covered border cells of a projection",
-    groups: &[BUDGETS, STOPPING],
+    groups: &[BUDGETS, GOAL_BRAKING],
     params: &[
+        // Off by default: cell scores already steer KPIECE1 away from dead ends, and the
+        // filter's cost outweighed its gain on the dynamics suite (docs/PLANNERS.md).
+        stoppable("off"),
         ParamSpec::real(
             "goal_bias",
             "probability of expanding one of the 30 motions closest to the goal (OMPL's default 0.05)",

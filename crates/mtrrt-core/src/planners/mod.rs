@@ -167,21 +167,29 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
 ];
 
-/// Braking to rest (see `braking`): every planner reads it.
-pub static STOPPING: &[ParamSpec] = &[
+/// The braking filter (see `braking`), with a planner's own default.
+pub const fn stoppable(default: &'static str) -> ParamSpec {
     ParamSpec::choice(
         "stoppable",
-        "on: a state joins a tree only if it can brake to rest without collision; off: any free state (paper)",
-        "on",
+        "on: a state joins a tree only if it can brake to rest without collision; off: any free state (paper, OMPL)",
+        default,
         SWITCH,
-    ),
-    ParamSpec::choice(
-        "brake_to_goal",
-        "on: a new node near the goal that brakes to rest inside it ends the search with that braking; off: paper",
-        "on",
-        SWITCH,
-    ),
-];
+    )
+}
+
+/// Braking into a goal at rest (see `braking`).
+const BRAKE_TO_GOAL: ParamSpec = ParamSpec::choice(
+    "brake_to_goal",
+    "on: a new node near the goal that brakes to rest inside it ends the search with that braking; off: paper, OMPL",
+    "on",
+    SWITCH,
+);
+
+/// Braking, as the tree planners read it (KPIECE1 declares `stoppable` off by default).
+pub static STOPPING: &[ParamSpec] = &[stoppable("on"), BRAKE_TO_GOAL];
+
+/// Braking into the goal alone.
+pub static GOAL_BRAKING: &[ParamSpec] = &[BRAKE_TO_GOAL];
 
 /// The heuristic guidance MT-RRT and B2U-RRT share: lambda and the GMM's spread.
 pub static GUIDANCE: &[ParamSpec] = &[
