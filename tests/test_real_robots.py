@@ -258,7 +258,8 @@ def test_stoppable_trees_hold_only_states_that_can_brake() -> None:
 
 def test_paper_extend_takes_one_step_per_sample() -> None:
     problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
-    one = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400, extend_steps=1, stoppable="off", brake_to_goal="off")
+    paper = {"extend_steps": 1, "stoppable": "off", "brake_to_goal": "off", "approach_bias": 0.0}
+    one = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400, **paper)
     many = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400)
     # One node per successful Extend with the paper's Extend; several with extend_steps.
     assert one.stats["nodes"] - 1 == one.stats["extend_calls"] - one.stats["rooted_invalid"]
@@ -267,3 +268,16 @@ def test_paper_extend_takes_one_step_per_sample() -> None:
         mtrrt.plan(problem, "rrt", extend_steps=0)
     with pytest.raises(ValueError, match=r"stoppable.*maybe"):
         mtrrt.plan(problem, "sst", stoppable="maybe")
+    with pytest.raises(ValueError, match=r"approach_bias.*1\.5"):
+        mtrrt.plan(problem, "mt-rrt", approach_bias=1.5)
+
+
+def test_parallel_parking_needs_the_goal_approach() -> None:
+    # Only reversing reaches the slot, and it must end at rest facing east: position samples
+    # alone rarely pull the tree to that heading (RRT solved 4 of 10 seeds in 5 s without it).
+    problem = mtrrt.load_problem(DYNAMICS / "parking.problem.yaml")
+    r = mtrrt.plan(problem, "rrt", seed=0, max_iterations=2_000_000, time_limit=120.0, keep_trees=False)
+    assert r.solved, r.status
+    assert (r.controls[:, 0] < 0).any(), "parking backwards"
+    assert abs(r.path[-1, 3]) <= 0.05
+    assert not _check(problem, r)

@@ -71,6 +71,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
 
     // Bidirectional phase.
     while goal.is_none() && meeting.is_none() && search.next_iteration() {
+        if search.approach_turn() {
+            goal = search.approach_goal(&mut start);
+            continue;
+        }
         let x = search.sample();
         if let Some(n) = search.extend(&mut start, x) {
             if search.in_goal(&start.state(n)) {
@@ -113,6 +117,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             .collect();
         let gmm = Gmm::new(means, sigma);
         while goal.is_none() && search.next_iteration() {
+            if search.approach_turn() {
+                goal = search.approach_goal(&mut start);
+                continue;
+            }
             let x = if search.rng.random::<f64>() < share {
                 gmm.sample(&mut search.rng)
             } else {

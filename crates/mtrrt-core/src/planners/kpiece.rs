@@ -198,35 +198,6 @@ impl Grid {
     }
 }
 
-/// The motions closest to the goal, at most `CLOSE` of them, nearest first.
-const CLOSE: usize = 30;
-
-#[derive(Default)]
-struct CloseSamples {
-    samples: Vec<(f64, u32)>,
-}
-
-impl CloseSamples {
-    fn consider(&mut self, distance: f64, node: u32) {
-        if self.samples.len() == CLOSE && distance >= self.samples[CLOSE - 1].0 {
-            return;
-        }
-        let at = self.samples.partition_point(|s| s.0 <= distance);
-        self.samples.insert(at, (distance, node));
-        self.samples.truncate(CLOSE);
-    }
-
-    /// The closest one; its distance grows by 10 % for the next pick.
-    fn pick(&mut self) -> Option<u32> {
-        if self.samples.is_empty() {
-            return None;
-        }
-        let (d, n) = self.samples.remove(0);
-        self.consider(d * 1.1, n);
-        Some(n)
-    }
-}
-
 /// An index in [0, n) biased toward n − 1 (OMPL's halfNormalInt, focus 3).
 fn recent_biased<R: Rng>(rng: &mut R, n: usize) -> usize {
     let z: f64 = StandardNormal.sample(rng);
@@ -261,17 +232,12 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         interior: BinaryHeap::new(),
     };
     grid.add(0, &search.problem.start, dt, score_of(1, &search.problem.start));
-    let distance = |s: &State| {
-        let (pos, rest) = goal.excess(s);
-        pos + rest * reach
-    };
-    let mut close = CloseSamples::default();
-    close.consider(distance(&search.problem.start), 0);
+    // The 30 states closest to the goal are kept by `Search` (every node it adds).
     let mut solved = search.in_goal(&search.problem.start).then_some(0);
     let mut motion: Vec<State> = Vec::new();
     while solved.is_none() && search.next_iteration() {
         let biased = goal_bias > 0.0 && search.rng.random::<f64>() < goal_bias;
-        let (cell, from) = if let Some(n) = biased.then(|| close.pick()).flatten() {
+        let (cell, from) = if let Some(n) = biased.then(|| search.close_samples().pick()).flatten() {
             (None, n)
         } else {
             let exterior = search.rng.random::<f64>() < border;
@@ -288,7 +254,6 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             let n = search.add_node(&mut tree, *s, parent);
             let it = search.stats.iterations;
             grid.add(n, s, dt, score_of(it, s));
-            close.consider(distance(s), n);
             if search.in_goal(s) {
                 solved = Some(n);
             }

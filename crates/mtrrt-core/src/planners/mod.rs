@@ -6,7 +6,8 @@
 //! model, the validity check and the control-grid Extend.
 
 use crate::braking::{brake, Check, TURN_TARGETS};
-use crate::controls::GridControls;
+use crate::close::CloseSamples;
+use crate::controls::{GridControls, RandomControls};
 use crate::error::{Error, Result};
 use crate::extend::{cheapest, CostWeights};
 use crate::model::{Propagator, Unicycle};
@@ -158,6 +159,13 @@ pub static EXTEND: &[ParamSpec] = &[
         0,
         65535,
     ),
+    ParamSpec::real(
+        "approach_bias",
+        "probability that an iteration makes a random motion from one of the 30 states closest to the goal, once one is within 10 steps of it (OMPL's CloseSamples; paper: 0)",
+        0.05,
+        0.0,
+        1.0,
+    ),
     ParamSpec::whole(
         "extend_steps",
         "steps an Extend may take toward its sample, re-choosing the cheapest control each step (paper: 1)",
@@ -303,6 +311,9 @@ pub fn solve(
     )))
 }
 
+/// The goal approach starts once a node is this many steps' reach from the goal disk.
+const APPROACH_STEPS: f64 = 20.0;
+
 /// The closest approach to the goal so far: (excess, node of the rooted tree).
 type Closest = ((f64, f64), u32);
 
@@ -324,6 +335,11 @@ pub struct Search<'a, P, V> {
     stoppable: bool,
     brake_to_goal: bool,
     braking: Vec<State>,
+    approach_bias: f64,
+    close: CloseSamples,
+    /// Heading and speed excesses are weighed in units of one step's reach.
+    reach: f64,
+    motion: Vec<State>,
     centre_clearance: f64,
     max_iterations: u64,
     max_nodes: u64,
@@ -387,6 +403,10 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             extend_settings(params);
         weights.inv_scale = 1.0 / problem.scale();
         let start = problem.start;
+        let reach = model.max_speed() * model.dt();
+        let mut close = CloseSamples::default();
+        let e = problem.goal.excess(&start);
+        close.consider(e.0 + e.1 * reach, 0);
         Search {
             problem,
             model,
@@ -412,6 +432,14 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 && problem.robot.limits.v_max >= 0.0,
             brake_to_goal: has(params, "brake_to_goal") && params.on("brake_to_goal"),
             braking: Vec::new(),
+            approach_bias: if has(params, "approach_bias") {
+                params.real("approach_bias")
+            } else {
+                0.0
+            },
+            close,
+            reach,
+            motion: Vec::new(),
             centre_clearance: problem.robot.inscribed_radius(),
             max_iterations: params.whole("max_iterations"),
             max_nodes: params.whole("max_nodes"),
@@ -497,6 +525,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.stats.nodes += 1;
         let n = tree.push(s, parent, self.stats.iterations);
         let e = self.problem.goal.excess(&s);
+        self.close.consider(e.0 + e.1 * self.reach, n);
         if e.0 < self.closest.0 .0 || (e.0 == self.closest.0 .0 && e.1 < self.closest.0 .1) {
             self.closest = (e, n);
         }
@@ -701,6 +730,46 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             }
         }
         at
+    }
+
+    /// True (with probability `approach_bias`) when this iteration should approach the
+    /// goal from the states closest to it instead of sampling.
+    /// Only once the tree has come within `APPROACH_STEPS` steps' reach of the goal disk:
+    /// farther off, the closest states are the ones pressed against the wall between
+    /// tree and goal (a bug trap's), and motions from them only thicken that trap.
+    pub fn approach_turn(&mut self) -> bool {
+        self.approach_bias > 0.0
+            && self.closest.0 .0 <= APPROACH_STEPS * self.reach
+            && self.rng.random::<f64>() < self.approach_bias
+    }
+
+    /// A Monte-Carlo motion (as `random_motion`) from one of the states of `tree`
+    /// closest to the goal (position, then heading and speed in units of one step's
+    /// reach); its valid prefix joins `tree`. Position samples never pull a tree toward
+    /// a goal heading or a stop; this does, as KPIECE1's goal bias does. Returns the goal
+    /// node once one is reached.
+    pub fn approach_goal(&mut self, tree: &mut KinoTree) -> Option<u32> {
+        let from = self.close.pick()?;
+        let start = tree.state(from);
+        let mut motion = std::mem::take(&mut self.motion);
+        self.random_motion(&mut RandomControls { count: 1 }, &start, 10, &mut motion);
+        let mut at = from;
+        let mut goal = None;
+        for s in &motion {
+            at = self.add_node(tree, *s, at);
+            if self.in_goal(s) {
+                goal = Some(at);
+                break;
+            }
+        }
+        // (`random_motion` has already appended a braking into the goal if there is one.)
+        self.motion = motion;
+        goal
+    }
+
+    /// The states closest to the goal (KPIECE1 expands from them).
+    pub fn close_samples(&mut self) -> &mut CloseSamples {
+        &mut self.close
     }
 
     /// True when the footprint fits at (x, y) facing `theta`.

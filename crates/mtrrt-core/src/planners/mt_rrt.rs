@@ -89,7 +89,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::real(
             "join_radius",
-            "a sample this close to the rooted tree extends it (0 = the larger of lambda and extend_steps v_max dt; paper: lambda)",
+            "a sample this close to the rooted tree extends it, beyond lambda only in sight with contact = sight (0 = the larger of lambda and extend_steps v_max dt; paper: lambda)",
             0.0,
             0.0,
             1e12,
@@ -216,6 +216,12 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             if !self.search.next_iteration() {
                 return None;
             }
+            if self.search.approach_turn() {
+                if let Some(goal) = self.search.approach_goal(&mut self.root) {
+                    return Some(goal);
+                }
+                continue;
+            }
             let x = self.search.sample();
             if let Some(goal) = self.connect_nodes(x) {
                 return Some(goal);
@@ -252,7 +258,16 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
         let (near, d_root) = self.root.nearest(x);
-        if d_root < self.join {
+        // Within lambda a sample always extends the rooted tree (the paper); beyond it, up
+        // to `join_radius`, only in sight of its nearest node (with `contact = sight`), so a
+        // long Extend is not spent against a wall.
+        if d_root < self.lambda
+            || (d_root < self.join
+                && (!self.sight
+                    || self
+                        .search
+                        .segment_free(self.root.state(near).position(), x)))
+        {
             return self.extend_root(near, x);
         }
         match self.forest.nearest(x) {

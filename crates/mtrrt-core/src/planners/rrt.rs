@@ -20,6 +20,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut tree = KinoTree::new(search.problem.start);
     let mut goal = search.in_goal(&search.problem.start).then_some(0);
     while goal.is_none() && search.next_iteration() {
+        if search.approach_turn() {
+            goal = search.approach_goal(&mut tree);
+            continue;
+        }
         let target = search.sample();
         if let Some(n) = search.extend(&mut tree, target) {
             if search.in_goal(&tree.state(n)) {
