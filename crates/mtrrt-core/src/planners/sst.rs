@@ -105,8 +105,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         });
         let near = near.unwrap_or_else(|| tree.nearest(x).0);
         let from = tree.state(near);
-        if !search.random_motion(&mut controls, &from, max_steps, &mut motion) || motion.is_empty()
-        {
+        // The valid prefix of a motion that collides is kept, as OMPL's SST does
+        // (its control sampler propagates while valid).
+        search.random_motion(&mut controls, &from, max_steps, &mut motion);
+        if motion.is_empty() {
             continue;
         }
         let end = *motion.last().expect("non-empty");
