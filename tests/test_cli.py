@@ -115,6 +115,11 @@ def test_ctrl_c_stops_a_long_plan() -> None:
             "rrt",
             "--goal-radius",
             "0.01",
+            # Without the goal approach a 0.01 px goal takes minutes (with it, about a second).
+            "--param",
+            "approach_bias=0",
+            "--param",
+            "brake_to_goal=off",
             "--max-iterations",
             "1000000000000",
             "--time-limit",
