@@ -178,7 +178,13 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
     for name in ["mt-rrt", "b2u-rrt"] {
         let mut edges = 0;
         for budget in [30u64, 100, 300] {
-            let params = params_for(name, [("max_iterations", ParamValue::Whole(budget))]).unwrap();
+            let mut params =
+                params_for(name, [("max_iterations", ParamValue::Whole(budget))]).unwrap();
+            if name == "mt-rrt" {
+                // Samples join the rooted tree within lambda only, so heuristic trees grow
+                // (the default join radius lets long Extends take most samples here).
+                params.set("join_radius", &ParamValue::Number(30.0)).unwrap();
+            }
             let out = solve(&p, &params, Options::seed(5), &mut || false).unwrap();
             for t in out
                 .trees

@@ -96,6 +96,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             from[0] + (x[0] - from[0]) * k,
             from[1] + (x[1] - from[1]) * k,
         ];
+        // A multi-step Extend above may have used the node budget up.
+        if !search.has_node_room() {
+            continue;
+        }
         if d > 0.0 && search.segment_free(from, to) {
             let m = goal_tree.add_node(gt, near, to, search.stats.iterations);
             search.stats.nodes += 1;

@@ -672,6 +672,11 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         hit
     }
 
+    /// True when the node budget leaves room for one more node (a root's included).
+    pub fn has_node_room(&self) -> bool {
+        self.node_room() > 0
+    }
+
     /// Room left under the node budget.
     fn node_room(&self) -> usize {
         self.max_nodes.saturating_sub(self.stats.nodes + 1) as usize

@@ -274,6 +274,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             // Dense heuristic trees add nothing but cost: every new node's contact query
             // scans all nodes within lambda.
             Some((_, d)) if d < self.spacing => {}
+            Some(_) if !self.search.has_node_room() => {}
             Some((near, d)) if d < self.lambda => {
                 let from = self.forest.position(near);
                 if self.search.segment_free(from, x) {
@@ -289,7 +290,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 }
             }
             _ => {
-                if self.search.position_free(x, 0.0) {
+                if self.search.has_node_room() && self.search.position_free(x, 0.0) {
                     self.plant(x);
                 }
             }
