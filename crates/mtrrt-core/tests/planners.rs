@@ -183,7 +183,9 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
             if name == "mt-rrt" {
                 // Samples join the rooted tree within lambda only, so heuristic trees grow
                 // (the default join radius lets long Extends take most samples here).
-                params.set("join_radius", &ParamValue::Number(30.0)).unwrap();
+                params
+                    .set("join_radius", &ParamValue::Number(30.0))
+                    .unwrap();
             }
             let out = solve(&p, &params, Options::seed(5), &mut || false).unwrap();
             for t in out
