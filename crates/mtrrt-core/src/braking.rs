@@ -106,6 +106,13 @@ mod tests {
         }
     }
 
+    /// Brakes `s` against `Open`'s wall: (reached rest with every check passed, states).
+    fn brakes(m: &Unicycle, s: &State, omega_target: f64, check: Check) -> (bool, Vec<State>) {
+        let (mut out, mut checks) = (Vec::new(), 0);
+        let ok = brake(m, &Open, s, omega_target, check, &mut out, &mut checks);
+        (ok, out)
+    }
+
     const TIGHT: Limits = Limits {
         v_min: -0.5,
         v_max: 0.5,
@@ -119,18 +126,9 @@ mod tests {
     fn stopping_distance_matches_the_simulated_brake() {
         let m = Unicycle { limits: TIGHT };
         for v in [0.0, 0.01, 0.025, 0.3, 0.5, -0.4] {
-            let mut out = Vec::new();
-            let mut checks = 0;
             let s = State::new(0.0, 0.0, 0.0, v, 0.0);
-            assert!(brake(
-                &m,
-                &Open,
-                &s,
-                0.0,
-                Check::Arcs,
-                &mut out,
-                &mut checks
-            ));
+            let (ok, out) = brakes(&m, &s, 0.0, Check::Arcs);
+            assert!(ok);
             let end = out.last().copied().unwrap_or(s);
             assert_eq!((end.v, end.omega), (0.0, 0.0));
             let bound = stopping_distance(v, 0.025, 0.1);
@@ -145,38 +143,13 @@ mod tests {
     #[test]
     fn braking_into_a_wall_fails_and_turning_changes_the_path() {
         let m = Unicycle { limits: TIGHT };
-        let mut out = Vec::new();
-        let mut checks = 0;
         // 0.5 m/s needs about 0.5 m: from x = 0.6 the wall at 1 is hit.
         let fast = State::new(0.6, 0.0, 0.0, 0.5, 0.0);
-        assert!(!brake(
-            &m,
-            &Open,
-            &fast,
-            0.0,
-            Check::Arcs,
-            &mut out,
-            &mut checks
-        ));
+        assert!(!brakes(&m, &fast, 0.0, Check::Arcs).0);
         let slow = State::new(0.6, 0.0, 0.0, 0.2, 0.0);
-        assert!(brake(
-            &m,
-            &Open,
-            &slow,
-            0.0,
-            Check::Poses,
-            &mut out,
-            &mut checks
-        ));
-        assert!(brake(
-            &m,
-            &Open,
-            &slow,
-            f64::INFINITY,
-            Check::Arcs,
-            &mut out,
-            &mut checks
-        ));
+        assert!(brakes(&m, &slow, 0.0, Check::Poses).0);
+        let (ok, out) = brakes(&m, &slow, f64::INFINITY, Check::Arcs);
+        assert!(ok);
         assert!(out.last().unwrap().theta > 0.0, "turned left while braking");
         // Every step is inside the window of the one before.
         let mut at = slow;
@@ -196,17 +169,7 @@ mod tests {
                 ..TIGHT
             },
         };
-        let mut out = Vec::new();
-        let mut checks = 0;
         let s = State::new(-1e9, 0.0, 0.0, 0.3, 0.0);
-        assert!(!brake(
-            &m,
-            &Open,
-            &s,
-            0.0,
-            Check::Arcs,
-            &mut out,
-            &mut checks
-        ));
+        assert!(!brakes(&m, &s, 0.0, Check::Arcs).0);
     }
 }

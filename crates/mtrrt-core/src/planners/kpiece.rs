@@ -14,7 +14,7 @@
 //! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
 //! CloseSamples).
 
-use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING};
+use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING, MAX_STEPS};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -51,13 +51,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1e12,
         ),
-        ParamSpec::whole(
-            "max_steps",
-            "a random control is held for 1..max_steps steps",
-            10,
-            1,
-            100_000,
-        ),
+        MAX_STEPS,
         ParamSpec::real(
             "border_fraction",
             "probability of expanding an exterior (border) cell",

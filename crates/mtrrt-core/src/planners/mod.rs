@@ -161,7 +161,7 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
     ParamSpec::real(
         "approach_bias",
-        "probability that an iteration makes a random motion from one of the 30 states closest to the goal, once one is within 10 steps of it (OMPL's CloseSamples; paper: 0)",
+        "probability that an iteration makes a random motion from one of the 30 states closest to the goal, once one is within 20 steps of it (OMPL's CloseSamples; paper: 0)",
         0.05,
         0.0,
         1.0,
@@ -174,6 +174,18 @@ pub static EXTEND: &[ParamSpec] = &[
         100_000,
     ),
 ];
+
+/// Steps a Monte-Carlo motion holds its control for at most, by default (OMPL's 10).
+const MOTION_STEPS: u64 = 10;
+
+/// The Monte-Carlo motion's length (SST, KPIECE1: `Search::random_motion`).
+pub const MAX_STEPS: ParamSpec = ParamSpec::whole(
+    "max_steps",
+    "a random control is held for 1..max_steps steps",
+    MOTION_STEPS,
+    1,
+    100_000,
+);
 
 /// The braking filter (see `braking`), with a planner's own default.
 pub const fn stoppable(default: &'static str) -> ParamSpec {
@@ -404,6 +416,12 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         weights.inv_scale = 1.0 / problem.scale();
         let start = problem.start;
         let reach = model.max_speed() * model.dt();
+        // A robot that can never stand still (v_min > 0) has no braking to test.
+        let can_rest = model.can_stop(&State {
+            v: 0.0,
+            omega: 0.0,
+            ..start
+        });
         let mut close = CloseSamples::default();
         let e = problem.goal.excess(&start);
         close.consider(e.0 + e.1 * reach, 0);
@@ -425,11 +443,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             } else {
                 1
             },
-            // A robot that never comes to rest (v_min > 0) has no braking to test.
-            stoppable: has(params, "stoppable")
-                && params.on("stoppable")
-                && problem.robot.limits.v_min <= 0.0
-                && problem.robot.limits.v_max >= 0.0,
+            stoppable: has(params, "stoppable") && params.on("stoppable") && can_rest,
             brake_to_goal: has(params, "brake_to_goal") && params.on("brake_to_goal"),
             braking: Vec::new(),
             approach_bias: if has(params, "approach_bias") {
@@ -642,12 +656,12 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         if !self.brake_to_goal {
             return None;
         }
-        let reach = self.model.stopping_distance(s) + goal.radius;
-        if !reach.is_finite() {
+        let within = self.model.stopping_distance(s) + goal.radius;
+        if !within.is_finite() {
             return None; // never comes to rest
         }
         let (dx, dy) = (s.x - goal.centre[0], s.y - goal.centre[1]);
-        if dx * dx + dy * dy > reach * reach {
+        if dx * dx + dy * dy > within * within {
             return None;
         }
         let mut out = std::mem::take(&mut self.braking);
@@ -711,6 +725,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         if let Some(g) = self.goal_from(tree, at) {
             return g;
         }
+        let gap = |p: &State| (p.x - target[0]).hypot(p.y - target[1]);
         for _ in 1..self.extend_steps {
             let s = tree.state(at);
             let next = cheapest(
@@ -721,7 +736,6 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 target,
                 &self.weights,
             );
-            let gap = |p: &State| (p.x - target[0]).hypot(p.y - target[1]);
             if gap(&next) >= gap(&s) || self.node_room() == 0 {
                 break;
             }
@@ -757,7 +771,8 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         let from = self.close.pick()?;
         let start = tree.state(from);
         let mut motion = std::mem::take(&mut self.motion);
-        self.random_motion(&mut RandomControls { count: 1 }, &start, 10, &mut motion);
+        let steps = MOTION_STEPS as usize;
+        self.random_motion(&mut RandomControls { count: 1 }, &start, steps, &mut motion);
         let mut at = from;
         let mut goal = None;
         for s in &motion {
@@ -866,9 +881,8 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         let accel = (first.0 - from.v, first.1 - from.omega);
         let steps = self.rng.random_range(1..=max_steps.max(1));
         // The node budget holds to the node: a motion is cut to what is left of it.
-        let room = self.max_nodes.saturating_sub(self.stats.nodes + 1) as usize;
+        let room = self.node_room();
         let steps = steps.min(room);
-        let dt = self.model.dt();
         let mut at = *from;
         for _ in 0..steps {
             let w = self.model.window(&at);
@@ -876,7 +890,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
             let omega = (at.omega + accel.1).clamp(w.omega[0], w.omega[1]);
             let next = self.model.propagate(&at, v, omega);
             self.stats.collision_checks += 1;
-            if !self.valid.arc_free(&at, &next, dt) || !self.can_stop(&next) {
+            if !self.admissible(&at, &next) {
                 self.stats.rooted_invalid += 1;
                 self.invalid(at.position(), next.position());
                 return false;

@@ -12,7 +12,7 @@
 //! weighs heading and speed (one step's reach per radian, and per the speed range), so
 //! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
 
-use super::{PlannerInfo, Search, BUDGETS, STOPPING};
+use super::{PlannerInfo, Search, BUDGETS, STOPPING, MAX_STEPS};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -50,13 +50,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1e12,
         ),
-        ParamSpec::whole(
-            "max_steps",
-            "a random control is held for 1..max_steps steps",
-            10,
-            1,
-            100_000,
-        ),
+        MAX_STEPS,
     ],
     anytime: true,
     solve: |s| solve(s),
