@@ -29,8 +29,9 @@ def main() -> None:
                 r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, time_limit=10.0, max_iterations=10**9)
                 if not r.solved:
                     continue
-                # Smoothing may use at most 20 % of the planning time.
-                s = mtrrt.smooth(problem, r, time_limit=0.2 * r.time_s, seed=seed)
+                # Smoothing may use at most 20 % of the planning time (its budget leaves room for the
+                # ~20 µs of the call itself).
+                s = mtrrt.smooth(problem, r, time_limit=0.18 * r.time_s, seed=seed)
                 rows.append(
                     (
                         r.trajectory_length,

@@ -1,5 +1,6 @@
 """Optional post-processing: shortcut a solved path into one worth driving (the core's
-`smooth`: the control grid re-run as a pursuit of the path, every step checked)."""
+`smooth`: the control grid re-run as a pursuit of the path or of the path pulled taut,
+every step checked)."""
 
 from __future__ import annotations
 

@@ -84,6 +84,22 @@ pub fn brake<P: Propagator, V: Validity>(
     false
 }
 
+/// True when `s` can brake to rest without collision: at once when its clearance
+/// exceeds its stopping distance, else when one of the `TURN_TARGETS` brakings passes
+/// pose by pose (`scratch` holds the states; `checks` counts the checks).
+pub fn can_stop<P: Propagator, V: Validity>(
+    model: &P,
+    valid: &V,
+    s: &State,
+    scratch: &mut Vec<State>,
+    checks: &mut u64,
+) -> bool {
+    valid.clearance_bound(s.position()) > model.stopping_distance(s)
+        || TURN_TARGETS
+            .iter()
+            .any(|&w| brake(model, valid, s, w, Check::Poses, scratch, checks))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,13 +1,18 @@
 //! Path smoothing by shortcutting: from a state of the path, the control grid is
-//! re-run as a pursuit of the path itself — each step drives toward the first path
+//! re-run as a pursuit of a reference — each step drives toward the first reference
 //! point more than a lookahead away — until the goal region is reached. A new tail
 //! that is valid at every step and shorter than the old one replaces it.
+//!
+//! Two references alternate: the path's own positions, and the path pulled taut
+//! (each waypoint the farthest later path point in line of sight, so the wiggles of
+//! the tree branch are gone before the pursuit starts).
 //!
 //! Every state of the result is reached from the one before by one control step of
 //! the model, so every limit (speeds, accelerations) holds as it does for planned
 //! paths, and every arc is checked by the same validity check. The goal's heading,
 //! speed and turn-rate tolerances are honoured: the pursuit must end inside the region.
 
+use crate::braking::can_stop;
 use crate::controls::GridControls;
 use crate::extend::{cheapest, ranked, CostWeights};
 use crate::model::Propagator;
@@ -18,6 +23,20 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 
+/// Attempts cycle through (pursue the taut path?, lookahead in steps of v_max·dt):
+/// the taut path gains most where it succeeds, short lookaheads succeed most often.
+const SCHEDULE: [(bool, f64); 6] = [
+    (true, 1.5),
+    (true, 1.0),
+    (false, 1.5),
+    (true, 1.0),
+    (true, 2.0),
+    (false, 1.0),
+];
+
+/// Turns in place one attempt may make to get unstuck.
+const MAX_SPINS: usize = 6;
+
 /// How hard the smoother tries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmoothOptions {
@@ -25,7 +44,8 @@ pub struct SmoothOptions {
     pub attempts: usize,
     /// Wall-time cap in seconds.
     pub time_limit: f64,
-    /// Control grid of the pursuit (finer than the planner's gives smoother paths).
+    /// Control grid of the pursuit: a coarse one makes more attempts fit a budget,
+    /// which shortened the bundled maps' paths more than a fine one did.
     pub n_v: usize,
     pub n_omega: usize,
     pub seed: u64,
@@ -36,8 +56,8 @@ impl Default for SmoothOptions {
         SmoothOptions {
             attempts: 60,
             time_limit: 1.0,
-            n_v: 7,
-            n_omega: 9,
+            n_v: 3,
+            n_omega: 5,
             seed: 0,
         }
     }
@@ -56,6 +76,190 @@ pub fn turn_variation(path: &[State]) -> f64 {
         .sum()
 }
 
+/// The positions of `path` pulled taut: from each waypoint, the farthest later point
+/// whose segment the footprint sweeps freely (found by galloping, then bisecting),
+/// re-sampled every `spacing` so a pursuit can look ahead along it. A segment keeps
+/// `margin` from the walls, or as much as the path it replaces kept: hugging a corner
+/// would leave the pursuit, which cuts corners by its lookahead, no way round it.
+/// None when `deadline` passes first.
+fn pulled<V: Validity>(
+    valid: &V,
+    path: &[State],
+    spacing: f64,
+    margin: f64,
+    deadline: Instant,
+) -> Option<Vec<[f64; 2]>> {
+    let p: Vec<[f64; 2]> = path.iter().map(State::position).collect();
+    let room: Vec<f64> = p.iter().map(|&q| valid.clearance_bound(q)).collect();
+    let last = p.len() - 1;
+    let mut waypoints = vec![p[0]];
+    let mut i = 0;
+    while i < last {
+        if Instant::now() >= deadline {
+            return None;
+        }
+        let free = |j: usize| {
+            let need = room[i..=j].iter().fold(margin, |m, &r| m.min(r));
+            let (a, b) = (p[i], p[j]);
+            let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / spacing).ceil() as usize;
+            (1..n).all(|k| {
+                let t = k as f64 / n as f64;
+                valid.clearance_bound([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]) >= need
+            }) && valid.segment_free(a, b)
+        };
+        let (mut good, mut step) = (i + 1, 1);
+        while good + step <= last && free(good + step) {
+            good += step;
+            step *= 2;
+        }
+        let mut bad = (good + step).min(last + 1);
+        while bad - good > 1 {
+            let mid = (good + bad) / 2;
+            if free(mid) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        waypoints.push(p[good]);
+        i = good;
+    }
+    let mut dense = vec![waypoints[0]];
+    for w in waypoints.windows(2) {
+        let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        let n = (d / spacing).ceil().max(1.0) as usize;
+        dense.extend((1..=n).map(|k| {
+            let t = k as f64 / n as f64;
+            [
+                w[0][0] + t * (w[1][0] - w[0][0]),
+                w[0][1] + t * (w[1][1] - w[0][1]),
+            ]
+        }));
+    }
+    Some(dense)
+}
+
+/// The grid, weights and scratch space one smoothing run shares between attempts.
+struct Pursuit<'a, P, V> {
+    model: &'a P,
+    valid: &'a V,
+    goal: &'a GoalRegion,
+    grid: GridControls,
+    /// The same grid with its turns in place, for when nothing else is admissible.
+    spin_grid: GridControls,
+    /// Turns in place the current attempt may still make (an attempt that keeps
+    /// needing them is going nowhere).
+    spins_left: usize,
+    weights: CostWeights,
+    candidates: Vec<(f64, State)>,
+    braking: Vec<State>,
+    checks: u64,
+    deadline: Instant,
+}
+
+impl<P: Propagator, V: Validity> Pursuit<'_, P, V> {
+    /// The cheapest admissible candidate after the cheapest (which was not); a turn in
+    /// place, which adds no length, only when nothing that moves is admissible.
+    fn fallback<R: Rng>(&mut self, rng: &mut R, at: &State, target: [f64; 2]) -> Option<State> {
+        let mut out = std::mem::take(&mut self.candidates);
+        let mut found = None;
+        for spin in [false, true] {
+            if spin && self.spins_left == 0 {
+                break;
+            }
+            let grid = if spin {
+                &mut self.spin_grid
+            } else {
+                &mut self.grid
+            };
+            ranked(self.model, grid, rng, at, target, &self.weights, &mut out);
+            // A state pressed against a wall fails every candidate: mind the deadline.
+            let deadline = self.deadline;
+            found = out
+                .iter()
+                .skip(usize::from(!spin))
+                .map(|c| c.1)
+                .take_while(|_| Instant::now() < deadline)
+                .find(|c| (!spin || c.v == 0.0) && self.admissible(at, c));
+            if found.is_some() {
+                self.spins_left -= usize::from(spin);
+                break;
+            }
+        }
+        self.candidates = out;
+        found
+    }
+
+    /// The step is free and its end can still brake to rest.
+    fn admissible(&mut self, from: &State, to: &State) -> bool {
+        self.valid.arc_free(from, to, self.model.dt())
+            && can_stop(
+                self.model,
+                self.valid,
+                to,
+                &mut self.braking,
+                &mut self.checks,
+            )
+    }
+
+    /// The states after `from` of a pursuit of `reference` that reaches the goal in less
+    /// than `budget` arc length; None when it collides, stalls or runs out of budget.
+    fn run<R: Rng>(
+        &mut self,
+        rng: &mut R,
+        from: State,
+        reference: &[[f64; 2]],
+        lookahead: f64,
+        budget: f64,
+        max_steps: usize,
+    ) -> Option<Vec<State>> {
+        let dt = self.model.dt();
+        let mut tail: Vec<State> = Vec::with_capacity(max_steps.min(1024));
+        let mut at = from;
+        let mut k = 0;
+        let mut travelled = 0.0;
+        self.spins_left = MAX_SPINS;
+        for _ in 0..max_steps {
+            if Instant::now() >= self.deadline {
+                return None;
+            }
+            // The first reference point beyond the lookahead, never going back.
+            while k + 1 < reference.len()
+                && (reference[k][0] - at.x).hypot(reference[k][1] - at.y) < lookahead
+            {
+                k += 1;
+            }
+            let target = if k + 1 >= reference.len() {
+                self.goal.centre
+            } else {
+                reference[k]
+            };
+            // The cheapest control first; the others in cost order only when it collides
+            // or leads where braking cannot avoid a wall (the pursuit would get stuck).
+            let first = cheapest(self.model, &mut self.grid, rng, &at, target, &self.weights);
+            let next = if self.admissible(&at, &first) {
+                first
+            } else {
+                self.fallback(rng, &at, target)?
+            };
+            travelled += next.v.abs() * dt;
+            // The goal is at least its distance away: stop as soon as no shorter is possible.
+            let to_goal = ((next.x - self.goal.centre[0]).hypot(next.y - self.goal.centre[1])
+                - self.goal.radius)
+                .max(0.0);
+            if travelled + to_goal >= budget - 1e-9 {
+                return None;
+            }
+            tail.push(next);
+            at = next;
+            if self.goal.contains(&next) {
+                return Some(tail);
+            }
+        }
+        None
+    }
+}
+
 /// A shorter path with the same start that still ends in `goal`; `path` itself when
 /// no shortcut is found. `path` must be a valid path of one-step edges.
 pub fn shortcut<P: Propagator, V: Validity>(
@@ -66,7 +270,6 @@ pub fn shortcut<P: Propagator, V: Validity>(
     options: &SmoothOptions,
 ) -> Vec<State> {
     let started = Instant::now();
-    let deadline = started + Duration::from_secs_f64(options.time_limit.max(0.0));
     let mut best: Vec<State> = path.to_vec();
     if best.len() < 3 || !goal.contains(best.last().expect("non-empty")) {
         return best;
@@ -74,86 +277,60 @@ pub fn shortcut<P: Propagator, V: Validity>(
     let dt = model.dt();
     let reach = model.max_speed() * dt;
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let mut grid = GridControls::new(options.n_v, options.n_omega, true);
-    let mut candidates = Vec::new();
     let scale = {
         let (a, b) = (best[0], goal.centre);
         1.0 / (a.x - b[0]).hypot(a.y - b[1]).max(reach)
     };
-    let weights = CostWeights {
-        w1: 1.0,
-        w2: 0.3,
-        inv_scale: scale,
+    let mut pursuit = Pursuit {
+        model,
+        valid,
+        goal,
+        grid: GridControls::new(options.n_v, options.n_omega, true),
+        spin_grid: GridControls::new(options.n_v, options.n_omega, false),
+        spins_left: 0,
+        weights: CostWeights {
+            w1: 1.0,
+            w2: 0.3,
+            inv_scale: scale,
+        },
+        candidates: Vec::new(),
+        braking: Vec::new(),
+        checks: 0,
+        deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
     };
+    let mut taut: Option<Vec<[f64; 2]>> = None; // pulled from best[0], until best changes
     for attempt in 0..options.attempts {
-        if Instant::now() >= deadline {
+        if Instant::now() >= pursuit.deadline {
             break;
         }
         // The first attempts start at the beginning; later ones anywhere.
-        let i = if attempt < 4 {
+        let i = if attempt < 3 {
             0
         } else {
             rng.random_range(0..best.len() - 2)
         };
-        let lookahead = reach * [2.0, 4.0, 8.0, 1.5][attempt % 4];
+        let (use_taut, steps) = SCHEDULE[attempt % SCHEDULE.len()];
+        let lookahead = reach * steps;
+        let reference: Vec<[f64; 2]> = if use_taut {
+            let deadline = pursuit.deadline;
+            let pulled_now = match (i, &taut) {
+                (0, Some(t)) => Some(t.clone()),
+                _ => pulled(valid, &best[i..], 0.5 * reach, reach, deadline),
+            };
+            let Some(r) = pulled_now else { break };
+            if i == 0 {
+                taut = Some(r.clone());
+            }
+            r
+        } else {
+            best[i..].iter().map(State::position).collect()
+        };
         let old = length(&best[i..], dt);
         let max_steps = 2 * (best.len() - i) + 10;
-        let mut tail: Vec<State> = Vec::with_capacity(best.len() - i);
-        let mut at = best[i];
-        let mut k = i;
-        let mut reached = false;
-        let mut travelled = 0.0;
-        for step in 0..max_steps {
-            if step % 32 == 31 && Instant::now() >= deadline {
-                break;
-            }
-            // The first path point beyond the lookahead, never going back.
-            while k + 1 < best.len() && {
-                let p = best[k];
-                (p.x - at.x).hypot(p.y - at.y) < lookahead
-            } {
-                k += 1;
-            }
-            let target = if k + 1 >= best.len() {
-                goal.centre
-            } else {
-                best[k].position()
-            };
-            // The cheapest control first; the others in cost order only when it collides.
-            let first = cheapest(model, &mut grid, &mut rng, &at, target, &weights);
-            let next = if valid.arc_free(&at, &first, dt) {
-                Some(first)
-            } else {
-                ranked(
-                    model,
-                    &mut grid,
-                    &mut rng,
-                    &at,
-                    target,
-                    &weights,
-                    &mut candidates,
-                );
-                candidates
-                    .iter()
-                    .skip(1)
-                    .map(|c| c.1)
-                    .find(|c| valid.arc_free(&at, c, dt))
-            };
-            let Some(next) = next else { break };
-            travelled += next.v.abs() * dt;
-            if travelled >= old {
-                break; // already no shorter
-            }
-            tail.push(next);
-            at = next;
-            if goal.contains(&next) {
-                reached = true;
-                break;
-            }
-        }
-        if reached && travelled < old - 1e-9 {
+        if let Some(tail) = pursuit.run(&mut rng, best[i], &reference, lookahead, old, max_steps) {
             best.truncate(i + 1);
             best.extend(tail);
+            taut = None;
         }
     }
     best
@@ -205,5 +382,59 @@ mod tests {
             assert!(w[1].omega >= win.omega[0] - 1e-12 && w[1].omega <= win.omega[1] + 1e-12);
             assert!(valid.arc_free(&w[0], &w[1], 0.5));
         }
+    }
+
+    #[test]
+    fn the_taut_path_is_in_sight_and_keeps_its_margin() {
+        // A wall from below at x = 100..120; the path goes round its top in small steps.
+        let shapes = Shapes {
+            rectangles: vec![[100.0, 0.0, 120.0, 150.0]],
+            ..Shapes::default()
+        };
+        let world = World::new([0.0, 0.0, 300.0, 300.0], None, &shapes).unwrap();
+        let robot = Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap();
+        let valid = WorldValidity {
+            world: &world,
+            robot: &robot,
+        };
+        let corners = [[20.0, 50.0], [20.0, 200.0], [200.0, 200.0], [200.0, 50.0]];
+        let mut path = Vec::new();
+        for c in corners.windows(2) {
+            for k in 0..30 {
+                let t = f64::from(k) / 30.0;
+                let (x, y) = (
+                    c[0][0] + t * (c[1][0] - c[0][0]),
+                    c[0][1] + t * (c[1][1] - c[0][1]),
+                );
+                path.push(State::new(x, y, 0.0, 0.0, 0.0));
+            }
+        }
+        path.push(State::new(200.0, 50.0, 0.0, 0.0, 0.0));
+        let margin = 10.0;
+        let far = Instant::now() + Duration::from_secs(60);
+        let taut = pulled(&valid, &path, 5.0, margin, far).unwrap();
+        assert_eq!(taut[0], [20.0, 50.0]);
+        assert_eq!(*taut.last().unwrap(), [200.0, 50.0]);
+        let long = |q: &[[f64; 2]]| -> f64 {
+            q.windows(2)
+                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                .sum()
+        };
+        let raw: Vec<[f64; 2]> = path.iter().map(State::position).collect();
+        assert!(
+            long(&taut) < 0.85 * long(&raw),
+            "{} vs {}",
+            long(&taut),
+            long(&raw)
+        );
+        for w in taut.windows(2) {
+            assert!(valid.segment_free(w[0], w[1]));
+            assert!((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) <= 5.0 + 1e-9);
+            // The path itself keeps > 40 from the wall's top, so the taut one keeps the margin
+            // (the field bound is exact to a cell; allow one).
+            assert!(valid.clearance_bound(w[1]) >= margin - 1.5);
+        }
+        // A deadline already passed gives no taut path.
+        assert!(pulled(&valid, &path, 5.0, margin, Instant::now()).is_none());
     }
 }

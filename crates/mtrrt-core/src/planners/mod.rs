@@ -5,7 +5,7 @@
 //! `Search` carries what every loop shares: budgets, the seeded RNG, counters, the
 //! model, the validity check and the control-grid Extend.
 
-use crate::braking::{brake, Check, TURN_TARGETS};
+use crate::braking::{brake, can_stop, Check, TURN_TARGETS};
 use crate::close::CloseSamples;
 use crate::controls::{GridControls, RandomControls};
 use crate::error::{Error, Result};
@@ -624,29 +624,17 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.valid.arc_free(from, to, self.model.dt()) && self.can_stop(to)
     }
 
-    /// True when `s` can brake to rest without collision (always with `stoppable` off):
-    /// at once when its clearance exceeds its stopping distance, else by simulating
-    /// the braking manoeuvres of `braking`, pose by pose.
+    /// True when `s` can brake to rest without collision (always with `stoppable` off);
+    /// see `braking::can_stop`.
     pub fn can_stop(&mut self, s: &State) -> bool {
-        if !self.stoppable
-            || self.valid.clearance_bound(s.position()) > self.model.stopping_distance(s)
-        {
-            return true;
-        }
-        let mut out = std::mem::take(&mut self.braking);
-        let ok = TURN_TARGETS.iter().any(|&w| {
-            brake(
+        !self.stoppable
+            || can_stop(
                 &self.model,
                 &self.valid,
                 s,
-                w,
-                Check::Poses,
-                &mut out,
+                &mut self.braking,
                 &mut self.stats.collision_checks,
             )
-        });
-        self.braking = out;
-        ok
     }
 
     /// With `brake_to_goal`: when braking `s` to rest passes through the goal region,
