@@ -89,7 +89,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::real(
             "join_radius",
-            "a sample this close to the rooted tree extends it, beyond lambda only in sight with contact = sight (0 = the larger of lambda and extend_steps v_max dt; paper: lambda)",
+            "a sample this close to the rooted tree extends it, beyond lambda only in sight with contact = sight (0 = unbounded with contact = sight, else the larger of lambda and extend_steps v_max dt; paper: lambda)",
             0.0,
             0.0,
             1e12,
@@ -146,11 +146,14 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let p = search.params;
     let lambda = connect_radius(p.real("connect_radius"), &search.model);
     let reach = search.model.max_speed() * search.model.dt();
+    let sight = p.text("contact") == "sight";
+    // In sight, a sample at any distance is one the rooted tree can head for (RRT's move
+    // where the map is open); heuristic trees take the samples the tree cannot see.
     let join = match p.real("join_radius") {
         r if r > 0.0 => r,
+        _ if sight => f64::INFINITY,
         _ => lambda.max(p.count("extend_steps") as f64 * reach),
     };
-    let sight = p.text("contact") == "sight";
     let spacing = match p.real("heuristic_spacing") {
         d if d > 0.0 => d,
         _ => 0.5 * search.model.max_speed() * search.model.dt(),
