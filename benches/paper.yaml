@@ -20,7 +20,7 @@ planners:
   # The paper-literal readings (docs/PLANNERS.md): the Extend without the search-efficiency
   # choices, MT-RRT with distance-only contacts and a fixed GMM budget per contact.
   - {planner: rrt, label: rrt-paper, params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0}}
-  - {planner: b2u-rrt, label: b2u-rrt-paper, params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0}}
+  - {planner: b2u-rrt, label: b2u-rrt-paper, params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0, guide: tree}}
   - planner: mt-rrt
     label: mt-rrt-paper
     params: {free_sampling: "off", spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0, contact: distance, guidance: gmm, heuristic_spacing: 1.0e-9}

@@ -123,3 +123,33 @@ def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:
     # empty site and the next nearest-neighbour query panicked. The index is now rebuilt then.
     r = mtrrt.plan(bundled["maze"], "b2u-rrt", seed=3199471822, time_limit=30.0, max_iterations=200_000)
     assert r.solved
+
+
+def _depths(parents: np.ndarray) -> list[int]:
+    """Edges from each node up to its tree's root."""
+    out = []
+    for n in range(len(parents)):
+        d = 0
+        while parents[n] >= 0:
+            n, d = int(parents[n]), d + 1
+        out.append(d)
+    return out
+
+
+def test_b2u_guides_along_the_branch_that_met_or_the_whole_tree(bundled: dict) -> None:
+    problem = bundled["maze"]
+    met = 0
+    for seed in range(6):
+        branch = mtrrt.plan(problem, "b2u-rrt", seed=seed)
+        whole = mtrrt.plan(problem, "b2u-rrt", seed=seed, guide="tree")
+        assert branch.solved and whole.solved
+        if whole.stats["trees_met"]:
+            # The paper's reading: every goal-tree node is a GMM component.
+            assert whole.stats["guide_nodes"] == whole.stats["goal_tree_nodes"]
+        if branch.stats["trees_met"]:
+            met += 1
+            goal_tree = next(t for t in branch.trees if t.kind == "goal")
+            # One branch: as many components as some node's depth + 1, fewer than the tree.
+            assert branch.stats["guide_nodes"] - 1 in set(_depths(goal_tree.parents))
+            assert branch.stats["guide_nodes"] < branch.stats["goal_tree_nodes"]
+    assert met >= 3

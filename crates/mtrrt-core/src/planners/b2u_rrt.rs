@@ -4,7 +4,9 @@
 //! control-grid Extend, the goal tree geometrically (straight steps of
 //! `goal_tree_step`, footprint-checked). Once a node of one comes within lambda
 //! of the other, the goal tree stops and its nodes become an equal-weight GMM: with
-//! probability `heuristic_probability` a sample is drawn from it. No two-point
+//! probability `heuristic_probability` a sample is drawn from it. With `guide =
+//! branch` (the default) only the branch from the meeting node to the goal does; the
+//! paper uses the whole tree. No two-point
 //! boundary value problem is solved: the start tree must drive the whole way.
 
 use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
@@ -12,7 +14,7 @@ use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
 use crate::sampling::Gmm;
-use crate::tree::{Forest, KinoTree};
+use crate::tree::{Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::Rng;
 
@@ -28,6 +30,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             0.0,
             1e12,
+        ),
+        ParamSpec::choice(
+            "guide",
+            "which goal-tree nodes become the GMM: branch, those from the meeting node to the goal; tree, all (paper)",
+            "branch",
+            &["branch", "tree"],
         ),
         ParamSpec::real(
             "heuristic_probability",
@@ -51,6 +59,8 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     };
     let sigma = gmm_sigma(p, &search.model);
     let share = p.real("heuristic_probability");
+    // Guiding along one branch needs the trees to meet in sight, not through a wall.
+    let branch = p.text("guide") == "branch";
     let mut start = KinoTree::new(search.problem.start);
     let mut goal_tree = Forest::new();
     let (gt, root) = goal_tree.new_tree(search.problem.goal.centre, 0);
@@ -83,7 +93,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             }
             let q = start.state(n).position();
             if let Some((m, d)) = goal_tree.nearest(q) {
-                if d < lambda {
+                if d < lambda && (!branch || search.segment_free(q, goal_tree.position(m))) {
                     meeting = Some(m);
                     break;
                 }
@@ -103,7 +113,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         if d > 0.0 && search.segment_free(from, to) {
             let m = goal_tree.add_node(gt, near, to, search.stats.iterations);
             search.stats.nodes += 1;
-            if start.nearest(to).1 < lambda {
+            let (s_near, s_d) = start.nearest(to);
+            if s_d < lambda
+                && (!branch || search.segment_free(to, start.state(s_near).position()))
+            {
                 meeting = Some(m);
             }
         } else if d > 0.0 {
@@ -111,14 +124,26 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         }
     }
 
-    // Unidirectional phase: the goal tree's nodes become an equal-weight GMM.
+    // Unidirectional phase: the goal tree's nodes become an equal-weight GMM: all of
+    // them (the paper), or the branch from the meeting node to the goal — the way the
+    // goal tree found, without its dead ends.
     let switched_at = search.stats.iterations;
-    if let (None, Some(_)) = (goal, meeting) {
-        let means: Vec<[f64; 2]> = goal_tree
-            .nodes(gt)
-            .iter()
-            .map(|&n| goal_tree.position(n))
-            .collect();
+    let mut guide_nodes = 0;
+    if let (None, Some(met)) = (goal, meeting) {
+        let means: Vec<[f64; 2]> = if branch {
+            std::iter::successors(Some(met), |&n| {
+                Some(goal_tree.parent[n as usize]).filter(|&up| up != NO_PARENT)
+            })
+            .map(|n| goal_tree.position(n))
+            .collect()
+        } else {
+            goal_tree
+                .nodes(gt)
+                .iter()
+                .map(|&n| goal_tree.position(n))
+                .collect()
+        };
+        guide_nodes = means.len();
         let gmm = Gmm::new(means, sigma);
         while goal.is_none() && search.next_iteration() {
             if search.approach_turn() {
@@ -146,6 +171,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             if met { switched_at as f64 } else { -1.0 },
         ),
         ("goal_tree_nodes", goal_tree.nodes(gt).len() as f64),
+        ("guide_nodes", guide_nodes as f64),
         ("rooted_nodes", start.len() as f64),
     ];
     search.finish(&start, goal, || {
