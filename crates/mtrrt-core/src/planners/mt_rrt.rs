@@ -63,7 +63,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ParamSpec::whole(
             "stall_after",
             "follow guidance: guided Extends in a row that cover no node before the tree is dropped",
-            100,
+            50,
             1,
             1 << 32,
         ),
