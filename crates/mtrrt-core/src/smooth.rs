@@ -154,6 +154,8 @@ struct Pursuit<'a, P, V> {
     candidates: Vec<(f64, State)>,
     braking: Vec<State>,
     checks: u64,
+    /// The robot can stand still (else it never brakes to rest and is not filtered).
+    stoppable: bool,
     deadline: Instant,
 }
 
@@ -193,13 +195,14 @@ impl<P: Propagator, V: Validity> Pursuit<'_, P, V> {
     /// The step is free and its end can still brake to rest.
     fn admissible(&mut self, from: &State, to: &State) -> bool {
         self.valid.arc_free(from, to, self.model.dt())
-            && can_stop(
-                self.model,
-                self.valid,
-                to,
-                &mut self.braking,
-                &mut self.checks,
-            )
+            && (!self.stoppable
+                || can_stop(
+                    self.model,
+                    self.valid,
+                    to,
+                    &mut self.braking,
+                    &mut self.checks,
+                ))
     }
 
     /// The states after `from` of a pursuit of `reference` that reaches the goal in less
@@ -296,6 +299,11 @@ pub fn shortcut<P: Propagator, V: Validity>(
         candidates: Vec::new(),
         braking: Vec::new(),
         checks: 0,
+        stoppable: model.can_stop(&State {
+            v: 0.0,
+            omega: 0.0,
+            ..best[0]
+        }),
         deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
     };
     let mut taut: Option<Vec<[f64; 2]>> = None; // pulled from best[0], until best changes
@@ -346,11 +354,22 @@ mod tests {
 
     #[test]
     fn a_wiggly_path_gets_shorter_and_stays_one_step_a_state() {
+        smooths_a_wiggle(BUNDLED_LIMITS);
+    }
+
+    #[test]
+    fn a_robot_that_never_stops_is_smoothed_too() {
+        // v_min > 0: no braking to rest exists, so none may be asked of the pursuit.
+        smooths_a_wiggle(crate::robot::Limits {
+            v_min: 2.0,
+            ..BUNDLED_LIMITS
+        });
+    }
+
+    fn smooths_a_wiggle(limits: crate::robot::Limits) {
         let world = World::new([0.0, 0.0, 400.0, 300.0], None, &Shapes::default()).unwrap();
-        let robot = Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap();
-        let model = Unicycle {
-            limits: BUNDLED_LIMITS,
-        };
+        let robot = Robot::new(Footprint::Disk { radius: 4.0 }, limits).unwrap();
+        let model = Unicycle { limits };
         let valid = WorldValidity {
             world: &world,
             robot: &robot,
