@@ -10,6 +10,7 @@
 //! another manoeuvre, a state it accepts never has to collide.
 
 use crate::model::Propagator;
+use crate::problem::GoalRegion;
 use crate::robot::State;
 use crate::validity::Validity;
 
@@ -98,6 +99,32 @@ pub fn can_stop<P: Propagator, V: Validity>(
         || TURN_TARGETS
             .iter()
             .any(|&w| brake(model, valid, s, w, Check::Poses, scratch, checks))
+}
+
+/// When braking `s` to rest passes through `goal` (position, heading, speed, turn
+/// rate), the number of braking states up to the first in it; `out` holds the states.
+/// Only tried within the stopping distance plus the goal radius; every step's arc is
+/// checked, and a braking that collides later still counts if its free prefix arrives.
+pub fn braking_into<P: Propagator, V: Validity>(
+    model: &P,
+    valid: &V,
+    goal: &GoalRegion,
+    s: &State,
+    out: &mut Vec<State>,
+    checks: &mut u64,
+) -> Option<usize> {
+    let within = model.stopping_distance(s) + goal.radius;
+    if !within.is_finite() {
+        return None; // never comes to rest
+    }
+    let (dx, dy) = (s.x - goal.centre[0], s.y - goal.centre[1]);
+    if dx * dx + dy * dy > within * within {
+        return None;
+    }
+    TURN_TARGETS.iter().find_map(|&w| {
+        brake(model, valid, s, w, Check::Arcs, out, checks);
+        out.iter().position(|x| goal.contains(x)).map(|k| k + 1)
+    })
 }
 
 #[cfg(test)]

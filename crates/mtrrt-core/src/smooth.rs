@@ -10,9 +10,10 @@
 //! Every state of the result is reached from the one before by one control step of
 //! the model, so every limit (speeds, accelerations) holds as it does for planned
 //! paths, and every arc is checked by the same validity check. The goal's heading,
-//! speed and turn-rate tolerances are honoured: the pursuit must end inside the region.
+//! speed and turn-rate tolerances are honoured: the pursuit must end inside the region,
+//! which a goal at rest it reaches by braking into it (`braking::braking_into`).
 
-use crate::braking::can_stop;
+use crate::braking::{braking_into, can_stop};
 use crate::controls::GridControls;
 use crate::extend::{cheapest, ranked, CostWeights};
 use crate::model::Propagator;
@@ -258,6 +259,24 @@ impl<P: Propagator, V: Validity> Pursuit<'_, P, V> {
             if self.goal.contains(&next) {
                 return Some(tail);
             }
+            // A goal at rest is reached by braking into it, as the planners do.
+            if self.stoppable {
+                let (model, valid, goal) = (self.model, self.valid, self.goal);
+                if let Some(k) = braking_into(
+                    model,
+                    valid,
+                    goal,
+                    &next,
+                    &mut self.braking,
+                    &mut self.checks,
+                ) {
+                    let braked: f64 = self.braking[..k].iter().map(|s| s.v.abs() * dt).sum();
+                    if travelled + braked < budget - 1e-9 {
+                        tail.extend_from_slice(&self.braking[..k]);
+                        return Some(tail);
+                    }
+                }
+            }
         }
         None
     }
@@ -366,7 +385,22 @@ mod tests {
         });
     }
 
+    #[test]
+    fn a_goal_at_rest_is_reached_by_braking_into_it() {
+        // Slow braking (12 px/s in 6 steps): a pursuit reaching the goal at speed overshoots.
+        let limits = crate::robot::Limits {
+            a_v: 4.0,
+            ..BUNDLED_LIMITS
+        };
+        smooths_a_wiggle_into(limits, Some(0.5));
+    }
+
     fn smooths_a_wiggle(limits: crate::robot::Limits) {
+        smooths_a_wiggle_into(limits, None);
+    }
+
+    /// A zig-zag path, braked to rest at its end when the goal asks for a `speed` at most.
+    fn smooths_a_wiggle_into(limits: crate::robot::Limits, speed: Option<f64>) {
         let world = World::new([0.0, 0.0, 400.0, 300.0], None, &Shapes::default()).unwrap();
         let robot = Robot::new(Footprint::Disk { radius: 4.0 }, limits).unwrap();
         let model = Unicycle { limits };
@@ -383,14 +417,26 @@ mod tests {
             } else {
                 -0.7
             };
-            let v = (last.v + 10.0).min(12.0);
-            let omega = omega.clamp(last.omega - 1.5, last.omega + 1.5);
+            let v = (last.v + limits.a_v * limits.dt).min(12.0);
+            let dw = limits.a_omega * limits.dt;
+            let omega = omega.clamp(last.omega - dw, last.omega + dw);
             path.push(model.propagate(&last, v, omega));
         }
+        while speed.is_some() && path.last().unwrap().v > 0.0 {
+            let last = *path.last().unwrap();
+            let v = (last.v - limits.a_v * limits.dt).max(0.0);
+            path.push(model.propagate(&last, v, 0.0));
+        }
         let end = *path.last().unwrap();
-        let goal = GoalRegion::disk([end.x, end.y], 10.0);
+        let goal = GoalRegion {
+            speed,
+            ..GoalRegion::disk([end.x, end.y], 10.0)
+        };
+        assert!(goal.contains(&end));
         let out = shortcut(&model, &valid, &goal, &path, &SmoothOptions::default());
-        assert!(length(&out, 0.5) < 0.9 * length(&path, 0.5));
+        // The wiggle is 9 % longer than the straight line; stopping in the goal leaves less.
+        let bound = if speed.is_some() { 0.95 } else { 0.9 };
+        assert!(length(&out, 0.5) < bound * length(&path, 0.5));
         assert_eq!(out[0], path[0]);
         assert!(goal.contains(out.last().unwrap()));
         for w in out.windows(2) {

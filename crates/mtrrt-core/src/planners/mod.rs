@@ -5,7 +5,7 @@
 //! `Search` carries what every loop shares: budgets, the seeded RNG, counters, the
 //! model, the validity check and the control-grid Extend.
 
-use crate::braking::{brake, can_stop, Check, TURN_TARGETS};
+use crate::braking::{braking_into, can_stop};
 use crate::close::CloseSamples;
 use crate::controls::{GridControls, RandomControls};
 use crate::error::{Error, Result};
@@ -640,38 +640,17 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// With `brake_to_goal`: when braking `s` to rest passes through the goal region,
     /// the number of braking states up to the first in it (left in `self.braking`).
     fn braking_into_goal(&mut self, s: &State) -> Option<usize> {
-        let goal = self.problem.goal;
         if !self.brake_to_goal {
             return None;
         }
-        let within = self.model.stopping_distance(s) + goal.radius;
-        if !within.is_finite() {
-            return None; // never comes to rest
-        }
-        let (dx, dy) = (s.x - goal.centre[0], s.y - goal.centre[1]);
-        if dx * dx + dy * dy > within * within {
-            return None;
-        }
-        let mut out = std::mem::take(&mut self.braking);
-        let mut hit = None;
-        for &w in &TURN_TARGETS {
-            // A braking that collides later still reaches the goal if its free prefix does.
-            brake(
-                &self.model,
-                &self.valid,
-                s,
-                w,
-                Check::Arcs,
-                &mut out,
-                &mut self.stats.collision_checks,
-            );
-            if let Some(k) = out.iter().position(|x| goal.contains(x)) {
-                hit = Some(k + 1);
-                break;
-            }
-        }
-        self.braking = out;
-        hit
+        braking_into(
+            &self.model,
+            &self.valid,
+            &self.problem.goal,
+            s,
+            &mut self.braking,
+            &mut self.stats.collision_checks,
+        )
     }
 
     /// True when the node budget leaves room for one more node (a root's included).
