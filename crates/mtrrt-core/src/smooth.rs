@@ -338,19 +338,20 @@ pub fn shortcut<P: Propagator, V: Validity>(
         };
         let (use_taut, steps) = SCHEDULE[attempt % SCHEDULE.len()];
         let lookahead = reach * steps;
-        let reference: Vec<[f64; 2]> = if use_taut {
-            let deadline = pursuit.deadline;
-            let pulled_now = match (i, &taut) {
-                (0, Some(t)) => Some(t.clone()),
-                _ => pulled(valid, &best[i..], 0.5 * reach, reach, deadline),
-            };
-            let Some(r) = pulled_now else { break };
-            if i == 0 {
-                taut = Some(r.clone());
-            }
-            r
-        } else {
+        let deadline = pursuit.deadline;
+        let reference: Vec<[f64; 2]> = if !use_taut {
             best[i..].iter().map(State::position).collect()
+        } else if i == 0 {
+            if taut.is_none() {
+                taut = pulled(valid, &best, 0.5 * reach, reach, deadline);
+            }
+            let Some(t) = &taut else { break };
+            t.clone()
+        } else {
+            let Some(r) = pulled(valid, &best[i..], 0.5 * reach, reach, deadline) else {
+                break;
+            };
+            r
         };
         let old = length(&best[i..], dt);
         let max_steps = 2 * (best.len() - i) + 10;

@@ -3,8 +3,8 @@
 //!
 //! Each iteration either handles one pending contact (Connect-Trees stage) or
 //! draws one uniform sample (Connect-Nodes stage):
-//! - within `join_radius` (lambda in the paper) of the rooted tree: Extend the rooted
-//!   tree toward it;
+//! - within lambda of the rooted tree, or (with `contact = sight`) in sight of its
+//!   nearest node within `join_radius`: Extend the rooted tree toward it;
 //! - else within lambda of a heuristic tree: add it to the nearest one if the
 //!   straight edge is free;
 //! - else: plant a new heuristic tree there (if the footprint fits).
