@@ -875,6 +875,9 @@ impl World {
     /// (Disks and rectangles look the same both ways; other polygons are checked twice.)
     pub fn segment_free(&self, robot: &Robot, a: [f64; 2], b: [f64; 2]) -> bool {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        if self.crosses_wall(robot.inscribed_radius(), a, b) {
+            return false;
+        }
         let s = State::new(a[0], a[1], dy.atan2(dx), 0.0, 0.0);
         if !self.motion_free(robot, &s, dx.hypot(dy), 0.0, 1.0) {
             return false;
@@ -884,6 +887,35 @@ impl World {
             return self.motion_free(robot, &back, dx.hypot(dy), 0.0, 1.0);
         }
         true
+    }
+
+    /// True when the disk of radius `r` touches an obstacle at one of a few points of the
+    /// segment a–b, visited midpoint first. Points 2r apart find every wall the disk's
+    /// centre crosses, so on a map of walls a blocked segment shows it after a handful of
+    /// point lookups, where the sweep would trace up to the wall first. False says nothing:
+    /// the sweep decides. The footprint holds its inscribed disk, so true is exact.
+    fn crosses_wall(&self, r: f64, a: [f64; 2], b: [f64; 2]) -> bool {
+        const MAX_POINTS: usize = 32;
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        if r <= 0.0 || len <= 2.0 * r {
+            return false;
+        }
+        // Intervals: a power of two, so that each level halves the previous one's.
+        let n = ((len / (2.0 * r)).ceil() as usize)
+            .next_power_of_two()
+            .min(MAX_POINTS);
+        let mut step = n / 2;
+        while step >= 1 {
+            for i in (step..n).step_by(2 * step) {
+                let t = i as f64 / n as f64;
+                let (x, y) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+                if self.field.lower_bound(x, y) < r && self.point_distance(x, y) < r {
+                    return true;
+                }
+            }
+            step /= 2;
+        }
+        false
     }
 }
 
@@ -1156,6 +1188,71 @@ mod tests {
         // y = x + 0.5 passes at 0.35 > 0.2: free.
         let s2 = State::new(3.0, 3.5, std::f64::consts::FRAC_PI_4, 0.0, 0.0);
         assert!(w.motion_free(&r, &s2, len, 0.0, 1.0));
+    }
+
+    #[test]
+    fn segment_pre_check_never_changes_the_answer() {
+        // A 40 x 40 raster with one-pixel walls every 8 columns, each with a gap: thin
+        // walls are what a coarse point test could step over.
+        let mut cells = vec![false; 1600];
+        for row in 0..40 {
+            for col in (6..40).step_by(8) {
+                if row / 4 != col / 8 + 2 {
+                    cells[row * 40 + col] = true;
+                }
+            }
+        }
+        let raster = Raster {
+            cells: &cells,
+            rows: 40,
+            cols: 40,
+            resolution: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let w = World::new([0.0, 0.0, 40.0, 40.0], Some(&raster), &Shapes::default()).unwrap();
+        let rect = Robot::new(
+            Footprint::Rectangle {
+                length: 1.6,
+                width: 0.7,
+            },
+            BUNDLED_LIMITS,
+        )
+        .unwrap();
+        let (mut blocked, mut free, mut by_points) = (0, 0, 0);
+        for robot in [disk(0.45), rect] {
+            for k in 0..2000u32 {
+                // A deterministic spread of segments of every length and direction.
+                let h = |i: u32| {
+                    f64::from((k.wrapping_mul(2654435761).rotate_left(i)) % 3800) / 100.0 + 1.0
+                };
+                let (a, b) = ([h(0), h(7)], [h(13), h(21)]);
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let s = State::new(a[0], a[1], dy.atan2(dx), 0.0, 0.0);
+                if !w.pose_free(&robot, &s) {
+                    continue;
+                }
+                let swept = w.motion_free(&robot, &s, dx.hypot(dy), 0.0, 1.0);
+                assert_eq!(w.segment_free(&robot, a, b), swept, "{a:?} -> {b:?}");
+                if w.crosses_wall(robot.inscribed_radius(), a, b) {
+                    assert!(!swept, "pre-check blocked a free segment {a:?} -> {b:?}");
+                    by_points += 1;
+                }
+                if swept {
+                    free += 1
+                } else {
+                    blocked += 1
+                }
+            }
+        }
+        // Both answers occur, and the point test settles most blocked segments.
+        assert!(
+            free > 100 && blocked > 100,
+            "{free} free, {blocked} blocked"
+        );
+        assert!(
+            by_points * 2 > blocked,
+            "{by_points} of {blocked} by points"
+        );
     }
 
     #[test]

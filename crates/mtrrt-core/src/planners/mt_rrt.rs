@@ -124,6 +124,8 @@ struct Counts {
     covered: u64,
     invalid_heuristic: u64,
     blocked_contacts: u64,
+    sight_joins_tried: u64,
+    sight_joins: u64,
 }
 
 struct Run<'s, 'a, P, V> {
@@ -194,6 +196,8 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         ("guided_nodes_covered", c.covered as f64),
         ("invalid_heuristic_connections", c.invalid_heuristic as f64),
         ("blocked_contacts", c.blocked_contacts as f64),
+        ("sight_joins_tried", c.sight_joins_tried as f64),
+        ("sight_joins", c.sight_joins as f64),
         ("rooted_nodes", root.len() as f64),
     ];
     search.finish(&root, goal, || {
@@ -244,34 +248,31 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             for _ in 0..32 {
                 let p = sampling::uniform(&mut self.search.rng, bounds);
                 if self.search.position_free(p, 0.0) {
-                    self.plant(p);
+                    let root_near = self.root.nearest(p);
+                    self.plant(p, root_near);
                     break;
                 }
             }
         }
     }
 
-    fn plant(&mut self, p: [f64; 2]) {
+    /// Plants a heuristic tree at `p`; `root_near` is the rooted tree's nearest node to
+    /// it and its distance.
+    fn plant(&mut self, p: [f64; 2], root_near: (u32, f64)) {
         let (_, n) = self.forest.new_tree(p, self.search.stats.iterations);
         self.counts.created += 1;
         self.search.stats.nodes += 1;
-        self.detect_from_heuristic(n);
+        self.detect_from_heuristic(n, root_near);
     }
 
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
-        let (near, d_root) = self.root.nearest(x);
+        let (root_near, d_root) = self.root.nearest(x);
         // Within lambda a sample always extends the rooted tree (the paper); beyond it, up
         // to `join_radius`, only in sight of its nearest node (with `contact = sight`), so a
         // long Extend is not spent against a wall.
-        if d_root < self.lambda
-            || (d_root < self.join
-                && (!self.sight
-                    || self
-                        .search
-                        .segment_free(self.root.state(near).position(), x)))
-        {
-            return self.extend_root(near, x);
+        if d_root < self.lambda || (d_root < self.join && self.joins_in_sight(root_near, x)) {
+            return self.extend_root(root_near, x);
         }
         match self.forest.nearest(x) {
             // Dense heuristic trees add nothing but cost: every new node's contact query
@@ -286,7 +287,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                         .forest
                         .add_node(tree, near, x, self.search.stats.iterations);
                     self.search.stats.nodes += 1;
-                    self.detect_from_heuristic(n);
+                    self.detect_from_heuristic(n, (root_near, d_root));
                 } else {
                     self.search.invalid(from, x);
                     self.counts.invalid_heuristic += 1;
@@ -294,11 +295,23 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
             _ => {
                 if self.search.has_node_room() && self.search.position_free(x, 0.0) {
-                    self.plant(x);
+                    self.plant(x, (root_near, d_root));
                 }
             }
         }
         None
+    }
+
+    /// True when a sample beyond lambda may extend the rooted tree from `near`: always
+    /// with `contact = distance`, else when the segment between them is free.
+    fn joins_in_sight(&mut self, near: u32, x: [f64; 2]) -> bool {
+        if !self.sight {
+            return true;
+        }
+        self.counts.sight_joins_tried += 1;
+        let free = self.search.segment_free(self.root.state(near).position(), x);
+        self.counts.sight_joins += u64::from(free);
+        free
     }
 
     /// True when a contact between points a and b counts (line of sight if asked).
@@ -340,10 +353,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         None
     }
 
-    /// C_Tree for a new heuristic-tree node: against the rooted tree and the other heuristic trees.
-    fn detect_from_heuristic(&mut self, n: u32) {
+    /// C_Tree for a new heuristic-tree node: against the rooted tree and the other heuristic
+    /// trees. `(r, d)`: the rooted tree's nearest node to it and its distance, which the
+    /// caller has already looked up (the rooted tree has not grown since).
+    fn detect_from_heuristic(&mut self, n: u32, (r, d): (u32, f64)) {
         let p = self.forest.position(n);
-        let (r, d) = self.root.nearest(p);
         if d < self.lambda && self.in_contact(self.root.state(r).position(), p) {
             self.contacts.push_back(Contact::Rooted { info_node: n });
             return;
