@@ -4,7 +4,10 @@
 //! Each iteration either handles one pending contact (Connect-Trees stage) or
 //! draws one uniform sample (Connect-Nodes stage):
 //! - within lambda of the rooted tree, or (with `contact = sight`) in sight of its
-//!   nearest node within `join_radius`: Extend the rooted tree toward it;
+//!   nearest node within `join_radius`: Extend the rooted tree toward it. A coarse
+//!   grid of the cells holding rooted nodes rules out "within lambda" for most samples
+//!   without a nearest query; the sight join beyond lambda is tried on a share of
+//!   the samples that follows its success rate;
 //! - else within lambda of a heuristic tree: add it to the nearest one if the
 //!   straight edge is free;
 //! - else: plant a new heuristic tree there (if the footprint fits).
@@ -21,15 +24,17 @@
 //!   tree is deleted;
 //! - `guidance = follow`: samples are drawn around the heuristic tree's nodes in
 //!   breadth-first order from the contact, each until the rooted tree covers it
-//!   (comes within one step of it); the tree is deleted once all are covered or after
-//!   `stall_after` guided Extends in a row cover nothing.
+//!   (comes within one step of it), from the nearest rooted node and from an anchor
+//!   that followed the heuristic edge in turn; a node that takes `stall_after` guided
+//!   Extends in a row is skipped with the branch beyond it, and the tree is deleted
+//!   once the walk ends.
 
 use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
 use crate::sampling::{self, Gmm};
-use crate::tree::{Forest, KinoTree, NO_PARENT};
+use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
 use rustc_hash::FxHashSet;
@@ -62,7 +67,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::whole(
             "stall_after",
-            "follow guidance: guided Extends in a row that cover no node before the tree is dropped",
+            "follow guidance: guided Extends toward one heuristic node before it is skipped, with the branch beyond it",
             50,
             1,
             1 << 32,
@@ -106,11 +111,21 @@ pub static INFO: PlannerInfo = PlannerInfo {
     solve: |s| solve(s),
 };
 
+/// How guided Extends toward one heuristic node ended.
+enum Reach {
+    /// This new rooted node covers it.
+    Covered(u32),
+    /// This new rooted node is in the goal.
+    Goal(u32),
+    /// A budget ended, or `stall_after` Extends in a row covered nothing.
+    Stalled,
+}
+
 /// A contact found by the incremental C_Tree.
 #[derive(Debug, Clone, Copy)]
 enum Contact {
-    /// The rooted tree came within lambda of this heuristic-tree node.
-    Rooted { info_node: u32 },
+    /// The rooted tree's node `rooted` came within lambda of this heuristic-tree node.
+    Rooted { info_node: u32, rooted: u32 },
     /// Two nodes of different heuristic trees came within lambda.
     Heuristic { a: u32, b: u32 },
 }
@@ -137,6 +152,16 @@ struct Run<'s, 'a, P, V> {
     lambda: f64,
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
+    /// Samples this close to the rooted tree extend it whatever lies between: lambda, or
+    /// with `contact = distance` the larger of lambda and `join`.
+    local: f64,
+    /// Cells of at least `local` that hold a rooted node, up to node `marked`.
+    near_root: CoarseGrid,
+    marked: usize,
+    /// Recent success rate of sight joins, and the accrued share of far samples owed
+    /// one (see `sight_join_pays`).
+    join_rate: f64,
+    join_credit: f64,
     spacing: f64,
     sight: bool,
     follow: bool,
@@ -161,6 +186,8 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         _ => 0.5 * search.model.max_speed() * search.model.dt(),
     };
     let follow = p.text("guidance") == "follow";
+    let local = if sight { lambda } else { lambda.max(join) };
+    let near_root = CoarseGrid::new(search.problem.world.bounds(), local);
     let mut run = Run {
         root: KinoTree::new(search.problem.start),
         search: &mut search,
@@ -169,6 +196,11 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         counts: Counts::default(),
         lambda,
         join,
+        local,
+        near_root,
+        marked: 0,
+        join_rate: 1.0,
+        join_credit: 0.0,
         spacing,
         sight,
         follow,
@@ -248,7 +280,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             for _ in 0..32 {
                 let p = sampling::uniform(&mut self.search.rng, bounds);
                 if self.search.position_free(p, 0.0) {
-                    let root_near = self.root.nearest(p);
+                    let root_near = self.nearest_rooted_if_near(p);
                     self.plant(p, root_near);
                     break;
                 }
@@ -257,8 +289,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     }
 
     /// Plants a heuristic tree at `p`; `root_near` is the rooted tree's nearest node to
-    /// it and its distance.
-    fn plant(&mut self, p: [f64; 2], root_near: (u32, f64)) {
+    /// it and its distance if one is within lambda.
+    fn plant(&mut self, p: [f64; 2], root_near: Option<(u32, f64)>) {
         let (_, n) = self.forest.new_tree(p, self.search.stats.iterations);
         self.counts.created += 1;
         self.search.stats.nodes += 1;
@@ -267,13 +299,28 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
 
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
-        let (root_near, d_root) = self.root.nearest(x);
-        // Within lambda a sample always extends the rooted tree (the paper); beyond it, up
-        // to `join_radius`, only in sight of its nearest node (with `contact = sight`), so a
-        // long Extend is not spent against a wall.
-        if d_root < self.lambda || (d_root < self.join && self.joins_in_sight(root_near, x)) {
-            return self.extend_root(root_near, x);
+        // Within lambda a sample always extends the rooted tree (the paper), and with
+        // `contact = distance` within `join_radius`.
+        let nearest = self.nearest_rooted_if_near(x);
+        if let Some((near, d)) = nearest {
+            if d < self.local {
+                return self.extend_root(near, x);
+            }
         }
+        // Beyond it, up to `join_radius`, only in sight of its nearest node (with
+        // `contact = sight`), so that a long Extend is not spent against a wall.
+        if self.sight && self.join > self.lambda {
+            let nearest = match nearest {
+                Some(n) => Some(n),
+                None => self.sight_join_pays().then(|| self.root.nearest(x)),
+            };
+            if let Some((near, d)) = nearest {
+                if d < self.join && self.joins_in_sight(near, x) {
+                    return self.extend_root(near, x);
+                }
+            }
+        }
+        let root_near = nearest.filter(|&(_, d)| d < self.lambda);
         match self.forest.nearest(x) {
             // Dense heuristic trees add nothing but cost: every new node's contact query
             // scans all nodes within lambda.
@@ -287,7 +334,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                         .forest
                         .add_node(tree, near, x, self.search.stats.iterations);
                     self.search.stats.nodes += 1;
-                    self.detect_from_heuristic(n, (root_near, d_root));
+                    self.detect_from_heuristic(n, root_near);
                 } else {
                     self.search.invalid(from, x);
                     self.counts.invalid_heuristic += 1;
@@ -295,22 +342,47 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
             _ => {
                 if self.search.has_node_room() && self.search.position_free(x, 0.0) {
-                    self.plant(x, (root_near, d_root));
+                    self.plant(x, root_near);
                 }
             }
         }
         None
     }
 
-    /// True when a sample beyond lambda may extend the rooted tree from `near`: always
-    /// with `contact = distance`, else when the segment between them is free.
-    fn joins_in_sight(&mut self, near: u32, x: [f64; 2]) -> bool {
-        if !self.sight {
+    /// The rooted tree's nearest node to `p` and its distance, or None when no node is
+    /// within `local` of it. Most samples are that far, and the coarse grid says so at a
+    /// fraction of a nearest query's cost.
+    fn nearest_rooted_if_near(&mut self, p: [f64; 2]) -> Option<(u32, f64)> {
+        for k in self.marked..self.root.len() {
+            self.near_root.mark(self.root.state(k as u32).position());
+        }
+        self.marked = self.root.len();
+        self.near_root
+            .any_near(p)
+            .then(|| self.root.nearest(p))
+    }
+
+    /// Whether to try a sight join for a sample beyond lambda that the coarse grid placed
+    /// far from the rooted tree. Each try costs a full nearest query and a segment check;
+    /// in the open many succeed, on a maze almost none (2 in 10^5 on maze-long). So a
+    /// share of such samples gets one: 8x the recent success rate (a moving average over
+    /// about 64 tries, from 1), at least 1/32, spread evenly (no random draw, so that
+    /// the rest of the search is not reshuffled).
+    fn sight_join_pays(&mut self) -> bool {
+        self.join_credit += (8.0 * self.join_rate).clamp(1.0 / 32.0, 1.0);
+        if self.join_credit >= 1.0 {
+            self.join_credit -= 1.0;
             return true;
         }
+        false
+    }
+
+    /// True when the segment from the rooted node `near` to `x` is free.
+    fn joins_in_sight(&mut self, near: u32, x: [f64; 2]) -> bool {
         self.counts.sight_joins_tried += 1;
         let free = self.search.segment_free(self.root.state(near).position(), x);
         self.counts.sight_joins += u64::from(free);
+        self.join_rate += (f64::from(u8::from(free)) - self.join_rate) / 64.0;
         free
     }
 
@@ -347,20 +419,29 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         for (m, _) in found {
             if self.in_contact(p, self.forest.position(m)) {
-                self.contacts.push_back(Contact::Rooted { info_node: m });
+                self.contacts.push_back(Contact::Rooted {
+                    info_node: m,
+                    rooted: n,
+                });
             }
         }
         None
     }
 
     /// C_Tree for a new heuristic-tree node: against the rooted tree and the other heuristic
-    /// trees. `(r, d)`: the rooted tree's nearest node to it and its distance, which the
-    /// caller has already looked up (the rooted tree has not grown since).
-    fn detect_from_heuristic(&mut self, n: u32, (r, d): (u32, f64)) {
+    /// trees. `root_near`: the rooted tree's nearest node to it and its distance if one is
+    /// within lambda, which the caller has already looked up (the rooted tree has not grown
+    /// since).
+    fn detect_from_heuristic(&mut self, n: u32, root_near: Option<(u32, f64)>) {
         let p = self.forest.position(n);
-        if d < self.lambda && self.in_contact(self.root.state(r).position(), p) {
-            self.contacts.push_back(Contact::Rooted { info_node: n });
-            return;
+        if let Some((r, d)) = root_near {
+            if d < self.lambda && self.in_contact(self.root.state(r).position(), p) {
+                self.contacts.push_back(Contact::Rooted {
+                    info_node: n,
+                    rooted: r,
+                });
+                return;
+            }
         }
         let own = self.forest.tree_of[n as usize];
         // The nearest node of each other tree within lambda.
@@ -389,13 +470,13 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Connect-Trees stage (Alg. 4 lines 14–27).
     fn connect_trees(&mut self, c: Contact) -> Option<u32> {
         match c {
-            Contact::Rooted { info_node } => {
+            Contact::Rooted { info_node, rooted } => {
                 let tree = self.forest.tree_of[info_node as usize];
                 if !self.forest.is_alive(tree) {
                     return None;
                 }
                 let goal = if self.follow {
-                    self.follow_tree(info_node)
+                    self.follow_tree(info_node, rooted)
                 } else {
                     self.gmm_guidance(tree, info_node)
                 };
@@ -449,49 +530,94 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Follows the heuristic tree from the contact, node by node in breadth-first
     /// order (a walk that visits only as far as the rooted tree gets), until every node
     /// is covered or the rooted tree stalls.
-    fn follow_tree(&mut self, contact: u32) -> Option<u32> {
+    ///
+    /// Extends toward a node alternate between two starts. The first is the rooted
+    /// tree's nearest node, as in the paper's Extend; on a map of walls it often lies
+    /// behind one. The second is an anchor: the node that covered the target's parent
+    /// (the contact's rooted node for the first target), moved to each new node that
+    /// gets nearer. The heuristic edge from the parent is free, so the anchor is on the
+    /// right side of the walls. A node that stalls is skipped, with the branch beyond
+    /// it; the walk goes on with the rest (the paper deletes the tree after a fixed
+    /// budget, and a first stall used to end the walk).
+    fn follow_tree(&mut self, contact: u32, rooted: u32) -> Option<u32> {
         let cover = self.search.model.max_speed() * self.search.model.dt();
         let sigma = gmm_sigma(self.search.params, &self.search.model);
         let stall_after = self.search.params.whole("stall_after");
         let mut stalled = 0;
         let mut seen: FxHashSet<u32> = FxHashSet::default();
-        let mut queue = VecDeque::from([contact]);
+        let mut queue = VecDeque::from([(contact, rooted)]);
         seen.insert(contact);
-        while let Some(target) = queue.pop_front() {
-            for m in self.forest.neighbours(target) {
-                if seen.insert(m) {
-                    queue.push_back(m);
-                }
-            }
+        while let Some((target, anchor)) = queue.pop_front() {
             let t = self.forest.position(target);
-            if self.root.nearest(t).1 <= cover {
+            let (nearest, d) = self.root.nearest(t);
+            let covering = if d <= cover {
                 self.counts.covered += 1;
-                continue;
-            }
-            loop {
-                if stalled >= stall_after || !self.search.next_iteration() {
-                    return None;
-                }
-                self.counts.guided += 1;
-                let g = Gmm::new(vec![t], sigma);
-                let x = g.sample(&mut self.search.rng);
-                let (near, _) = self.root.nearest(x);
-                let before = self.root.len();
-                if let Some(goal) = self.extend_root(near, x) {
-                    return Some(goal);
-                }
-                if self.root.len() > before {
-                    let q = self.root.state((self.root.len() - 1) as u32).position();
-                    if (q[0] - t[0]).hypot(q[1] - t[1]) <= cover {
-                        self.counts.covered += 1;
+                nearest
+            } else {
+                match self.reach_target(t, anchor, cover, sigma, stall_after, &mut stalled) {
+                    Reach::Covered(n) => n,
+                    Reach::Goal(goal) => return Some(goal),
+                    Reach::Stalled if !self.search.within_budget() => return None,
+                    Reach::Stalled => {
                         stalled = 0;
-                        break;
+                        continue;
                     }
                 }
-                stalled += 1;
+            };
+            for m in self.forest.neighbours(target) {
+                if seen.insert(m) {
+                    queue.push_back((m, covering));
+                }
             }
         }
         None
+    }
+
+    /// Guided Extends toward heuristic node position `t` until a new rooted node lands
+    /// within `cover` of it, alternating between the rooted tree's nearest node to the
+    /// sample and the `anchor` (moved to each new node that gets nearer `t`).
+    fn reach_target(
+        &mut self,
+        t: [f64; 2],
+        mut anchor: u32,
+        cover: f64,
+        sigma: [f64; 2],
+        stall_after: u64,
+        stalled: &mut u64,
+    ) -> Reach {
+        let dist = |p: [f64; 2]| (p[0] - t[0]).hypot(p[1] - t[1]);
+        let mut anchor_d = dist(self.root.state(anchor).position());
+        let mut from_anchor = false;
+        loop {
+            if *stalled >= stall_after || !self.search.next_iteration() {
+                return Reach::Stalled;
+            }
+            self.counts.guided += 1;
+            let x = Gmm::new(vec![t], sigma).sample(&mut self.search.rng);
+            let near = if from_anchor {
+                anchor
+            } else {
+                self.root.nearest(x).0
+            };
+            let before = self.root.len();
+            if let Some(goal) = self.extend_root(near, x) {
+                return Reach::Goal(goal);
+            }
+            if self.root.len() > before {
+                let q = (self.root.len() - 1) as u32;
+                let d = dist(self.root.state(q).position());
+                if d <= cover {
+                    self.counts.covered += 1;
+                    *stalled = 0;
+                    return Reach::Covered(q);
+                }
+                if from_anchor && d < anchor_d {
+                    (anchor, anchor_d) = (q, d);
+                }
+            }
+            from_anchor = !from_anchor;
+            *stalled += 1;
+        }
     }
 
     /// HeuristicState's distribution: kappa nodes of `tree` as equal-weight components.
