@@ -525,12 +525,18 @@ mod tests {
         for _ in 0..20_000 {
             let q = [rng.random_range(-8.0..103.0), rng.random_range(-3.0..58.0)];
             let within = points.iter().any(|p| (p[0] - q[0]).hypot(p[1] - q[1]) <= r);
-            assert!(grid.any_near(q) || !within, "missed a point within {r} of {q:?}");
+            assert!(
+                grid.any_near(q) || !within,
+                "missed a point within {r} of {q:?}"
+            );
             near += usize::from(within);
             ruled_out += usize::from(!grid.any_near(q));
         }
         // Both cases occur, and the grid rules out most queries with nothing near.
-        assert!(near > 500 && ruled_out > 5_000, "{near} near, {ruled_out} ruled out");
+        assert!(
+            near > 500 && ruled_out > 5_000,
+            "{near} near, {ruled_out} ruled out"
+        );
     }
 
     #[test]

@@ -11,8 +11,11 @@
 //! are recorded. BestNear uses (x, y); witnesses live in a state metric that also
 //! weighs heading and speed (one step's reach per radian, and per the speed range), so
 //! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
+//! Beyond the paper, `approach_bias` of the iterations (once the tree is within 20
+//! steps of the goal) propagate from one of the states closest to the goal instead of
+//! BestNear's; 0 is the paper's SST.
 
-use super::{PlannerInfo, Search, BUDGETS, STOPPING, MAX_STEPS};
+use super::{PlannerInfo, Search, BUDGETS, MAX_STEPS, STOPPING};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -51,6 +54,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
             1e12,
         ),
         MAX_STEPS,
+        ParamSpec::real(
+            "approach_bias",
+            "probability that an iteration makes its random motion from one of the 30 states closest to the goal, once one is within 20 steps of it (OMPL's CloseSamples; SST paper: 0)",
+            0.4,
+            0.0,
+            1.0,
+        ),
     ],
     anytime: true,
     solve: |s| solve(s),
@@ -89,15 +99,25 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut motion: Vec<State> = Vec::new();
     let mut pruned = 0u64;
     while search.next_iteration() {
-        let x = search.sample();
-        // BestNear.
-        let mut near = None;
-        tree.index().for_each_within(x, selection, |n, _| {
-            if near.is_none_or(|m: u32| cost[n as usize] < cost[m as usize]) {
-                near = Some(n);
-            }
+        // With `approach_bias`, some iterations propagate from one of the states closest
+        // to the goal instead (as KPIECE1's goal bias does): position samples never pull
+        // the tree toward a goal heading at rest. Inactive states on the motion chains
+        // count too: with active ones alone parking fell from 20/20 to 17/20.
+        let approach = search
+            .approach_turn()
+            .then(|| search.close_samples().pick())
+            .flatten();
+        let near = approach.unwrap_or_else(|| {
+            let x = search.sample();
+            // BestNear.
+            let mut near = None;
+            tree.index().for_each_within(x, selection, |n, _| {
+                if near.is_none_or(|m: u32| cost[n as usize] < cost[m as usize]) {
+                    near = Some(n);
+                }
+            });
+            near.unwrap_or_else(|| tree.nearest(x).0)
         });
-        let near = near.unwrap_or_else(|| tree.nearest(x).0);
         let from = tree.state(near);
         // The valid prefix of a motion that collides is kept, as OMPL's SST does
         // (its control sampler propagates while valid).
