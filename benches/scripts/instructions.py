@@ -1,0 +1,74 @@
+"""Instructions a planner executes inside `planners::solve` over fixed seeds, counted by
+callgrind (valgrind), which the load of a shared machine does not change:
+
+    python benches/scripts/instructions.py maps/hard/maze-short.problem.yaml mt-rrt --seeds 10
+    python benches/scripts/instructions.py maps/clutter.png mt-rrt --seeds 20 --param stall_after=100
+
+Prints the total in G (10^9) instructions. Needs valgrind on PATH; the run is ~50x slower
+than native. Seeds are 0..N-1, as in medians.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from typing import Any
+
+
+def _value(raw: str) -> Any:
+    for cast in (int, float):
+        try:
+            return cast(raw)
+        except ValueError:
+            pass
+    return raw
+
+
+def _plan(problem_path: str, planner: str, seeds: int, params: list[str]) -> None:
+    import mtrrt
+
+    problem = mtrrt.load_problem(problem_path)
+    extra = {k: _value(v) for k, _, v in (p.partition("=") for p in params)}
+    for seed in range(seeds):
+        mtrrt.plan(problem, planner, seed=seed, keep_trees=False, time_limit=600, max_iterations=10**9, **extra)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("problem")
+    ap.add_argument("planner")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        _plan(args.problem, args.planner, args.seeds, args.param)
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [
+            "valgrind",
+            "--tool=callgrind",
+            f"--callgrind-out-file={os.path.join(tmp, 'out')}",
+            "--toggle-collect=mtrrt_core::planners::solve*",
+            sys.executable,
+            __file__,
+            args.problem,
+            args.planner,
+            "--seeds",
+            str(args.seeds),
+            "--child",
+            *[f"--param={p}" for p in args.param],
+        ]
+        run = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    found = re.search(r"Collected : (\d+)", run.stderr)
+    if not found:
+        sys.exit(f"callgrind reported no count:\n{run.stderr[-2000:]}")
+    print(f"{args.problem} {args.planner} seeds {args.seeds}: {int(found.group(1)) / 1e9:.3f} G")
+
+
+if __name__ == "__main__":
+    main()
