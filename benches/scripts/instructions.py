@@ -16,16 +16,8 @@ import re
 import subprocess
 import sys
 import tempfile
-from typing import Any
 
-
-def _value(raw: str) -> Any:
-    for cast in (int, float):
-        try:
-            return cast(raw)
-        except ValueError:
-            pass
-    return raw
+from medians import _value  # the same NAME=VALUE parsing as medians.py (same folder)
 
 
 def _plan(problem_path: str, planner: str, seeds: int, params: list[str]) -> None:
