@@ -1108,18 +1108,25 @@ mod tests {
         Robot::new(Footprint::Disk { radius: r }, BUNDLED_LIMITS).unwrap()
     }
 
+    /// The world of an n x n raster of unit pixels at the origin (`cells` row-major, row 0
+    /// at the top).
+    fn unit_raster_world(cells: &[bool], n: usize) -> World {
+        let r = Raster {
+            cells,
+            rows: n,
+            cols: n,
+            resolution: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let side = n as f64;
+        World::new([0.0, 0.0, side, side], Some(&r), &Shapes::default()).unwrap()
+    }
+
     /// A 20 x 20 raster with one occupied pixel at column 5, row 12 (covers x in [5, 6), y in [7, 8)).
     fn one_pixel_world() -> World {
         let mut cells = vec![false; 400];
         cells[12 * 20 + 5] = true;
-        let r = Raster {
-            cells: &cells,
-            rows: 20,
-            cols: 20,
-            resolution: 1.0,
-            origin: [0.0, 0.0],
-        };
-        World::new([0.0, 0.0, 20.0, 20.0], Some(&r), &Shapes::default()).unwrap()
+        unit_raster_world(&cells, 20)
     }
 
     #[test]
@@ -1202,14 +1209,7 @@ mod tests {
                 }
             }
         }
-        let raster = Raster {
-            cells: &cells,
-            rows: 40,
-            cols: 40,
-            resolution: 1.0,
-            origin: [0.0, 0.0],
-        };
-        let w = World::new([0.0, 0.0, 40.0, 40.0], Some(&raster), &Shapes::default()).unwrap();
+        let w = unit_raster_world(&cells, 40);
         let rect = Robot::new(
             Footprint::Rectangle {
                 length: 1.6,

@@ -117,8 +117,10 @@ enum Reach {
     Covered(u32),
     /// This new rooted node is in the goal.
     Goal(u32),
-    /// A budget ended, or `stall_after` Extends in a row covered nothing.
+    /// `stall_after` Extends in a row covered nothing.
     Stalled,
+    /// A budget ended.
+    OutOfBudget,
 }
 
 /// A contact found by the incremental C_Tree.
@@ -310,10 +312,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         // Beyond it, up to `join_radius`, only in sight of its nearest node (with
         // `contact = sight`), so that a long Extend is not spent against a wall.
         if self.sight && self.join > self.lambda {
-            let nearest = match nearest {
-                Some(n) => Some(n),
-                None => self.sight_join_pays().then(|| self.root.nearest(x)),
-            };
+            let nearest =
+                nearest.or_else(|| self.sight_join_pays().then(|| self.root.nearest(x)));
             if let Some((near, d)) = nearest {
                 if d < self.join && self.joins_in_sight(near, x) {
                     return self.extend_root(near, x);
@@ -557,7 +557,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 match self.reach_target(t, anchor, cover, sigma, stall_after, &mut stalled) {
                     Reach::Covered(n) => n,
                     Reach::Goal(goal) => return Some(goal),
-                    Reach::Stalled if !self.search.within_budget() => return None,
+                    Reach::OutOfBudget => return None,
                     Reach::Stalled => {
                         stalled = 0;
                         continue;
@@ -589,8 +589,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         let mut anchor_d = dist(self.root.state(anchor).position());
         let mut from_anchor = false;
         loop {
-            if *stalled >= stall_after || !self.search.next_iteration() {
+            if *stalled >= stall_after {
                 return Reach::Stalled;
+            }
+            if !self.search.next_iteration() {
+                return Reach::OutOfBudget;
             }
             self.counts.guided += 1;
             let x = Gmm::new(vec![t], sigma).sample(&mut self.search.rng);
