@@ -38,6 +38,7 @@ def test_paper_suite_is_the_papers_experiment() -> None:
     assert {"rrt-paper", "b2u-rrt-paper", "mt-rrt-paper"} <= set(labels)
     paper = next(p for p in suite.ours if p.label == "mt-rrt-paper")
     assert paper.params["guidance"] == "gmm" and paper.params["contact"] == "distance"
+    assert paper.params["goal_tree"] == "off"
     assert {p.label for p in suite.peers} >= {"control_RRT", "control_KPIECE1"}
     assert all("max_iterations" not in p.params for p in suite.peers)
     assert suite.maps[2].path == (REPO / "maps" / "maze.png").resolve()

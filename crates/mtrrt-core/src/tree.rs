@@ -470,6 +470,33 @@ impl Forest {
         })
     }
 
+    /// The nodes on the tree path from `from` to `to` (both in one tree), ends included.
+    pub fn path(&self, from: u32, to: u32) -> Vec<u32> {
+        let mut up_from_to = vec![to];
+        while let Some(&n) = up_from_to.last() {
+            match self.parent[n as usize] {
+                NO_PARENT => break,
+                p => up_from_to.push(p),
+            }
+        }
+        let depth: rustc_hash::FxHashMap<u32, usize> = up_from_to
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| (n, i))
+            .collect();
+        let mut path = Vec::new();
+        let mut cur = from;
+        loop {
+            if let Some(&i) = depth.get(&cur) {
+                path.extend(up_from_to[..=i].iter().rev());
+                return path;
+            }
+            debug_assert_ne!(cur, NO_PARENT, "path between two trees");
+            path.push(cur);
+            cur = self.parent[cur as usize];
+        }
+    }
+
     /// Joins the trees of `a` and `b` by the edge a–b, the smaller into the larger.
     /// The smaller tree is re-rooted at its joining node, so parent links stay a tree.
     pub fn merge(&mut self, a: u32, b: u32) {
@@ -607,6 +634,12 @@ mod tests {
             .filter(|&&n| f.parent[n as usize] == NO_PARENT)
             .count();
         assert_eq!(roots, 1);
+        // Paths run along the edges, through the re-rooted part too, both ways.
+        assert_eq!(f.path(b0, a0), vec![b0, b1, a2, a1, a0]);
+        assert_eq!(f.path(a0, b0), vec![a0, a1, a2, b1, b0]);
+        assert_eq!(f.path(a1, a1), vec![a1]);
+        let a3 = f.add_node(ta, a1, [1.0, 1.0], 0);
+        assert_eq!(f.path(a3, b1), vec![a3, a1, a2, b1]);
         f.remove_tree(ta);
         assert_eq!(f.live_trees(), 0);
         assert!(f.nearest([0.0, 0.0]).is_none());

@@ -207,3 +207,43 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
         assert!(edges > 0, "{name}: no geometric edges to test");
     }
 }
+
+#[test]
+fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
+    // An empty room: the first rooted node sees the goal tree's root, and the run from it
+    // reaches the goal with a handful of Extends; without the goal tree it takes samples.
+    let w = World::new([0.0, 0.0, 400.0, 120.0], None, &Shapes::default()).unwrap();
+    let r = robot();
+    let goal = GoalRegion {
+        centre: [380.0, 60.0],
+        ..GOAL
+    };
+    let start = State { y: 60.0, ..START };
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let extends = |goal_tree: &str, seed: u64| {
+        let params = params_for(
+            "mt-rrt",
+            [("goal_tree", ParamValue::Text(goal_tree.into()))],
+        )
+        .unwrap();
+        let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+        assert!(out.solved(), "goal_tree {goal_tree}, seed {seed}");
+        out.stats.extend_calls
+    };
+    let (mut quick, mut with, mut without) = (0, 0, 0);
+    for seed in 0..5 {
+        let e = extends("on", seed);
+        // A run may first follow a merged heuristic tree that holds the goal node.
+        quick += usize::from(e <= 12);
+        with += e;
+        without += extends("off", seed);
+    }
+    assert!(
+        quick >= 4,
+        "only {quick} of 5 seeds ran straight for the goal"
+    );
+    assert!(
+        4 * with < without,
+        "{with} Extends with the goal tree, {without} without"
+    );
+}

@@ -99,6 +99,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1e12,
         ),
+        ParamSpec::choice(
+            "goal_tree",
+            "on: one heuristic tree is planted at the goal, and a contact with it is followed along the branch to the goal; off: all heuristic trees at random states (paper)",
+            "on",
+            &["on", "off"],
+        ),
         ParamSpec::whole(
             "initial_trees",
             "heuristic trees planted at random free states before the search",
@@ -130,6 +136,9 @@ enum Contact {
     Rooted { info_node: u32, rooted: u32 },
     /// Two nodes of different heuristic trees came within lambda.
     Heuristic { a: u32, b: u32 },
+    /// The rooted tree's node `rooted`, the closest to the goal yet, sees the goal tree's
+    /// root. A run for it does not use the goal tree up.
+    GoalInSight { rooted: u32 },
 }
 
 #[derive(Default)]
@@ -167,8 +176,17 @@ struct Run<'s, 'a, P, V> {
     spacing: f64,
     sight: bool,
     follow: bool,
+    /// Follow guidance: a heuristic node is covered by a rooted node within `cover`
+    /// (one step's reach); samples around it have spread `sigma`; `stall_after`.
+    cover: f64,
+    sigma: [f64; 2],
+    stall_after: u64,
     /// Heuristic-tree node pairs whose joining segment was found blocked.
     blocked: FxHashSet<(u32, u32)>,
+    /// The heuristic node planted at the goal (`goal_tree = on`), while its tree lives.
+    goal_node: Option<u32>,
+    /// The rooted tree's closest approach to the goal node so far.
+    goal_best: f64,
 }
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
@@ -188,6 +206,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         _ => 0.5 * search.model.max_speed() * search.model.dt(),
     };
     let follow = p.text("guidance") == "follow";
+    let sigma = gmm_sigma(p, &search.model);
     let local = if sight { lambda } else { lambda.max(join) };
     let near_root = CoarseGrid::new(search.problem.world.bounds(), local);
     let mut run = Run {
@@ -206,7 +225,12 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         spacing,
         sight,
         follow,
+        cover: reach,
+        sigma,
+        stall_after: p.whole("stall_after"),
         blocked: FxHashSet::default(),
+        goal_node: None,
+        goal_best: f64::INFINITY,
     };
     let goal = run.grow();
     let Run {
@@ -274,6 +298,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Set-up honours the time limit and Ctrl-C like the search does.
     fn random_generate(&mut self) {
         let bounds = self.search.problem.world.bounds();
+        let goal = self.search.problem.goal.centre;
+        if self.search.params.text("goal_tree") == "on" && self.search.position_free(goal, 0.0) {
+            let root_near = self.nearest_rooted_if_near(goal);
+            self.goal_node = Some(self.plant(goal, root_near));
+        }
         for _ in 0..self.search.params.count("initial_trees") {
             if !self.search.within_budget() {
                 return;
@@ -292,11 +321,12 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
 
     /// Plants a heuristic tree at `p`; `root_near` is the rooted tree's nearest node to
     /// it and its distance if one is within lambda.
-    fn plant(&mut self, p: [f64; 2], root_near: Option<(u32, f64)>) {
+    fn plant(&mut self, p: [f64; 2], root_near: Option<(u32, f64)>) -> u32 {
         let (_, n) = self.forest.new_tree(p, self.search.stats.iterations);
         self.counts.created += 1;
         self.search.stats.nodes += 1;
         self.detect_from_heuristic(n, root_near);
+        n
     }
 
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
@@ -405,6 +435,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             return None;
         }
         let p = self.root.state(n).position();
+        self.sight_of_goal(n, p);
         // The nearest node of each heuristic tree within lambda.
         let mut found: Vec<(u32, f64)> = Vec::new();
         let forest = &self.forest;
@@ -426,6 +457,23 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         None
+    }
+
+    /// A new rooted node that is the closest yet to the goal tree's root contacts it when
+    /// it is in sight, at any distance: the goal is then a straight run away.
+    fn sight_of_goal(&mut self, n: u32, p: [f64; 2]) {
+        let Some(g) = self.goal_node.filter(|_| self.sight) else {
+            return;
+        };
+        let q = self.forest.position(g);
+        let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+        if d >= self.goal_best {
+            return;
+        }
+        self.goal_best = d;
+        if d >= self.lambda && self.search.segment_free(p, q) {
+            self.contacts.push_back(Contact::GoalInSight { rooted: n });
+        }
     }
 
     /// C_Tree for a new heuristic-tree node: against the rooted tree and the other heuristic
@@ -481,8 +529,19 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     self.gmm_guidance(tree, info_node)
                 };
                 self.forest.remove_tree(tree);
+                if self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree) {
+                    self.goal_node = None;
+                }
                 self.counts.consumed += 1;
                 goal
+            }
+            Contact::GoalInSight { rooted } => {
+                // A straight run from the node that sees the goal.
+                let t = self.forest.position(self.goal_node?);
+                match self.reach_target(t, rooted, &mut 0, false) {
+                    Reach::Goal(goal) => Some(goal),
+                    _ => None,
+                }
             }
             Contact::Heuristic { a, b } => {
                 let (ta, tb) = (
@@ -540,30 +599,43 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// it; the walk goes on with the rest (the paper deletes the tree after a fixed
     /// budget, and a first stall used to end the walk).
     fn follow_tree(&mut self, contact: u32, rooted: u32) -> Option<u32> {
-        let cover = self.search.model.max_speed() * self.search.model.dt();
-        let sigma = gmm_sigma(self.search.params, &self.search.model);
-        let stall_after = self.search.params.whole("stall_after");
         let mut stalled = 0;
+        // The tree planted at the goal is followed along its branch to the goal only.
+        let tree = self.forest.tree_of[contact as usize];
+        let route = self
+            .goal_node
+            .filter(|&g| self.forest.tree_of[g as usize] == tree)
+            .map(|g| self.forest.path(contact, g));
         let mut seen: FxHashSet<u32> = FxHashSet::default();
         let mut queue = VecDeque::from([(contact, rooted)]);
         seen.insert(contact);
+        let mut step = 0;
         while let Some((target, anchor)) = queue.pop_front() {
             let t = self.forest.position(target);
             let (nearest, d) = self.root.nearest(t);
-            let covering = if d <= cover {
+            let covering = if d <= self.cover {
                 self.counts.covered += 1;
-                nearest
+                Some(nearest)
             } else {
-                match self.reach_target(t, anchor, cover, sigma, stall_after, &mut stalled) {
-                    Reach::Covered(n) => n,
+                match self.reach_target(t, anchor, &mut stalled, true) {
+                    Reach::Covered(n) => Some(n),
                     Reach::Goal(goal) => return Some(goal),
                     Reach::OutOfBudget => return None,
                     Reach::Stalled => {
                         stalled = 0;
-                        continue;
+                        None
                     }
                 }
             };
+            if let Some(route) = &route {
+                // On the branch a stalled node is passed over; the anchor stays.
+                step += 1;
+                if let Some(&next) = route.get(step) {
+                    queue.push_back((next, covering.unwrap_or(anchor)));
+                }
+                continue;
+            }
+            let Some(covering) = covering else { continue };
             for m in self.forest.neighbours(target) {
                 if seen.insert(m) {
                     queue.push_back((m, covering));
@@ -574,20 +646,19 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     }
 
     /// Guided Extends toward heuristic node position `t` until a new rooted node lands
-    /// within `cover` of it, alternating between the rooted tree's nearest node to the
-    /// sample and the `anchor` (moved to each new node that gets nearer `t`).
+    /// within `cover` of it: from the `anchor` (moved to each new node that gets nearer
+    /// `t`), alternating with the rooted tree's nearest node to the sample if `alternate`.
     fn reach_target(
         &mut self,
         t: [f64; 2],
         mut anchor: u32,
-        cover: f64,
-        sigma: [f64; 2],
-        stall_after: u64,
         stalled: &mut u64,
+        alternate: bool,
     ) -> Reach {
+        let (cover, sigma, stall_after) = (self.cover, self.sigma, self.stall_after);
         let dist = |p: [f64; 2]| (p[0] - t[0]).hypot(p[1] - t[1]);
         let mut anchor_d = dist(self.root.state(anchor).position());
-        let mut from_anchor = false;
+        let mut from_anchor = !alternate;
         loop {
             if *stalled >= stall_after {
                 return Reach::Stalled;
@@ -618,7 +689,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     (anchor, anchor_d) = (q, d);
                 }
             }
-            from_anchor = !from_anchor;
+            from_anchor = !alternate || !from_anchor;
             *stalled += 1;
         }
     }
