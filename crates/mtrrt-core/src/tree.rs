@@ -10,40 +10,51 @@ use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
 use rustc_hash::FxHashMap;
 
-type Kd = KdTree<f64, u64, 2, 32, u32>;
+type Kd<const K: usize> = KdTree<f64, u64, K, 32, u32>;
 
 /// Marks the end of a site's node list, and a node without a parent.
 pub const NONE: u32 = u32::MAX;
 
-/// Nearest-neighbour index over 2-D points, each carrying node ids (dense, from 0).
+/// Nearest-neighbour index over K-D points (positions, or poses with the heading on a
+/// circle), each carrying node ids (dense, from 0).
 ///
 /// Nodes on one site form a list, most recent first, threaded through `next`: no
 /// allocation per node.
-#[derive(Debug, Clone, Default)]
-pub struct PointIndex {
-    kd: Kd,
-    site_of: FxHashMap<[u64; 2], u32>,
+#[derive(Debug, Clone)]
+pub struct PointIndex<const K: usize = 2> {
+    kd: Kd<K>,
+    site_of: FxHashMap<[u64; K], u32>,
     head: Vec<u32>,
     count: Vec<u32>,
     next: Vec<u32>,
     /// Where each site is (as first inserted).
-    site_pos: Vec<[f64; 2]>,
+    site_pos: Vec<[f64; K]>,
 }
 
-impl PointIndex {
+impl<const K: usize> Default for PointIndex<K> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const K: usize> PointIndex<K> {
     pub fn new() -> Self {
         PointIndex {
             kd: Kd::new(),
-            ..Default::default()
+            site_of: FxHashMap::default(),
+            head: Vec::new(),
+            count: Vec::new(),
+            next: Vec::new(),
+            site_pos: Vec::new(),
         }
     }
 
-    fn key(p: [f64; 2]) -> [u64; 2] {
+    fn key(p: [f64; K]) -> [u64; K] {
         // +0.0 and -0.0 are one position.
-        [(p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits()]
+        p.map(|c| (c + 0.0).to_bits())
     }
 
-    pub fn insert(&mut self, p: [f64; 2], node: u32) {
+    pub fn insert(&mut self, p: [f64; K], node: u32) {
         if self.next.len() <= node as usize {
             self.next.resize(node as usize + 1, NONE);
         }
@@ -64,7 +75,7 @@ impl PointIndex {
     }
 
     /// Removes `node` at `p`; false if it was not there.
-    pub fn remove(&mut self, p: [f64; 2], node: u32) -> bool {
+    pub fn remove(&mut self, p: [f64; K], node: u32) -> bool {
         let Some(&site) = self.site_of.get(&Self::key(p)) else {
             return false;
         };
@@ -122,7 +133,7 @@ impl PointIndex {
     }
 
     /// The site nearest to `p` with the squared distance to it.
-    pub fn nearest_site(&self, p: [f64; 2]) -> Option<(f64, u32)> {
+    pub fn nearest_site(&self, p: [f64; K]) -> Option<(f64, u32)> {
         if self.is_empty() {
             return None;
         }
@@ -131,7 +142,7 @@ impl PointIndex {
     }
 
     /// Calls `f(node, squared distance)` for every node within `radius` of `p`.
-    pub fn for_each_within(&self, p: [f64; 2], radius: f64, mut f: impl FnMut(u32, f64)) {
+    pub fn for_each_within(&self, p: [f64; K], radius: f64, mut f: impl FnMut(u32, f64)) {
         if self.is_empty() {
             return;
         }
@@ -225,6 +236,9 @@ pub struct KinoTree {
     pub failures: Vec<u16>,
     index: PointIndex,
     indexed: usize,
+    /// With a heading weight rho: the same nodes by pose (x, y, rho cos theta,
+    /// rho sin theta), so that a sample's heading weighs in the choice of node.
+    poses: Option<(PointIndex<4>, f64)>,
 }
 
 impl KinoTree {
@@ -236,9 +250,25 @@ impl KinoTree {
             failures: Vec::new(),
             index: PointIndex::new(),
             indexed: 0,
+            poses: None,
         };
         t.push(root, NO_PARENT, 0);
         t
+    }
+
+    /// A tree whose nodes are also indexed by pose, the heading weighing `rho` map units
+    /// per radian (for small angles): see `nearest_pose`.
+    pub fn with_pose_index(root: State, rho: f64) -> Self {
+        let mut t = KinoTree::new(root);
+        let mut poses = PointIndex::new();
+        poses.insert(Self::pose(&root, rho), 0);
+        t.poses = Some((poses, rho));
+        t
+    }
+
+    fn pose(s: &State, rho: f64) -> [f64; 4] {
+        let (sin, cos) = s.theta.sin_cos();
+        [s.x, s.y, rho * cos, rho * sin]
     }
 
     pub fn len(&self) -> usize {
@@ -261,6 +291,9 @@ impl KinoTree {
         self.born.push(born);
         self.failures.push(0);
         self.index.insert([s.x, s.y], id);
+        if let Some((poses, rho)) = &mut self.poses {
+            poses.insert(Self::pose(&s, *rho), id);
+        }
         self.indexed += 1;
         id
     }
@@ -273,10 +306,31 @@ impl KinoTree {
         }
         let s = self.states[i as usize];
         if self.index.remove([s.x, s.y], i) {
+            if let Some((poses, rho)) = &mut self.poses {
+                poses.remove(Self::pose(&s, *rho), i);
+            }
             self.indexed -= 1;
             return true;
         }
         false
+    }
+
+    /// The node nearest to the pose (p, theta) by the pose metric, with its distance by
+    /// position; by position alone (`nearest`) when the tree has no pose index.
+    pub fn nearest_pose(&self, p: [f64; 2], theta: f64) -> (u32, f64) {
+        let Some((poses, rho)) = &self.poses else {
+            return self.nearest(p);
+        };
+        let (sin, cos) = theta.sin_cos();
+        let (_, site) = poses
+            .nearest_site([p[0], p[1], rho * cos, rho * sin])
+            .expect("a tree always has its root");
+        let n = poses
+            .site_nodes(site)
+            .next()
+            .expect("a site in the k-d tree has nodes");
+        let s = &self.states[n as usize];
+        (n, (s.x - p[0]).hypot(s.y - p[1]))
     }
 
     /// Nodes still in the nearest-neighbour index.
@@ -604,6 +658,52 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn nearest_pose_matches_brute_force_and_forgets_retired_nodes() {
+        let rho = 7.0;
+        let mut t = KinoTree::with_pose_index(State::new(0.0, 0.0, 0.0, 0.0, 0.0), rho);
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let s = State::new(100.0 * rnd(), 100.0 * rnd(), 6.0 * rnd() - 3.0, 0.0, 0.0);
+            t.push(s, 0, 0);
+        }
+        let mut retired = vec![false; t.len()];
+        for i in (1..t.len()).step_by(3) {
+            assert!(t.retire(i as u32));
+            retired[i] = true;
+        }
+        let pose_d = |s: &State, q: [f64; 2], th: f64| {
+            let (dx, dy) = (s.x - q[0], s.y - q[1]);
+            let (dc, ds) = (
+                rho * (s.theta.cos() - th.cos()),
+                rho * (s.theta.sin() - th.sin()),
+            );
+            (dx * dx + dy * dy + dc * dc + ds * ds).sqrt()
+        };
+        let mut differs = 0;
+        for _ in 0..300 {
+            let (q, th) = ([100.0 * rnd(), 100.0 * rnd()], 6.0 * rnd() - 3.0);
+            let (n, d) = t.nearest_pose(q, th);
+            let brute = (0..t.len())
+                .filter(|&i| !retired[i])
+                .map(|i| pose_d(&t.states[i], q, th))
+                .fold(f64::INFINITY, f64::min);
+            let s = t.states[n as usize];
+            assert!(!retired[n as usize]);
+            assert!((pose_d(&s, q, th) - brute).abs() < 1e-9);
+            assert!((d - (s.x - q[0]).hypot(s.y - q[1])).abs() < 1e-12);
+            differs += usize::from(n != t.nearest(q).0);
+        }
+        // The heading changes the choice for most queries at this weight.
+        assert!(differs > 100, "{differs}");
     }
 
     #[test]

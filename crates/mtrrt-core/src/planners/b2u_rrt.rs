@@ -14,7 +14,7 @@ use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
 use crate::sampling::Gmm;
-use crate::tree::{Forest, KinoTree, NO_PARENT};
+use crate::tree::{Forest, NO_PARENT};
 use crate::validity::Validity;
 use rand::Rng;
 
@@ -61,7 +61,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let share = p.real("heuristic_probability");
     // Guiding along one branch needs the trees to meet in sight, not through a wall.
     let branch = p.text("guide") == "branch";
-    let mut start = KinoTree::new(search.problem.start);
+    let mut start = search.rooted_tree(search.problem.start);
     let mut goal_tree = Forest::new();
     let (gt, root) = goal_tree.new_tree(search.problem.goal.centre, 0);
     // The root's pose: the goal heading if there is one, else the first of 16 that fits

@@ -173,6 +173,19 @@ pub static EXTEND: &[ParamSpec] = &[
         1,
         100_000,
     ),
+    ParamSpec::choice(
+        "metric",
+        "the node to extend: the nearest by position (paper), or by pose to the sample given a random heading; auto: by pose for footprints other than a disk, whose heading decides where they fit",
+        "auto",
+        &["auto", "position", "pose"],
+    ),
+    ParamSpec::real(
+        "heading_weight",
+        "metric = pose: a radian of heading weighs this many turning radii v_max / omega_max",
+        1.0,
+        0.0,
+        1e6,
+    ),
 ];
 
 /// Steps a Monte-Carlo motion holds its control for at most, by default (OMPL's 10).
@@ -348,6 +361,8 @@ pub struct Search<'a, P, V> {
     brake_to_goal: bool,
     braking: Vec<State>,
     approach_bias: f64,
+    /// Map units a radian of heading weighs in the nearest-node choice (0 = position only).
+    heading_rho: f64,
     close: CloseSamples,
     /// Heading and speed excesses are weighed in units of one step's reach.
     reach: f64,
@@ -367,6 +382,27 @@ pub struct Search<'a, P, V> {
 
 fn has(params: &Params, name: &str) -> bool {
     params.names().contains(&name)
+}
+
+/// A radian of heading in map units for the nearest-node choice (0 = by position):
+/// `heading_weight` turning radii at full speed, v_max / omega_max, the distance over
+/// which a radian of heading is made up.
+fn heading_rho(params: &Params, robot: &crate::robot::Robot) -> f64 {
+    if !has(params, "metric") {
+        return 0.0;
+    }
+    let pose = match params.text("metric") {
+        "pose" => true,
+        "auto" => !matches!(robot.footprint, crate::robot::Footprint::Disk { .. }),
+        _ => false,
+    };
+    let limits = &robot.limits;
+    let speed = limits.v_max.max(-limits.v_min);
+    if pose && limits.omega_max > 0.0 && speed > 0.0 {
+        params.real("heading_weight") * speed / limits.omega_max
+    } else {
+        0.0
+    }
 }
 
 /// Reads the EXTEND group, falling back to the paper's Extend for planners without it.
@@ -451,6 +487,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             } else {
                 0.0
             },
+            heading_rho: heading_rho(params, problem.robot),
             close,
             reach,
             motion: Vec::new(),
@@ -555,9 +592,35 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         }
     }
 
+    /// A rooted tree from `root`, indexed by pose too with the pose metric.
+    pub fn rooted_tree(&self, root: State) -> KinoTree {
+        match self.heading_rho {
+            rho if rho > 0.0 => KinoTree::with_pose_index(root, rho),
+            _ => KinoTree::new(root),
+        }
+    }
+
+    /// True when the node to extend is chosen by pose (`metric`).
+    pub fn weighs_heading(&self) -> bool {
+        self.heading_rho > 0.0
+    }
+
+    /// The node of `tree` to extend toward `target`: the nearest by position (the
+    /// paper), or with the pose metric the nearest by pose to `target` with a heading
+    /// drawn uniformly (a sample's heading is what pulls a box toward fitting a door).
+    pub fn nearest(&mut self, tree: &KinoTree, target: [f64; 2]) -> (u32, f64) {
+        if self.weighs_heading() {
+            let theta = self
+                .rng
+                .random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            return tree.nearest_pose(target, theta);
+        }
+        tree.nearest(target)
+    }
+
     /// Alg. 2: extends the rooted `tree` from the node nearest `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
-        let (near, _) = tree.nearest(target);
+        let (near, _) = self.nearest(tree, target);
         self.extend_from(tree, near, target)
     }
 

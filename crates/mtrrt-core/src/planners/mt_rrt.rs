@@ -210,7 +210,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let local = if sight { lambda } else { lambda.max(join) };
     let near_root = CoarseGrid::new(search.problem.world.bounds(), local);
     let mut run = Run {
-        root: KinoTree::new(search.problem.start),
+        root: search.rooted_tree(search.problem.start),
         search: &mut search,
         forest: Forest::new(),
         contacts: VecDeque::new(),
@@ -336,6 +336,13 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         let nearest = self.nearest_rooted_if_near(x);
         if let Some((near, d)) = nearest {
             if d < self.local {
+                // The node to extend is the nearest by the Extend's metric (by pose with
+                // `heading_weight`); lambda is a distance by position.
+                let near = if self.search.weighs_heading() {
+                    self.search.nearest(&self.root, x).0
+                } else {
+                    near
+                };
                 return self.extend_root(near, x);
             }
         }
@@ -578,7 +585,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
             self.counts.guided += 1;
             let x = gmm.sample(&mut self.search.rng);
-            let (near, _) = self.root.nearest(x);
+            let (near, _) = self.search.nearest(&self.root, x);
             if let Some(goal) = self.extend_root(near, x) {
                 return Some(goal);
             }
@@ -671,7 +678,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             let near = if from_anchor {
                 anchor
             } else {
-                self.root.nearest(x).0
+                self.search.nearest(&self.root, x).0
             };
             let before = self.root.len();
             if let Some(goal) = self.extend_root(near, x) {

@@ -3,7 +3,6 @@
 use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::tree::KinoTree;
 use crate::validity::Validity;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -17,7 +16,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
 };
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
-    let mut tree = KinoTree::new(search.problem.start);
+    let mut tree = search.rooted_tree(search.problem.start);
     let mut goal = search.in_goal(&search.problem.start).then_some(0);
     while goal.is_none() && search.next_iteration() {
         if search.approach_turn() {
