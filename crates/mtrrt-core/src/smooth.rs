@@ -3,9 +3,11 @@
 //! point more than a lookahead away — until the goal region is reached. A new tail
 //! that is valid at every step and shorter than the old one replaces it.
 //!
-//! Two references alternate: the path's own positions, and the path pulled taut
-//! (each waypoint the farthest later path point in line of sight, so the wiggles of
-//! the tree branch are gone before the pursuit starts).
+//! The first reference is a route through free space (A* on a grid, pulled taut),
+//! which may go round obstacles the other way than the tree did. Then two references
+//! alternate: the path's own positions, and the path pulled taut (each waypoint the
+//! farthest later path point in line of sight, so the wiggles of the tree branch are
+//! gone before the pursuit starts).
 //!
 //! Every state of the result is reached from the one before by one control step of
 //! the model, so every limit (speeds, accelerations) holds as it does for planned
@@ -34,6 +36,13 @@ const SCHEDULE: [(bool, f64); 6] = [
     (true, 2.0),
     (false, 1.0),
 ];
+
+/// The route through free space is pursued after this many attempts, with these
+/// lookaheads (in steps of v_max·dt) in turn until one reaches the goal shorter. First:
+/// measured after one taut-path attempt instead, a fast plan's budget (MT-RRT's clutter
+/// paths, 18 % of ~1 ms) had no time left for it, and its paths shortened by 6 % only.
+const ROUTE_AFTER: usize = 0;
+const ROUTE_LOOKAHEADS: [f64; 2] = [1.5, 1.0];
 
 /// Turns in place one attempt may make to get unstuck.
 const MAX_SPINS: usize = 6;
@@ -77,7 +86,7 @@ pub fn turn_variation(path: &[State]) -> f64 {
         .sum()
 }
 
-/// The positions of `path` pulled taut: from each waypoint, the farthest later point
+/// The points `p` pulled taut: from each waypoint, the farthest later point
 /// whose segment the footprint sweeps freely (found by galloping, then bisecting),
 /// re-sampled every `spacing` so a pursuit can look ahead along it. A segment keeps
 /// `margin` from the walls, or as much as the path it replaces kept: hugging a corner
@@ -85,12 +94,11 @@ pub fn turn_variation(path: &[State]) -> f64 {
 /// None when `deadline` passes first.
 fn pulled<V: Validity>(
     valid: &V,
-    path: &[State],
+    p: &[[f64; 2]],
     spacing: f64,
     margin: f64,
     deadline: Instant,
 ) -> Option<Vec<[f64; 2]>> {
-    let p: Vec<[f64; 2]> = path.iter().map(State::position).collect();
     let room: Vec<f64> = p.iter().map(|&q| valid.clearance_bound(q)).collect();
     let last = p.len() - 1;
     let mut waypoints = vec![p[0]];
@@ -138,6 +146,153 @@ fn pulled<V: Validity>(
         }));
     }
     Some(dense)
+}
+
+fn positions(path: &[State]) -> Vec<[f64; 2]> {
+    path.iter().map(State::position).collect()
+}
+
+/// Cells the free-space grid of `shortest_route` may have at most (it coarsens beyond).
+const ROUTE_CELLS: f64 = 65536.0;
+
+/// Weighted A*: the route found is at most this factor longer than the grid's shortest,
+/// and far fewer cells are expanded where the way is not straight.
+const ROUTE_GREED: f64 = 1.5;
+
+/// An open A* node: its estimate f = cost so far + straight distance left.
+#[derive(PartialEq)]
+struct Open(f64, u32);
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Open {
+    // Reversed: BinaryHeap pops the largest, A* wants the smallest estimate.
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// A short route from `a` to `b` through free space: weighted A* (within
+/// `ROUTE_GREED` of the shortest) over a grid of cells `cell` wide (coarser on a large
+/// map) whose centres keep a cell's width from the walls, eight neighbours, no corner
+/// cutting; the cells of `a` and `b` count as free. Unlike the taut path, it need not go
+/// round obstacles the way the tree branch did. None when there is no such route or
+/// `deadline` passes.
+fn shortest_route<V: Validity>(
+    valid: &V,
+    a: [f64; 2],
+    b: [f64; 2],
+    cell: f64,
+    margin: f64,
+    deadline: Instant,
+) -> Option<Vec<[f64; 2]>> {
+    let [x0, y0, x1, y1] = valid.bounds();
+    let cell = cell.max(((x1 - x0) * (y1 - y0) / ROUTE_CELLS).sqrt());
+    let cols = ((x1 - x0) / cell).ceil().max(1.0) as usize;
+    let rows = ((y1 - y0) / cell).ceil().max(1.0) as usize;
+    let index = |p: [f64; 2]| {
+        let i = (((p[0] - x0) / cell).max(0.0) as usize).min(cols - 1);
+        let j = (((p[1] - y0) / cell).max(0.0) as usize).min(rows - 1);
+        j * cols + i
+    };
+    let centre = |c: usize| {
+        [
+            x0 + ((c % cols) as f64 + 0.5) * cell,
+            y0 + ((c / cols) as f64 + 0.5) * cell,
+        ]
+    };
+    let (start, end) = (index(a), index(b));
+    // 0 = not looked at, 1 = free, 2 = blocked: a lookup only for cells A* reaches.
+    let mut state = vec![0u8; cols * rows];
+    state[start] = 1;
+    state[end] = 1;
+    let mut free = |c: usize| {
+        if state[c] == 0 {
+            state[c] = if valid.clearance_bound(centre(c)) >= margin {
+                1
+            } else {
+                2
+            };
+        }
+        state[c] == 1
+    };
+    // The octile distance to b's cell: exact on an empty grid, so that A* runs straight
+    // across open space instead of flooding it.
+    let (bi, bj) = (end % cols, end / cols);
+    let left = |c: usize| {
+        let (di, dj) = (
+            (c % cols).abs_diff(bi) as f64,
+            (c / cols).abs_diff(bj) as f64,
+        );
+        cell * (di.max(dj) + (std::f64::consts::SQRT_2 - 1.0) * di.min(dj))
+    };
+    let mut cost = vec![f64::INFINITY; cols * rows];
+    let mut came = vec![u32::MAX; cols * rows];
+    let mut open = std::collections::BinaryHeap::new();
+    cost[start] = 0.0;
+    open.push(Open(ROUTE_GREED * left(start), start as u32));
+    let mut popped = 0u32;
+    while let Some(Open(f, c)) = open.pop() {
+        let c = c as usize;
+        if c == end {
+            let mut route = vec![b];
+            let mut k = came[end];
+            while k != u32::MAX && k as usize != start {
+                route.push(centre(k as usize));
+                k = came[k as usize];
+            }
+            route.push(a);
+            route.reverse();
+            return Some(route);
+        }
+        if f > cost[c] + ROUTE_GREED * left(c) + 1e-9 {
+            continue; // a stale entry
+        }
+        popped += 1;
+        if popped.is_multiple_of(64) && Instant::now() >= deadline {
+            return None;
+        }
+        let (i, j) = ((c % cols) as isize, (c / cols) as isize);
+        for (di, dj) in [
+            (1, 0),
+            (-1, 0),
+            (0, 1),
+            (0, -1),
+            (1, 1),
+            (1, -1),
+            (-1, 1),
+            (-1, -1),
+        ] {
+            let (ni, nj) = (i + di, j + dj);
+            if ni < 0 || nj < 0 || ni >= cols as isize || nj >= rows as isize {
+                continue;
+            }
+            let n = nj as usize * cols + ni as usize;
+            let diagonal = di != 0 && dj != 0;
+            if !free(n)
+                || (diagonal
+                    && !(free(j as usize * cols + ni as usize)
+                        && free(nj as usize * cols + i as usize)))
+            {
+                continue;
+            }
+            let g = cost[c]
+                + if diagonal {
+                    cell * std::f64::consts::SQRT_2
+                } else {
+                    cell
+                };
+            if g < cost[n] {
+                cost[n] = g;
+                came[n] = c as u32;
+                open.push(Open(g + ROUTE_GREED * left(n), n as u32));
+            }
+        }
+    }
+    None
 }
 
 /// The grid, weights and scratch space one smoothing run shares between attempts.
@@ -330,6 +485,37 @@ pub fn shortcut<P: Propagator, V: Validity>(
         if Instant::now() >= pursuit.deadline {
             break;
         }
+        if attempt == ROUTE_AFTER {
+            // The shortest route through free space, pulled taut: it may go round an
+            // obstacle the other way than the tree did, which no shortcut of the path can.
+            let deadline = pursuit.deadline;
+            // At most half the time left: a failed search leaves the rest to shortcuts.
+            let now = Instant::now();
+            let half = now + deadline.saturating_duration_since(now) / 2;
+            let route = shortest_route(
+                valid,
+                best[0].position(),
+                goal.centre,
+                reach,
+                0.5 * reach,
+                half,
+            )
+            .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline));
+            if let Some(route) = &route {
+                for steps in ROUTE_LOOKAHEADS {
+                    let (old, max_steps) = (length(&best, dt), 2 * best.len() + 10);
+                    let from = best[0];
+                    if let Some(tail) =
+                        pursuit.run(&mut rng, from, route, reach * steps, old, max_steps)
+                    {
+                        best.truncate(1);
+                        best.extend(tail);
+                        taut = None;
+                        break;
+                    }
+                }
+            }
+        }
         // The first attempts start at the beginning; later ones anywhere.
         let i = if attempt < 3 {
             0
@@ -343,12 +529,13 @@ pub fn shortcut<P: Propagator, V: Validity>(
             best[i..].iter().map(State::position).collect()
         } else if i == 0 {
             if taut.is_none() {
-                taut = pulled(valid, &best, 0.5 * reach, reach, deadline);
+                taut = pulled(valid, &positions(&best), 0.5 * reach, reach, deadline);
             }
             let Some(t) = &taut else { break };
             t.clone()
         } else {
-            let Some(r) = pulled(valid, &best[i..], 0.5 * reach, reach, deadline) else {
+            let Some(r) = pulled(valid, &positions(&best[i..]), 0.5 * reach, reach, deadline)
+            else {
                 break;
             };
             r
@@ -478,7 +665,7 @@ mod tests {
         path.push(State::new(200.0, 50.0, 0.0, 0.0, 0.0));
         let margin = 10.0;
         let far = Instant::now() + Duration::from_secs(60);
-        let taut = pulled(&valid, &path, 5.0, margin, far).unwrap();
+        let taut = pulled(&valid, &positions(&path), 5.0, margin, far).unwrap();
         assert_eq!(taut[0], [20.0, 50.0]);
         assert_eq!(*taut.last().unwrap(), [200.0, 50.0]);
         let long = |q: &[[f64; 2]]| -> f64 {
@@ -501,6 +688,63 @@ mod tests {
             assert!(valid.clearance_bound(w[1]) >= margin - 1.5);
         }
         // A deadline already passed gives no taut path.
-        assert!(pulled(&valid, &path, 5.0, margin, Instant::now()).is_none());
+        assert!(pulled(&valid, &positions(&path), 5.0, margin, Instant::now()).is_none());
+    }
+
+    #[test]
+    fn the_route_takes_the_short_way_round_and_keeps_its_margin() {
+        // A wall from below at x = 100..120 with a gap above y = 150, and a second wall
+        // from above at x = 180..200 down to y = 100: the one way through is the gap,
+        // then under the second wall. A* finds it from any start.
+        let shapes = Shapes {
+            rectangles: vec![[100.0, 0.0, 120.0, 150.0], [180.0, 100.0, 200.0, 300.0]],
+            ..Shapes::default()
+        };
+        let world = World::new([0.0, 0.0, 300.0, 300.0], None, &shapes).unwrap();
+        let robot = Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap();
+        let valid = WorldValidity {
+            world: &world,
+            robot: &robot,
+        };
+        let (a, b, cell, margin) = ([50.0, 50.0], [250.0, 250.0], 10.0, 5.0);
+        let far = Instant::now() + Duration::from_secs(60);
+        let route = shortest_route(&valid, a, b, cell, margin, far).unwrap();
+        assert_eq!((route[0], *route.last().unwrap()), (a, b));
+        // Through the gap (y > 150 at x = 110) and under the second wall (y < 100 at x = 190).
+        let y_at = |x: f64| {
+            route
+                .windows(2)
+                .find(|w| (w[0][0] - x) * (w[1][0] - x) <= 0.0)
+                .map(|w| 0.5 * (w[0][1] + w[1][1]))
+                .unwrap()
+        };
+        assert!(y_at(110.0) > 150.0 && y_at(190.0) < 100.0);
+        for (k, w) in route.windows(2).enumerate() {
+            // Neighbouring cells (the ends stand in for their cells' centres).
+            let step = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+            assert!(step <= 1.5 * cell * 2f64.sqrt(), "{step} at {k}");
+            if k + 2 < route.len() {
+                assert!(valid.clearance_bound(w[1]) >= margin, "{:?}", w[1]);
+            }
+        }
+        // Weighted A*: within 1.5x the length of the grid's shortest; the geodesic here is
+        // about 60 + 220 + 200 = 480 long.
+        let long: f64 = route
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum();
+        assert!(long < 1.5 * 480.0, "{long}");
+        // Walled off: no route; and a passed deadline gives none.
+        let closed = Shapes {
+            rectangles: vec![[100.0, 0.0, 120.0, 300.0]],
+            ..Shapes::default()
+        };
+        let world = World::new([0.0, 0.0, 300.0, 300.0], None, &closed).unwrap();
+        let walled = WorldValidity {
+            world: &world,
+            robot: &robot,
+        };
+        assert!(shortest_route(&walled, a, b, cell, margin, far).is_none());
+        assert!(shortest_route(&valid, a, b, cell, margin, Instant::now()).is_none());
     }
 }
