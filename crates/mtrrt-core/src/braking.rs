@@ -147,9 +147,6 @@ mod tests {
         fn clearance_bound(&self, _: [f64; 2]) -> f64 {
             0.0
         }
-        fn bounds(&self) -> [f64; 4] {
-            [-10.0, -10.0, 1.0, 10.0]
-        }
     }
 
     /// Brakes `s` against `Open`'s wall: (reached rest with every check passed, states).

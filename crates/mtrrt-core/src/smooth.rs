@@ -148,12 +148,29 @@ fn pulled<V: Validity>(
     Some(dense)
 }
 
+/// The bounding box of `path`, grown by a quarter of its larger side and at least `pad`:
+/// the region a route may take another way round in (a grid over the whole map would
+/// cost a fast plan's whole budget to set up).
+fn around(path: &[State], pad: f64) -> [f64; 4] {
+    let mut r = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for s in path {
+        r = [r[0].min(s.x), r[1].min(s.y), r[2].max(s.x), r[3].max(s.y)];
+    }
+    let grow = (0.25 * (r[2] - r[0]).max(r[3] - r[1])).max(pad);
+    [r[0] - grow, r[1] - grow, r[2] + grow, r[3] + grow]
+}
+
 fn positions(path: &[State]) -> Vec<[f64; 2]> {
     path.iter().map(State::position).collect()
 }
 
 /// Cells the free-space grid of `shortest_route` may have at most (it coarsens beyond).
-const ROUTE_CELLS: f64 = 65536.0;
+const ROUTE_CELLS: f64 = 4096.0;
 
 /// Weighted A*: the route found is at most this factor longer than the grid's shortest,
 /// and far fewer cells are expanded where the way is not straight.
@@ -175,21 +192,21 @@ impl Ord for Open {
     }
 }
 
-/// A short route from `a` to `b` through free space: weighted A* (within
-/// `ROUTE_GREED` of the shortest) over a grid of cells `cell` wide (coarser on a large
-/// map) whose centres keep a cell's width from the walls, eight neighbours, no corner
-/// cutting; the cells of `a` and `b` count as free. Unlike the taut path, it need not go
-/// round obstacles the way the tree branch did. None when there is no such route or
-/// `deadline` passes.
+/// A short route from `a` to `b` through free space within `region` [x0, y0, x1, y1]:
+/// weighted A* (within `ROUTE_GREED` of the shortest) over a grid of cells `cell` wide
+/// (coarser in a large region) whose centres keep `margin` from the walls, eight
+/// neighbours, no corner cutting; the cells of `a` and `b` count as free. Unlike the taut
+/// path, it need not go round obstacles the way the tree branch did. None when there is
+/// no such route or `deadline` passes.
 fn shortest_route<V: Validity>(
     valid: &V,
-    a: [f64; 2],
-    b: [f64; 2],
+    region: [f64; 4],
+    [a, b]: [[f64; 2]; 2],
     cell: f64,
     margin: f64,
     deadline: Instant,
 ) -> Option<Vec<[f64; 2]>> {
-    let [x0, y0, x1, y1] = valid.bounds();
+    let [x0, y0, x1, y1] = region;
     let cell = cell.max(((x1 - x0) * (y1 - y0) / ROUTE_CELLS).sqrt());
     let cols = ((x1 - x0) / cell).ceil().max(1.0) as usize;
     let rows = ((y1 - y0) / cell).ceil().max(1.0) as usize;
@@ -492,15 +509,10 @@ pub fn shortcut<P: Propagator, V: Validity>(
             // At most half the time left: a failed search leaves the rest to shortcuts.
             let now = Instant::now();
             let half = now + deadline.saturating_duration_since(now) / 2;
-            let route = shortest_route(
-                valid,
-                best[0].position(),
-                goal.centre,
-                reach,
-                0.5 * reach,
-                half,
-            )
-            .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline));
+            let ends = [best[0].position(), goal.centre];
+            let region = around(&best, 2.0 * reach);
+            let route = shortest_route(valid, region, ends, reach, 0.5 * reach, half)
+                .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline));
             if let Some(route) = &route {
                 for steps in ROUTE_LOOKAHEADS {
                     let (old, max_steps) = (length(&best, dt), 2 * best.len() + 10);
@@ -708,7 +720,8 @@ mod tests {
         };
         let (a, b, cell, margin) = ([50.0, 50.0], [250.0, 250.0], 10.0, 5.0);
         let far = Instant::now() + Duration::from_secs(60);
-        let route = shortest_route(&valid, a, b, cell, margin, far).unwrap();
+        let region = [0.0, 0.0, 300.0, 300.0];
+        let route = shortest_route(&valid, region, [a, b], cell, margin, far).unwrap();
         assert_eq!((route[0], *route.last().unwrap()), (a, b));
         // Through the gap (y > 150 at x = 110) and under the second wall (y < 100 at x = 190).
         let y_at = |x: f64| {
@@ -744,7 +757,11 @@ mod tests {
             world: &world,
             robot: &robot,
         };
-        assert!(shortest_route(&walled, a, b, cell, margin, far).is_none());
-        assert!(shortest_route(&valid, a, b, cell, margin, Instant::now()).is_none());
+        assert!(shortest_route(&walled, region, [a, b], cell, margin, far).is_none());
+        let passed = Instant::now();
+        assert!(shortest_route(&valid, region, [a, b], cell, margin, passed).is_none());
+        // Outside the region nothing is free: a region below the gap has no route.
+        let low = [0.0, 0.0, 300.0, 140.0];
+        assert!(shortest_route(&valid, low, [a, [250.0, 50.0]], cell, margin, far).is_none());
     }
 }

@@ -15,8 +15,6 @@ pub trait Validity {
     fn segment_free(&self, a: [f64; 2], b: [f64; 2]) -> bool;
     /// A lower bound of the footprint centre's distance to obstacles, cheap (0 if unknown).
     fn clearance_bound(&self, p: [f64; 2]) -> f64;
-    /// The map's bounds [x_min, y_min, x_max, y_max].
-    fn bounds(&self) -> [f64; 4];
 }
 
 /// The footprint of `robot` against the obstacles of `world`.
@@ -45,9 +43,5 @@ impl Validity for WorldValidity<'_> {
     #[inline]
     fn clearance_bound(&self, p: [f64; 2]) -> f64 {
         (self.world.distance_bound(p[0], p[1]) - self.robot.bounding_radius()).max(0.0)
-    }
-
-    fn bounds(&self) -> [f64; 4] {
-        self.world.bounds()
     }
 }
