@@ -649,15 +649,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_taut_path_is_in_sight_and_keeps_its_margin() {
-        // A wall from below at x = 100..120; the path goes round its top in small steps.
+    /// A 300 x 300 map with these walls, and the bundled disk robot.
+    fn walled(rectangles: &[[f64; 4]]) -> (World, Robot) {
         let shapes = Shapes {
-            rectangles: vec![[100.0, 0.0, 120.0, 150.0]],
+            rectangles: rectangles.to_vec(),
             ..Shapes::default()
         };
         let world = World::new([0.0, 0.0, 300.0, 300.0], None, &shapes).unwrap();
         let robot = Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap();
+        (world, robot)
+    }
+
+    #[test]
+    fn the_taut_path_is_in_sight_and_keeps_its_margin() {
+        // A wall from below at x = 100..120; the path goes round its top in small steps.
+        let (world, robot) = walled(&[[100.0, 0.0, 120.0, 150.0]]);
         let valid = WorldValidity {
             world: &world,
             robot: &robot,
@@ -708,12 +714,7 @@ mod tests {
         // A wall from below at x = 100..120 with a gap above y = 150, and a second wall
         // from above at x = 180..200 down to y = 100: the one way through is the gap,
         // then under the second wall. A* finds it from any start.
-        let shapes = Shapes {
-            rectangles: vec![[100.0, 0.0, 120.0, 150.0], [180.0, 100.0, 200.0, 300.0]],
-            ..Shapes::default()
-        };
-        let world = World::new([0.0, 0.0, 300.0, 300.0], None, &shapes).unwrap();
-        let robot = Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap();
+        let (world, robot) = walled(&[[100.0, 0.0, 120.0, 150.0], [180.0, 100.0, 200.0, 300.0]]);
         let valid = WorldValidity {
             world: &world,
             robot: &robot,
@@ -748,16 +749,12 @@ mod tests {
             .sum();
         assert!(long < 1.5 * 480.0, "{long}");
         // Walled off: no route; and a passed deadline gives none.
-        let closed = Shapes {
-            rectangles: vec![[100.0, 0.0, 120.0, 300.0]],
-            ..Shapes::default()
-        };
-        let world = World::new([0.0, 0.0, 300.0, 300.0], None, &closed).unwrap();
-        let walled = WorldValidity {
+        let (world, robot) = walled(&[[100.0, 0.0, 120.0, 300.0]]);
+        let closed = WorldValidity {
             world: &world,
             robot: &robot,
         };
-        assert!(shortest_route(&walled, region, [a, b], cell, margin, far).is_none());
+        assert!(shortest_route(&closed, region, [a, b], cell, margin, far).is_none());
         let passed = Instant::now();
         assert!(shortest_route(&valid, region, [a, b], cell, margin, passed).is_none());
         // Outside the region nothing is free: a region below the gap has no route.

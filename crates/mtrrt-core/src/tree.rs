@@ -663,14 +663,10 @@ mod tests {
     #[test]
     fn nearest_pose_matches_brute_force_and_forgets_retired_nodes() {
         let rho = 7.0;
+        use rand::{Rng, SeedableRng};
         let mut t = KinoTree::with_pose_index(State::new(0.0, 0.0, 0.0, 0.0, 0.0), rho);
-        let mut seed = 99u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+        let mut rnd = || rng.random::<f64>();
         for _ in 0..2000 {
             let s = State::new(100.0 * rnd(), 100.0 * rnd(), 6.0 * rnd() - 3.0, 0.0, 0.0);
             t.push(s, 0, 0);
