@@ -37,10 +37,11 @@ const SCHEDULE: [(bool, f64); 6] = [
     (false, 1.0),
 ];
 
-/// The route through free space is pursued after this many attempts, with these
-/// lookaheads (in steps of v_max·dt) in turn until one reaches the goal shorter. First:
-/// measured after one taut-path attempt instead, a fast plan's budget (MT-RRT's clutter
-/// paths, 18 % of ~1 ms) had no time left for it, and its paths shortened by 6 % only.
+/// The route through free space is tried before attempt `ROUTE_AFTER` (0: first; it
+/// does not count as an attempt), pursued with these lookaheads (in steps of v_max·dt)
+/// in turn until one reaches the goal shorter. Tried after one taut-path attempt
+/// instead, it found a fast plan's budget spent (MT-RRT on clutter: 18 % of ~1 ms), and
+/// those paths shortened by 6 % only.
 const ROUTE_AFTER: usize = 0;
 const ROUTE_LOOKAHEADS: [f64; 2] = [1.5, 1.0];
 
@@ -148,16 +149,12 @@ fn pulled<V: Validity>(
     Some(dense)
 }
 
-/// The bounding box of `path`, grown by a quarter of its larger side and at least `pad`:
+/// The bounding box of `path` and `also`, grown by a quarter of its larger side and at
+/// least `pad`:
 /// the region a route may take another way round in (a grid over the whole map would
 /// cost a fast plan's whole budget to set up).
-fn around(path: &[State], pad: f64) -> [f64; 4] {
-    let mut r = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
+fn around(path: &[State], also: [f64; 2], pad: f64) -> [f64; 4] {
+    let mut r = [also[0], also[1], also[0], also[1]];
     for s in path {
         r = [r[0].min(s.x), r[1].min(s.y), r[2].max(s.x), r[3].max(s.y)];
     }
@@ -169,7 +166,7 @@ fn positions(path: &[State]) -> Vec<[f64; 2]> {
     path.iter().map(State::position).collect()
 }
 
-/// Cells the free-space grid of `shortest_route` may have at most (it coarsens beyond).
+/// Cells the free-space grid of `shortest_route` may have, about (it coarsens beyond).
 const ROUTE_CELLS: f64 = 4096.0;
 
 /// Weighted A*: the route found is at most this factor longer than the grid's shortest,
@@ -195,9 +192,10 @@ impl Ord for Open {
 /// A short route from `a` to `b` through free space within `region` [x0, y0, x1, y1]:
 /// weighted A* (within `ROUTE_GREED` of the shortest) over a grid of cells `cell` wide
 /// (coarser in a large region) whose centres keep `margin` from the walls, eight
-/// neighbours, no corner cutting; the cells of `a` and `b` count as free. Unlike the taut
-/// path, it need not go round obstacles the way the tree branch did. None when there is
-/// no such route or `deadline` passes.
+/// neighbours, no corner cutting; the cells of `a` and `b` count as free, and links that
+/// could cross a wall corner are checked. Unlike the taut path, it need not go round
+/// obstacles the way the tree branch did. None when there is no such route (or it is
+/// blocked) or `deadline` passes.
 fn shortest_route<V: Validity>(
     valid: &V,
     region: [f64; 4],
@@ -263,7 +261,14 @@ fn shortest_route<V: Validity>(
             }
             route.push(a);
             route.reverse();
-            return Some(route);
+            // Two free centres a step apart can still have a wall corner between them
+            // (the margin is less than half a diagonal): check the links that could.
+            let sure = 0.5 * cell * std::f64::consts::SQRT_2;
+            let blocked = route.windows(2).any(|w| {
+                (valid.clearance_bound(w[0]) < sure || valid.clearance_bound(w[1]) < sure)
+                    && !valid.segment_free(w[0], w[1])
+            });
+            return (!blocked).then_some(route);
         }
         if f > cost[c] + ROUTE_GREED * left(c) + 1e-9 {
             continue; // a stale entry
@@ -506,17 +511,17 @@ pub fn shortcut<P: Propagator, V: Validity>(
             // The shortest route through free space, pulled taut: it may go round an
             // obstacle the other way than the tree did, which no shortcut of the path can.
             let deadline = pursuit.deadline;
-            // At most half the time left: a failed search leaves the rest to shortcuts.
+            // The search gets at most half the time left, so that a failed one leaves
+            // the rest to shortcuts.
             let now = Instant::now();
             let half = now + deadline.saturating_duration_since(now) / 2;
             let ends = [best[0].position(), goal.centre];
-            let region = around(&best, 2.0 * reach);
+            let region = around(&best, goal.centre, 2.0 * reach);
             let route = shortest_route(valid, region, ends, reach, 0.5 * reach, half)
                 .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline));
             if let Some(route) = &route {
+                let (from, old, max_steps) = (best[0], length(&best, dt), 2 * best.len() + 10);
                 for steps in ROUTE_LOOKAHEADS {
-                    let (old, max_steps) = (length(&best, dt), 2 * best.len() + 10);
-                    let from = best[0];
                     if let Some(tail) =
                         pursuit.run(&mut rng, from, route, reach * steps, old, max_steps)
                     {
@@ -527,6 +532,9 @@ pub fn shortcut<P: Propagator, V: Validity>(
                     }
                 }
             }
+        }
+        if best.len() < 3 {
+            break; // a start and one step: nothing left to shortcut
         }
         // The first attempts start at the beginning; later ones anywhere.
         let i = if attempt < 3 {

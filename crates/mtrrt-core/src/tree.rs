@@ -1,4 +1,5 @@
-//! Trees (arenas of nodes with parent links) and a k-d tree (kiddo) over node positions.
+//! Trees (arenas of nodes with parent links) and k-d trees (kiddo) over node positions,
+//! and for the pose metric over poses.
 //!
 //! Nodes that share a position exactly (a robot turning in place) share one
 //! k-d tree entry, a *site*: kiddo's mutable tree cannot hold more than a
@@ -243,6 +244,16 @@ pub struct KinoTree {
 
 impl KinoTree {
     pub fn new(root: State) -> Self {
+        Self::rooted(root, None)
+    }
+
+    /// A tree whose nodes are also indexed by pose, the heading weighing `rho` map units
+    /// per radian (for small angles): see `nearest_pose`.
+    pub fn with_pose_index(root: State, rho: f64) -> Self {
+        Self::rooted(root, Some((PointIndex::new(), rho)))
+    }
+
+    fn rooted(root: State, poses: Option<(PointIndex<4>, f64)>) -> Self {
         let mut t = KinoTree {
             states: Vec::new(),
             parent: Vec::new(),
@@ -250,20 +261,14 @@ impl KinoTree {
             failures: Vec::new(),
             index: PointIndex::new(),
             indexed: 0,
-            poses: None,
+            poses,
         };
         t.push(root, NO_PARENT, 0);
         t
     }
 
-    /// A tree whose nodes are also indexed by pose, the heading weighing `rho` map units
-    /// per radian (for small angles): see `nearest_pose`.
-    pub fn with_pose_index(root: State, rho: f64) -> Self {
-        let mut t = KinoTree::new(root);
-        let mut poses = PointIndex::new();
-        poses.insert(Self::pose(&root, rho), 0);
-        t.poses = Some((poses, rho));
-        t
+    pub fn has_pose_index(&self) -> bool {
+        self.poses.is_some()
     }
 
     fn pose(s: &State, rho: f64) -> [f64; 4] {
@@ -307,7 +312,8 @@ impl KinoTree {
         let s = self.states[i as usize];
         if self.index.remove([s.x, s.y], i) {
             if let Some((poses, rho)) = &mut self.poses {
-                poses.remove(Self::pose(&s, *rho), i);
+                let removed = poses.remove(Self::pose(&s, *rho), i);
+                debug_assert!(removed, "the two indexes hold the same nodes");
             }
             self.indexed -= 1;
             return true;
@@ -525,30 +531,32 @@ impl Forest {
     }
 
     /// The nodes on the tree path from `from` to `to` (both in one tree), ends included.
+    /// (Nodes of two trees have no path: the result then ends at `from`'s root.)
     pub fn path(&self, from: u32, to: u32) -> Vec<u32> {
-        let mut up_from_to = vec![to];
-        while let Some(&n) = up_from_to.last() {
+        let mut to_ancestors = vec![to];
+        while let Some(&n) = to_ancestors.last() {
             match self.parent[n as usize] {
                 NO_PARENT => break,
-                p => up_from_to.push(p),
+                p => to_ancestors.push(p),
             }
         }
-        let depth: rustc_hash::FxHashMap<u32, usize> = up_from_to
+        let depth: FxHashMap<u32, usize> = to_ancestors
             .iter()
             .enumerate()
             .map(|(i, &n)| (n, i))
             .collect();
         let mut path = Vec::new();
         let mut cur = from;
-        loop {
+        while cur != NO_PARENT {
             if let Some(&i) = depth.get(&cur) {
-                path.extend(up_from_to[..=i].iter().rev());
+                path.extend(to_ancestors[..=i].iter().rev());
                 return path;
             }
-            debug_assert_ne!(cur, NO_PARENT, "path between two trees");
             path.push(cur);
             cur = self.parent[cur as usize];
         }
+        debug_assert!(false, "no path from {from} to {to}: two trees");
+        path
     }
 
     /// Joins the trees of `a` and `b` by the edge a–b, the smaller into the larger.

@@ -64,17 +64,9 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut start = search.rooted_tree(search.problem.start);
     let mut goal_tree = Forest::new();
     let (gt, root) = goal_tree.new_tree(search.problem.goal.centre, 0);
-    // The root's pose: the goal heading if there is one, else the first of 16 that fits
-    // (Problem::new proved one does).
-    let centre = search.problem.goal.centre;
-    let heading = search.problem.goal.heading.map(|(h, _)| h).unwrap_or_else(|| {
-        (0..16)
-            .map(|k| f64::from(k) * std::f64::consts::TAU / 16.0)
-            .map(crate::robot::wrap_angle)
-            .find(|&th| search.position_free(centre, th))
-            .unwrap_or(0.0)
-    });
-    goal_tree.set_root_heading(root, heading);
+    // The root's pose: one at which the footprint fits on the goal centre.
+    let heading = search.goal_pose_heading().or(search.problem.goal.heading.map(|(h, _)| h));
+    goal_tree.set_root_heading(root, heading.unwrap_or(0.0));
     search.stats.nodes += 1; // the goal tree's root
     let mut goal = search.in_goal(&search.problem.start).then_some(0);
     let mut meeting: Option<u32> = None;

@@ -181,7 +181,7 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
     ParamSpec::real(
         "heading_weight",
-        "metric = pose: a radian of heading weighs this many turning radii v_max / omega_max",
+        "metric = pose: a radian of heading weighs this many turning radii at full speed (the larger of v_max and -v_min, over omega_max; a robot that cannot turn keeps the position metric)",
         1.0,
         0.0,
         1e6,
@@ -594,10 +594,24 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
 
     /// A rooted tree from `root`, indexed by pose too with the pose metric.
     pub fn rooted_tree(&self, root: State) -> KinoTree {
-        match self.heading_rho {
-            rho if rho > 0.0 => KinoTree::with_pose_index(root, rho),
-            _ => KinoTree::new(root),
+        if self.weighs_heading() {
+            KinoTree::with_pose_index(root, self.heading_rho)
+        } else {
+            KinoTree::new(root)
         }
+    }
+
+    /// A heading at which the footprint fits on the goal centre: the goal heading if there
+    /// is one, else the first of 16 that fits (Problem::new proved one does); None when
+    /// none fits (the goal heading is then tested by the goal region alone).
+    pub fn goal_pose_heading(&mut self) -> Option<f64> {
+        let centre = self.problem.goal.centre;
+        if let Some((h, _)) = self.problem.goal.heading {
+            return self.position_free(centre, h).then_some(h);
+        }
+        (0..16)
+            .map(|k| crate::robot::wrap_angle(f64::from(k) * std::f64::consts::TAU / 16.0))
+            .find(|&th| self.position_free(centre, th))
     }
 
     /// True when the node to extend is chosen by pose (`metric`).
@@ -605,11 +619,12 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.heading_rho > 0.0
     }
 
-    /// The node of `tree` to extend toward `target`: the nearest by position (the
-    /// paper), or with the pose metric the nearest by pose to `target` with a heading
-    /// drawn uniformly (a sample's heading is what pulls a box toward fitting a door).
-    pub fn nearest(&mut self, tree: &KinoTree, target: [f64; 2]) -> (u32, f64) {
-        if self.weighs_heading() {
+    /// The node of `tree` to extend toward `target`, with its distance by position: the
+    /// nearest by position (the paper), or for a tree with a pose index the nearest by
+    /// pose to `target` with a heading drawn uniformly (a sample's heading is what pulls a
+    /// box toward fitting a door).
+    pub fn node_to_extend(&mut self, tree: &KinoTree, target: [f64; 2]) -> (u32, f64) {
+        if tree.has_pose_index() {
             let theta = self
                 .rng
                 .random_range(-std::f64::consts::PI..std::f64::consts::PI);
@@ -620,7 +635,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
 
     /// Alg. 2: extends the rooted `tree` from the node nearest `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
-        let (near, _) = self.nearest(tree, target);
+        let (near, _) = self.node_to_extend(tree, target);
         self.extend_from(tree, near, target)
     }
 

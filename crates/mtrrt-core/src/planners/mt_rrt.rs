@@ -18,6 +18,10 @@
 //! most contacts are through a wall). Two heuristic trees in contact are joined by the
 //! edge between the two close nodes if it is free, the smaller merged into the larger.
 //!
+//! With `goal_tree = on` one heuristic tree is planted at the goal: a contact with the
+//! tree that holds it is followed along its path to the goal, and a rooted node closer
+//! to the goal than any before that sees it starts a run for it.
+//!
 //! A contact of the rooted tree with a heuristic tree guides the rooted tree:
 //! - `guidance = gmm` (paper, eq. 2–3): kappa of its nodes become an equal-weight
 //!   diagonal GMM, `guided_extensions` samples of it are Extended toward, then the
@@ -101,7 +105,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::choice(
             "goal_tree",
-            "on: one heuristic tree is planted at the goal, and a contact with it is followed along the branch to the goal; off: all heuristic trees at random states (paper)",
+            "on: one heuristic tree is planted at the goal (with guidance = follow, a contact with it is followed along its path to the goal; with contact = sight, the closest rooted node yet that sees the goal runs for it); off: all heuristic trees at random states (paper)",
             "on",
             &["on", "off"],
         ),
@@ -136,8 +140,8 @@ enum Contact {
     Rooted { info_node: u32, rooted: u32 },
     /// Two nodes of different heuristic trees came within lambda.
     Heuristic { a: u32, b: u32 },
-    /// The rooted tree's node `rooted`, the closest to the goal yet, sees the goal tree's
-    /// root. A run for it does not use the goal tree up.
+    /// The rooted tree's node `rooted`, the closest to the goal yet, sees the goal centre.
+    /// A run for it does not use the goal tree up.
     GoalInSight { rooted: u32 },
 }
 
@@ -185,8 +189,12 @@ struct Run<'s, 'a, P, V> {
     blocked: FxHashSet<(u32, u32)>,
     /// The heuristic node planted at the goal (`goal_tree = on`), while its tree lives.
     goal_node: Option<u32>,
-    /// The rooted tree's closest approach to the goal node so far.
+    /// `goal_tree = on`.
+    goal_tree: bool,
+    /// The rooted tree's closest approach to the goal centre so far.
     goal_best: f64,
+    /// A run for the goal is queued or under way (`Contact::GoalInSight`).
+    goal_run_queued: bool,
 }
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
@@ -230,7 +238,9 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         stall_after: p.whole("stall_after"),
         blocked: FxHashSet::default(),
         goal_node: None,
+        goal_tree: p.text("goal_tree") == "on",
         goal_best: f64::INFINITY,
+        goal_run_queued: false,
     };
     let goal = run.grow();
     let Run {
@@ -299,9 +309,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     fn random_generate(&mut self) {
         let bounds = self.search.problem.world.bounds();
         let goal = self.search.problem.goal.centre;
-        if self.search.params.text("goal_tree") == "on" && self.search.position_free(goal, 0.0) {
+        if let Some(heading) = self.goal_tree.then(|| self.search.goal_pose_heading()).flatten() {
             let root_near = self.nearest_rooted_if_near(goal);
-            self.goal_node = Some(self.plant(goal, root_near));
+            let g = self.plant(goal, root_near);
+            self.forest.set_root_heading(g, heading);
+            self.goal_node = Some(g);
         }
         for _ in 0..self.search.params.count("initial_trees") {
             if !self.search.within_budget() {
@@ -339,7 +351,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 // The node to extend is the nearest by the Extend's metric (by pose with
                 // `heading_weight`); lambda is a distance by position.
                 let near = if self.search.weighs_heading() {
-                    self.search.nearest(&self.root, x).0
+                    self.search.node_to_extend(&self.root, x).0
                 } else {
                     near
                 };
@@ -347,7 +359,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         // Beyond it, up to `join_radius`, only in sight of its nearest node (with
-        // `contact = sight`), so that a long Extend is not spent against a wall.
+        // `contact = sight`), so that a long Extend is not spent against a wall; the
+        // Extend starts at that node, the one seen to be in sight (by position).
         if self.sight && self.join > self.lambda {
             let nearest =
                 nearest.or_else(|| self.sight_join_pays().then(|| self.root.nearest(x)));
@@ -466,19 +479,23 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         None
     }
 
-    /// A new rooted node that is the closest yet to the goal tree's root contacts it when
-    /// it is in sight, at any distance: the goal is then a straight run away.
+    /// With `goal_tree`: a new rooted node closer to the goal centre than any before
+    /// starts a run for the goal when it sees it, at any distance (one segment check per
+    /// record). A record behind a wall still counts, so a later node in sight but farther
+    /// away does not check: that keeps the checks few. At most one run is queued or under
+    /// way at a time.
     fn sight_of_goal(&mut self, n: u32, p: [f64; 2]) {
-        let Some(g) = self.goal_node.filter(|_| self.sight) else {
+        if !(self.goal_tree && self.sight) {
             return;
-        };
-        let q = self.forest.position(g);
+        }
+        let q = self.search.problem.goal.centre;
         let d = (p[0] - q[0]).hypot(p[1] - q[1]);
         if d >= self.goal_best {
             return;
         }
         self.goal_best = d;
-        if d >= self.lambda && self.search.segment_free(p, q) {
+        if !self.goal_run_queued && d >= self.lambda && self.search.segment_free(p, q) {
+            self.goal_run_queued = true;
             self.contacts.push_back(Contact::GoalInSight { rooted: n });
         }
     }
@@ -543,9 +560,13 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 goal
             }
             Contact::GoalInSight { rooted } => {
-                // A straight run from the node that sees the goal.
-                let t = self.forest.position(self.goal_node?);
-                match self.reach_target(t, rooted, &mut 0, false) {
+                // Guided Extends toward samples around the goal, all from the node that
+                // sees it (moved along as the run gets nearer). New records during the
+                // run queue no further runs.
+                let t = self.search.problem.goal.centre;
+                let reach = self.reach_target(t, rooted, &mut 0, false);
+                self.goal_run_queued = false;
+                match reach {
                     Reach::Goal(goal) => Some(goal),
                     _ => None,
                 }
@@ -585,7 +606,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
             self.counts.guided += 1;
             let x = gmm.sample(&mut self.search.rng);
-            let (near, _) = self.search.nearest(&self.root, x);
+            let (near, _) = self.search.node_to_extend(&self.root, x);
             if let Some(goal) = self.extend_root(near, x) {
                 return Some(goal);
             }
@@ -595,7 +616,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
 
     /// Follows the heuristic tree from the contact, node by node in breadth-first
     /// order (a walk that visits only as far as the rooted tree gets), until every node
-    /// is covered or the rooted tree stalls.
+    /// is covered or the rooted tree stalls. The tree that holds the goal node is
+    /// followed along its path to the goal only (`follow_route`).
     ///
     /// Extends toward a node alternate between two starts. The first is the rooted
     /// tree's nearest node, as in the paper's Extend; on a map of walls it often lies
@@ -606,43 +628,25 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// it; the walk goes on with the rest (the paper deletes the tree after a fixed
     /// budget, and a first stall used to end the walk).
     fn follow_tree(&mut self, contact: u32, rooted: u32) -> Option<u32> {
-        let mut stalled = 0;
-        // The tree planted at the goal is followed along its branch to the goal only.
         let tree = self.forest.tree_of[contact as usize];
-        let route = self
+        if let Some(g) = self
             .goal_node
             .filter(|&g| self.forest.tree_of[g as usize] == tree)
-            .map(|g| self.forest.path(contact, g));
+        {
+            let route = self.forest.path(contact, g);
+            return self.follow_route(&route, rooted);
+        }
+        let mut stalled = 0;
         let mut seen: FxHashSet<u32> = FxHashSet::default();
         let mut queue = VecDeque::from([(contact, rooted)]);
         seen.insert(contact);
-        let mut step = 0;
         while let Some((target, anchor)) = queue.pop_front() {
-            let t = self.forest.position(target);
-            let (nearest, d) = self.root.nearest(t);
-            let covering = if d <= self.cover {
-                self.counts.covered += 1;
-                Some(nearest)
-            } else {
-                match self.reach_target(t, anchor, &mut stalled, true) {
-                    Reach::Covered(n) => Some(n),
-                    Reach::Goal(goal) => return Some(goal),
-                    Reach::OutOfBudget => return None,
-                    Reach::Stalled => {
-                        stalled = 0;
-                        None
-                    }
-                }
+            let covering = match self.cover_node(target, anchor, &mut stalled) {
+                Reach::Covered(n) => n,
+                Reach::Goal(goal) => return Some(goal),
+                Reach::OutOfBudget => return None,
+                Reach::Stalled => continue,
             };
-            if let Some(route) = &route {
-                // On the branch a stalled node is passed over; the anchor stays.
-                step += 1;
-                if let Some(&next) = route.get(step) {
-                    queue.push_back((next, covering.unwrap_or(anchor)));
-                }
-                continue;
-            }
-            let Some(covering) = covering else { continue };
             for m in self.forest.neighbours(target) {
                 if seen.insert(m) {
                     queue.push_back((m, covering));
@@ -650,6 +654,38 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         None
+    }
+
+    /// Follows the heuristic nodes of `route` in order from `anchor`; a node that stalls
+    /// is passed over and the anchor stays (the next node is still on the way).
+    fn follow_route(&mut self, route: &[u32], mut anchor: u32) -> Option<u32> {
+        let mut stalled = 0;
+        for &target in route {
+            match self.cover_node(target, anchor, &mut stalled) {
+                Reach::Covered(n) => anchor = n,
+                Reach::Goal(goal) => return Some(goal),
+                Reach::OutOfBudget => return None,
+                Reach::Stalled => {}
+            }
+        }
+        None
+    }
+
+    /// Covers heuristic node `target`: at once if a rooted node is within `cover`, else
+    /// by `reach_target` from `anchor`, alternating with the nearest. After a stall the
+    /// count starts again for the next node.
+    fn cover_node(&mut self, target: u32, anchor: u32, stalled: &mut u64) -> Reach {
+        let t = self.forest.position(target);
+        let (nearest, d) = self.root.nearest(t);
+        if d <= self.cover {
+            self.counts.covered += 1;
+            return Reach::Covered(nearest);
+        }
+        let reach = self.reach_target(t, anchor, stalled, true);
+        if matches!(reach, Reach::Stalled) {
+            *stalled = 0;
+        }
+        reach
     }
 
     /// Guided Extends toward heuristic node position `t` until a new rooted node lands
@@ -665,6 +701,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         let (cover, sigma, stall_after) = (self.cover, self.sigma, self.stall_after);
         let dist = |p: [f64; 2]| (p[0] - t[0]).hypot(p[1] - t[1]);
         let mut anchor_d = dist(self.root.state(anchor).position());
+        // Without `alternate`, every Extend starts at the anchor.
         let mut from_anchor = !alternate;
         loop {
             if *stalled >= stall_after {
@@ -678,7 +715,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             let near = if from_anchor {
                 anchor
             } else {
-                self.search.nearest(&self.root, x).0
+                self.search.node_to_extend(&self.root, x).0
             };
             let before = self.root.len();
             if let Some(goal) = self.extend_root(near, x) {
@@ -696,7 +733,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     (anchor, anchor_d) = (q, d);
                 }
             }
-            from_anchor = !alternate || !from_anchor;
+            if alternate {
+                from_anchor = !from_anchor;
+            }
             *stalled += 1;
         }
     }
@@ -731,6 +770,6 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 .collect()
         };
         let means = chosen.iter().map(|&n| self.forest.position(n)).collect();
-        Gmm::new(means, gmm_sigma(params, &self.search.model))
+        Gmm::new(means, self.sigma)
     }
 }
