@@ -37,12 +37,8 @@ const SCHEDULE: [(bool, f64); 6] = [
     (false, 1.0),
 ];
 
-/// The route through free space is tried before attempt `ROUTE_AFTER` (0: first; it
-/// does not count as an attempt), pursued with these lookaheads (in steps of v_max·dt)
-/// in turn until one reaches the goal shorter. Tried after one taut-path attempt
-/// instead, it found a fast plan's budget spent (MT-RRT on clutter: 18 % of ~1 ms), and
-/// those paths shortened by 6 % only.
-const ROUTE_AFTER: usize = 0;
+/// Lookaheads (in steps of v_max·dt) of the pursuits of the route through free space,
+/// in turn until one reaches the goal shorter (`route_attempt`).
 const ROUTE_LOOKAHEADS: [f64; 2] = [1.5, 1.0];
 
 /// Turns in place one attempt may make to get unstuck.
@@ -150,9 +146,8 @@ fn pulled<V: Validity>(
 }
 
 /// The bounding box of `path` and `also`, grown by a quarter of its larger side and at
-/// least `pad`:
-/// the region a route may take another way round in (a grid over the whole map would
-/// cost a fast plan's whole budget to set up).
+/// least `pad`: the region a route may take another way round in (a grid over the whole
+/// map would cost a fast plan's whole budget to set up).
 fn around(path: &[State], also: [f64; 2], pad: f64) -> [f64; 4] {
     let mut r = [also[0], also[1], also[0], also[1]];
     for s in path {
@@ -459,6 +454,30 @@ impl<P: Propagator, V: Validity> Pursuit<'_, P, V> {
     }
 }
 
+/// A pursuit from `path`'s start of the route through free space around it, pulled taut:
+/// it may go round an obstacle the other way than the tree did, which no shortcut of the
+/// path can. The states after the start when it reaches the goal shorter than `path`.
+fn route_attempt<P: Propagator, V: Validity, R: Rng>(
+    pursuit: &mut Pursuit<'_, P, V>,
+    rng: &mut R,
+    path: &[State],
+    reach: f64,
+) -> Option<Vec<State>> {
+    let (valid, goal, deadline) = (pursuit.valid, pursuit.goal, pursuit.deadline);
+    // The search gets at most half the time left, so that a failed one leaves the rest
+    // to shortcuts.
+    let now = Instant::now();
+    let half = now + deadline.saturating_duration_since(now) / 2;
+    let ends = [path[0].position(), goal.centre];
+    let region = around(path, goal.centre, 2.0 * reach);
+    let route = shortest_route(valid, region, ends, reach, 0.5 * reach, half)
+        .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline))?;
+    let (old, max_steps) = (length(path, pursuit.model.dt()), 2 * path.len() + 10);
+    ROUTE_LOOKAHEADS
+        .iter()
+        .find_map(|steps| pursuit.run(rng, path[0], &route, reach * steps, old, max_steps))
+}
+
 /// A shorter path with the same start that still ends in `goal`; `path` itself when
 /// no shortcut is found. `path` must be a valid path of one-step edges.
 pub fn shortcut<P: Propagator, V: Validity>(
@@ -502,36 +521,19 @@ pub fn shortcut<P: Propagator, V: Validity>(
         }),
         deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
     };
+    // First the route through free space (it does not count as an attempt). Tried after
+    // one taut-path attempt instead, it found a fast plan's budget spent (MT-RRT on
+    // clutter: 18 % of ~1 ms), and those paths shortened by 6 % only.
+    if options.attempts > 0 && Instant::now() < pursuit.deadline {
+        if let Some(tail) = route_attempt(&mut pursuit, &mut rng, &best, reach) {
+            best.truncate(1);
+            best.extend(tail);
+        }
+    }
     let mut taut: Option<Vec<[f64; 2]>> = None; // pulled from best[0], until best changes
     for attempt in 0..options.attempts {
         if Instant::now() >= pursuit.deadline {
             break;
-        }
-        if attempt == ROUTE_AFTER {
-            // The shortest route through free space, pulled taut: it may go round an
-            // obstacle the other way than the tree did, which no shortcut of the path can.
-            let deadline = pursuit.deadline;
-            // The search gets at most half the time left, so that a failed one leaves
-            // the rest to shortcuts.
-            let now = Instant::now();
-            let half = now + deadline.saturating_duration_since(now) / 2;
-            let ends = [best[0].position(), goal.centre];
-            let region = around(&best, goal.centre, 2.0 * reach);
-            let route = shortest_route(valid, region, ends, reach, 0.5 * reach, half)
-                .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline));
-            if let Some(route) = &route {
-                let (from, old, max_steps) = (best[0], length(&best, dt), 2 * best.len() + 10);
-                for steps in ROUTE_LOOKAHEADS {
-                    if let Some(tail) =
-                        pursuit.run(&mut rng, from, route, reach * steps, old, max_steps)
-                    {
-                        best.truncate(1);
-                        best.extend(tail);
-                        taut = None;
-                        break;
-                    }
-                }
-            }
         }
         if best.len() < 3 {
             break; // a start and one step: nothing left to shortcut

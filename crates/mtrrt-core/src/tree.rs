@@ -670,8 +670,8 @@ mod tests {
 
     #[test]
     fn nearest_pose_matches_brute_force_and_forgets_retired_nodes() {
-        let rho = 7.0;
         use rand::{Rng, SeedableRng};
+        let rho = 7.0;
         let mut t = KinoTree::with_pose_index(State::new(0.0, 0.0, 0.0, 0.0, 0.0), rho);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
         let mut rnd = || rng.random::<f64>();

@@ -349,7 +349,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         if let Some((near, d)) = nearest {
             if d < self.local {
                 // The node to extend is the nearest by the Extend's metric (by pose with
-                // `heading_weight`); lambda is a distance by position.
+                // the pose `metric`); lambda is a distance by position.
                 let near = if self.search.weighs_heading() {
                     self.search.node_to_extend(&self.root, x).0
                 } else {
