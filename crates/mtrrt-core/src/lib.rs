@@ -5,6 +5,7 @@
 //! Nothing below `planners` knows which planner is running.
 
 pub mod braking;
+pub mod cells;
 pub mod close;
 pub mod controls;
 pub mod error;

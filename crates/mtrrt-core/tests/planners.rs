@@ -247,3 +247,62 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
         "{with} Extends with the goal tree, {without} without"
     );
 }
+
+#[test]
+fn sst_explores_a_serpentine_through_its_border_cells() {
+    // A serpentine of 10-unit corridors between 4-unit walls, each open at alternate
+    // ends, for a disk of radius 2 with 10-unit steps (the hard suite's mazes). The
+    // samples' Voronoi regions send BestNear to the walls of the first corridors; the
+    // border cells of KPIECE1's grid lead along them.
+    let walls = 6;
+    let rectangles = (0..walls)
+        .map(|k| {
+            let y = 10.0 + 14.0 * k as f64;
+            if k % 2 == 0 {
+                [0.0, y, 86.0, y + 4.0]
+            } else {
+                [14.0, y, 100.0, y + 4.0]
+            }
+        })
+        .collect();
+    let shapes = Shapes {
+        rectangles,
+        ..Default::default()
+    };
+    let height = 10.0 + 14.0 * walls as f64;
+    let w = World::new([0.0, 0.0, 100.0, height], None, &shapes).unwrap();
+    let r = Robot::new(Footprint::Disk { radius: 2.0 }, BUNDLED_LIMITS).unwrap();
+    let start = State {
+        x: 5.0,
+        y: 5.0,
+        ..START
+    };
+    let goal = GoalRegion {
+        centre: [50.0, height - 5.0],
+        radius: 4.0,
+        ..GOAL
+    };
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let solved = |share: f64| {
+        (0..6)
+            .filter(|&seed| {
+                let params = params_for(
+                    "sst",
+                    [
+                        ("explore_share", ParamValue::Number(share)),
+                        ("max_iterations", ParamValue::Whole(40_000)),
+                    ],
+                )
+                .unwrap();
+                let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+                out.solved()
+            })
+            .count()
+    };
+    let (with, without) = (solved(0.9), solved(0.0));
+    eprintln!("SERP {with} {without} {} {}", solved(0.6), solved(0.3));
+    assert!(
+        with >= 5 && without <= 2,
+        "solved {with}/6 with the grid, {without}/6 without"
+    );
+}

@@ -14,6 +14,7 @@
 //! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
 //! CloseSamples).
 
+use crate::cells::{new_cell_score, CellGrid};
 use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING, MAX_STEPS};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
@@ -23,10 +24,6 @@ use crate::robot::State;
 use crate::tree::KinoTree;
 use crate::validity::Validity;
 use rand::Rng;
-use rand_distr::{Distribution, StandardNormal};
-use rustc_hash::FxHashMap;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
@@ -78,127 +75,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
     solve: |s| solve(s),
 };
 
-struct Cell {
-    key: (i64, i64),
-    motions: Vec<u32>,
-    coverage: f64,
-    selections: f64,
-    score: f64,
-    neighbours: u32,
-    /// Bumped whenever the importance changes: older heap entries are stale.
-    version: u32,
-}
-
-impl Cell {
-    fn importance(&self) -> f64 {
-        self.score / ((f64::from(self.neighbours) + 1.0) * self.coverage * self.selections)
-    }
-    fn exterior(&self) -> bool {
-        self.neighbours < 4
-    }
-}
-
-/// A heap entry: (importance, cell, version), highest importance first.
-#[derive(PartialEq)]
-struct Entry(f64, u32, u32);
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.0
-            .total_cmp(&other.0)
-            .then_with(|| other.1.cmp(&self.1))
-    }
-}
-
-struct Grid {
-    size: f64,
-    of: FxHashMap<(i64, i64), u32>,
-    cells: Vec<Cell>,
-    exterior: BinaryHeap<Entry>,
-    interior: BinaryHeap<Entry>,
-}
-
-impl Grid {
-    fn key(&self, s: &State) -> (i64, i64) {
-        ((s.x / self.size).floor() as i64, (s.y / self.size).floor() as i64)
-    }
-
-    fn push(&mut self, c: u32) {
-        let cell = &mut self.cells[c as usize];
-        cell.version += 1;
-        let e = Entry(cell.importance(), c, cell.version);
-        if cell.exterior() {
-            self.exterior.push(e);
-        } else {
-            self.interior.push(e);
-        }
-    }
-
-    /// Adds motion `n` (state `s`, reached in `duration`) to its cell; true if the cell is new.
-    fn add(&mut self, n: u32, s: &State, duration: f64, score: f64) -> bool {
-        let key = self.key(s);
-        if let Some(&c) = self.of.get(&key) {
-            let cell = &mut self.cells[c as usize];
-            cell.motions.push(n);
-            cell.coverage += duration;
-            self.push(c);
-            return false;
-        }
-        let c = self.cells.len() as u32;
-        let mut neighbours = 0;
-        for d in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-            if let Some(&m) = self.of.get(&(key.0 + d.0, key.1 + d.1)) {
-                neighbours += 1;
-                self.cells[m as usize].neighbours += 1;
-                self.push(m);
-            }
-        }
-        self.of.insert(key, c);
-        self.cells.push(Cell {
-            key,
-            motions: vec![n],
-            coverage: duration,
-            selections: 1.0,
-            score,
-            neighbours,
-            version: 0,
-        });
-        self.push(c);
-        true
-    }
-
-    /// The cell of highest importance in the chosen class (the other if it is empty).
-    fn select(&mut self, exterior: bool) -> Option<u32> {
-        for first in [exterior, !exterior] {
-            let heap = if first {
-                &mut self.exterior
-            } else {
-                &mut self.interior
-            };
-            while let Some(Entry(_, c, version)) = heap.peek() {
-                let cell = &self.cells[*c as usize];
-                if cell.version == *version && cell.exterior() == first {
-                    return Some(*c);
-                }
-                heap.pop();
-            }
-        }
-        None
-    }
-}
-
-/// An index in [0, n) biased toward n − 1 (OMPL's halfNormalInt, focus 3).
-fn recent_biased<R: Rng>(rng: &mut R, n: usize) -> usize {
-    let z: f64 = StandardNormal.sample(rng);
-    let back = (z.abs() / 3.0 * n as f64).floor() as usize;
-    n - 1 - back.min(n - 1)
-}
-
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
     let reach = search.model.max_speed() * search.model.dt();
@@ -215,16 +91,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let goal_bias = p.real("goal_bias");
     let dt = search.model.dt();
     let goal = search.problem.goal;
-    let score_of = |it: u64, s: &State| (1.0 + (it.max(1) as f64).ln()) / (1.0 + goal.excess(s).0 / reach);
+    let score_of = |it: u64, s: &State| new_cell_score(it, goal.excess(s).0 / reach);
     let mut controls = RandomControls { count: 1 };
     let mut tree = KinoTree::new(search.problem.start);
-    let mut grid = Grid {
-        size,
-        of: FxHashMap::default(),
-        cells: Vec::new(),
-        exterior: BinaryHeap::new(),
-        interior: BinaryHeap::new(),
-    };
+    let mut grid = CellGrid::new(size);
     grid.add(0, &search.problem.start, dt, score_of(1, &search.problem.start));
     // The 30 states closest to the goal are kept by `Search` (every node it adds).
     let mut solved = search.in_goal(&search.problem.start).then_some(0);
@@ -236,10 +106,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         } else {
             let exterior = search.rng.random::<f64>() < border;
             let c = grid.select(exterior).expect("the start's cell");
-            let cell = &mut grid.cells[c as usize];
-            cell.selections += 1.0;
-            let k = recent_biased(&mut search.rng, cell.motions.len());
-            (Some(c), cell.motions[k])
+            (Some(c), grid.motion(c, &mut search.rng))
         };
         let start = tree.state(from);
         search.random_motion(&mut controls, &start, max_steps, &mut motion);
@@ -254,16 +121,12 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             parent = n;
         }
         if let Some(c) = cell {
-            let factor = if motion.is_empty() { bad } else { good };
-            grid.cells[c as usize].score *= factor;
-            grid.push(c);
+            grid.grade(c, if motion.is_empty() { bad } else { good });
         }
     }
-    let exterior = grid.cells.iter().filter(|c| c.exterior()).count();
-    debug_assert!(grid.cells.iter().all(|c| grid.of[&c.key] < grid.cells.len() as u32));
     search.stats.extras = vec![
-        ("cells", grid.cells.len() as f64),
-        ("exterior_cells", exterior as f64),
+        ("cells", grid.len() as f64),
+        ("exterior_cells", grid.exterior_cells() as f64),
         ("cell_size", size),
     ];
     search.finish(&tree, solved, || {

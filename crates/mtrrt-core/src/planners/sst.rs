@@ -13,9 +13,15 @@
 //! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
 //! Beyond the paper, `approach_bias` of the iterations (once the tree is within 20
 //! steps of the goal) propagate from one of the states closest to the goal instead of
-//! BestNear's; 0 is the paper's SST.
+//! BestNear's; 0 is the paper's SST. And `explore_share` of the other iterations
+//! propagate from a motion of KPIECE1's exploration grid (`cells`: the most important
+//! border cell, as KPIECE1 selects it) instead of BestNear's: in corridor mazes the
+//! samples' Voronoi regions send BestNear to the tree's dead ends, and the tree stalls
+//! (0/20 on maze-long in 2 s). 0 is the paper's SST; BestNear keeps the rest, so the
+//! tree still grows as the paper's does.
 
 use super::{PlannerInfo, Search, BUDGETS, MAX_STEPS, STOPPING};
+use crate::cells::{new_cell_score, CellGrid};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -25,6 +31,7 @@ use crate::tree::{KinoTree, NO_PARENT};
 use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
 use crate::validity::Validity;
+use rand::Rng;
 
 pub static INFO: PlannerInfo = PlannerInfo {
     name: "sst",
@@ -61,10 +68,28 @@ pub static INFO: PlannerInfo = PlannerInfo {
             0.0,
             1.0,
         ),
+        ParamSpec::real(
+            "explore_share",
+            "probability that an iteration propagates from a motion of KPIECE1's most important border cell (cells of v_max dt) instead of BestNear's (SST paper: 0)",
+            EXPLORE_SHARE,
+            0.0,
+            1.0,
+        ),
     ],
     anytime: true,
     solve: |s| solve(s),
 };
+
+/// The default `explore_share` (docs/PLANNERS.md has the sweep).
+const EXPLORE_SHARE: f64 = 0.9;
+/// KPIECE1's defaults for the grid SST explores with: its border share, and its
+/// score factors after an expansion that kept a node and one that did not.
+const BORDER_FRACTION: f64 = 0.8;
+const GOOD_SCORE: f64 = 0.9;
+const BAD_SCORE: f64 = 0.45;
+/// Tries at finding an active motion in a selected cell (most of its motions may
+/// have been pruned or be inactive links of a chain).
+const ACTIVE_TRIES: usize = 8;
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
@@ -78,6 +103,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         _ => 0.5 * reach,
     };
     let max_steps = p.count("max_steps");
+    let explore_share = p.real("explore_share");
     let mut controls = RandomControls { count: 1 };
     let mut tree = KinoTree::new(search.problem.start);
     let mut cost = vec![0.0f64];
@@ -96,6 +122,15 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     if best.is_some() {
         search.stats.solution_time_s = Some(search.elapsed());
     }
+    let dt = search.model.dt();
+    let goal = search.problem.goal;
+    let cell_score = |it: u64, s: &State| new_cell_score(it, goal.excess(s).0 / reach);
+    // Kept only when it is used: the paper's SST (`explore_share` 0) pays nothing for it.
+    let exploring = explore_share > 0.0;
+    let mut grid = CellGrid::new(reach);
+    if exploring {
+        grid.add(0, &search.problem.start, dt, cell_score(1, &search.problem.start));
+    }
     let mut motion: Vec<State> = Vec::new();
     let mut pruned = 0u64;
     while search.next_iteration() {
@@ -107,7 +142,24 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             .approach_turn()
             .then(|| search.close_samples().pick())
             .flatten();
-        let near = approach.unwrap_or_else(|| {
+        let mut cell = None;
+        let explored = match approach {
+            None if exploring && search.rng.random::<f64>() < explore_share => {
+                let exterior = search.rng.random::<f64>() < BORDER_FRACTION;
+                let c = grid.select(exterior).expect("the start's cell");
+                cell = Some(c);
+                let found = (0..ACTIVE_TRIES)
+                    .map(|_| grid.motion(c, &mut search.rng))
+                    .find(|&n| active[n as usize]);
+                if found.is_none() {
+                    grid.grade(c, BAD_SCORE);
+                    continue;
+                }
+                found
+            }
+            _ => approach,
+        };
+        let near = explored.unwrap_or_else(|| {
             let x = search.sample();
             // BestNear.
             let mut near = None;
@@ -121,38 +173,49 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         let from = tree.state(near);
         // The valid prefix of a motion that collides is kept, as OMPL's SST does
         // (its control sampler propagates while valid).
-        search.random_motion(&mut controls, &from, max_steps, &mut motion);
-        if motion.is_empty() {
-            continue;
-        }
-        let end = *motion.last().expect("non-empty");
-        let new_cost = cost[near as usize]
-            + motion.iter().map(|s| s.v.abs()).sum::<f64>() * search.model.dt();
-        if best.is_some_and(|(_, c)| new_cost >= c) {
-            continue; // cannot improve on the solution in hand
-        }
-        // Witness test.
-        let q = key(&end);
-        let nn = witnesses.nearest_one::<SquaredEuclidean>(&q);
-        let witness = if nn.distance.sqrt() <= pruning {
-            nn.item as u32
-        } else {
-            let w = representative.len() as u32;
-            witnesses.add(&q, u64::from(w));
-            representative.push(NO_PARENT);
-            w
+        let kept = 'expand: {
+            search.random_motion(&mut controls, &from, max_steps, &mut motion);
+            let Some(&end) = motion.last() else {
+                break 'expand None;
+            };
+            let new_cost =
+                cost[near as usize] + motion.iter().map(|s| s.v.abs()).sum::<f64>() * dt;
+            if best.is_some_and(|(_, c)| new_cost >= c) {
+                break 'expand None; // cannot improve on the solution in hand
+            }
+            // Witness test.
+            let q = key(&end);
+            let nn = witnesses.nearest_one::<SquaredEuclidean>(&q);
+            let witness = if nn.distance.sqrt() <= pruning {
+                nn.item as u32
+            } else {
+                let w = representative.len() as u32;
+                witnesses.add(&q, u64::from(w));
+                representative.push(NO_PARENT);
+                w
+            };
+            let rep = representative[witness as usize];
+            if rep != NO_PARENT && cost[rep as usize] <= new_cost {
+                break 'expand None;
+            }
+            Some((end, new_cost, witness, rep))
         };
-        let rep = representative[witness as usize];
-        if rep != NO_PARENT && cost[rep as usize] <= new_cost {
-            continue;
+        if let Some(c) = cell {
+            grid.grade(c, if kept.is_some() { GOOD_SCORE } else { BAD_SCORE });
         }
+        let Some((end, new_cost, witness, rep)) = kept else {
+            continue;
+        };
         // Keep the motion: intermediate states are inactive nodes on the chain.
         let mut parent = near;
         let last = motion.len() - 1;
         for (k, s) in motion.iter().enumerate() {
             let n = search.add_node(&mut tree, *s, parent);
+            if exploring {
+                grid.add(n, s, dt, cell_score(search.stats.iterations, s));
+            }
             children[parent as usize] += 1;
-            let c = cost[parent as usize] + s.v.abs() * search.model.dt();
+            let c = cost[parent as usize] + s.v.abs() * dt;
             cost.push(c);
             children.push(0);
             active.push(k == last);
@@ -190,6 +253,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         ("witnesses", representative.len() as f64),
         ("pruned_nodes", pruned as f64),
         ("active_nodes", active.iter().filter(|&&a| a).count() as f64),
+        ("cells", grid.len() as f64),
         (
             "final_cost",
             best.map_or(f64::NAN, |(_, c)| c),
