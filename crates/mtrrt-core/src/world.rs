@@ -709,6 +709,27 @@ impl World {
         self.point_distance(x, y)
     }
 
+    /// `point_clearance(x, y) > clearance`, the same decision, made by the field alone
+    /// where it can: the distance at the cell's centre bounds it from above too,
+    /// d(p) ≤ d(centre) + |p − centre|. Free-space sampling's rejections (points in or
+    /// near walls, or far out in unknown space) then need no exact query: on the
+    /// tb3_sandbox map they were half of RRT's time.
+    #[inline]
+    pub fn point_clears(&self, x: f64, y: f64, clearance: f64) -> bool {
+        let lb = self.field.lower_bound(x, y);
+        if lb > 2.0 * self.field.spacing {
+            return lb.min(self.outside_distance(x, y).max(0.0)) > clearance;
+        }
+        let (k, nx, ny) = self.field.cell(x, y);
+        let (dx, dy) = (x - nx, y - ny);
+        let upper = f64::from(self.field.values[k]) + (dx * dx + dy * dy).sqrt();
+        // The stored value rounds down to an f32: the margin covers that and the sums.
+        if upper * (1.0 + 1e-6) + 1e-12 <= clearance {
+            return false;
+        }
+        self.point_distance(x, y) > clearance
+    }
+
     /// Exact distance from the point (x, y) to the nearest obstacle or the outside.
     #[inline]
     fn point_distance(&self, x: f64, y: f64) -> f64 {
@@ -1436,6 +1457,52 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_fast_clearance_decision_is_the_exact_one() {
+        // Raster walls alone, then with a rectangle, a circle and a triangle on top: the
+        // field's bounds decide most points, and every decision equals the exact one.
+        let (rows, cols) = (40, 50);
+        let cells = noise(rows, cols, 0.15, 11);
+        let r = Raster {
+            cells: &cells,
+            rows,
+            cols,
+            resolution: 0.5,
+            origin: [0.0, 0.0],
+        };
+        let shapes = Shapes {
+            rectangles: vec![[3.0, 3.0, 5.5, 4.0]],
+            circles: vec![[12.0, 9.0, 1.3]],
+            polygons: vec![vec![[18.0, 2.0], [22.0, 2.5], [19.0, 6.0]]],
+        };
+        let bounds = [0.0, 0.0, 25.0, 20.0];
+        let worlds = [
+            World::new(bounds, Some(&r), &Shapes::default()).unwrap(),
+            World::new(bounds, Some(&r), &shapes).unwrap(),
+            World::new(bounds, None, &shapes).unwrap(),
+        ];
+        for w in &worlds {
+            let (mut free, mut blocked) = (0, 0);
+            for k in 0..20_000u32 {
+                let h = |i: u32| f64::from(k.wrapping_mul(2654435761).rotate_left(i) % 100_000);
+                let (x, y) = (h(0) / 4000.0, h(11) / 5000.0);
+                for c in [0.0, 0.1, 0.25, 0.5, 1.0, 2.0] {
+                    let exact = w.point_clearance(x, y) > c;
+                    assert_eq!(w.point_clears(x, y, c), exact, "({x}, {y}), clearance {c}");
+                    if exact {
+                        free += 1;
+                    } else {
+                        blocked += 1;
+                    }
+                }
+            }
+            assert!(
+                free > 10_000 && blocked > 10_000,
+                "{free} free, {blocked} blocked"
+            );
         }
     }
 

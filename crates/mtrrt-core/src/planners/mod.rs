@@ -562,7 +562,11 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         if self.free_sampling {
             // Bounded rejection: a map that is nearly all wall still gets samples.
             for _ in 0..64 {
-                if self.problem.world.point_clearance(p[0], p[1]) > self.centre_clearance {
+                if self
+                    .problem
+                    .world
+                    .point_clears(p[0], p[1], self.centre_clearance)
+                {
                     break;
                 }
                 p = sampling::uniform(&mut self.rng, bounds);
