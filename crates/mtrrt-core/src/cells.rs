@@ -50,7 +50,8 @@ impl Ord for Entry {
     }
 }
 
-/// The score a cell starts with, made at `iteration`, `steps` of one reach from the goal.
+/// The score a cell starts with, made at `iteration` at a distance from the goal of
+/// `steps` (fractional) times one step's reach.
 pub fn new_cell_score(iteration: u64, steps: f64) -> f64 {
     (1.0 + (iteration.max(1) as f64).ln()) / (1.0 + steps)
 }

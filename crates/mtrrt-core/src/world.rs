@@ -723,8 +723,11 @@ impl World {
         let (k, nx, ny) = self.field.cell(x, y);
         let (dx, dy) = (x - nx, y - ny);
         let upper = f64::from(self.field.values[k]) + (dx * dx + dy * dy).sqrt();
-        // The stored value rounds down to an f32: the margin covers that and the sums.
-        if upper * (1.0 + 1e-6) + 1e-12 <= clearance {
+        // The slack covers the stored value's round-down to an f32 and the sums, and a
+        // raster's transform measuring the outside from the raster's own extent, which
+        // may differ from `bounds` by 1e-9 of a coordinate (`check_raster`).
+        let slack = 1e-6 * upper + 1e-8 * (x.abs() + y.abs() + upper + self.field.spacing);
+        if upper + slack <= clearance {
             return false;
         }
         self.point_distance(x, y) > clearance
@@ -1484,6 +1487,28 @@ mod tests {
             World::new(bounds, Some(&r), &shapes).unwrap(),
             World::new(bounds, None, &shapes).unwrap(),
         ];
+        // Bounds may differ from a raster's extent by 1e-9 of a coordinate; the field
+        // measures from the raster's edge, the exact query from the bounds'.
+        let open = vec![false; 4 * 1000];
+        let wide = Raster {
+            cells: &open,
+            rows: 4,
+            cols: 1000,
+            resolution: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let w = World::new(
+            [0.0, 0.0, 1000.0000009, 4.0],
+            Some(&wide),
+            &Shapes::default(),
+        )
+        .unwrap();
+        let c = 0.5000007;
+        assert!(w.point_clearance(999.5, 1.5) > c);
+        assert!(
+            w.point_clears(999.5, 1.5, c),
+            "the bounds' edge, not the raster's"
+        );
         for w in &worlds {
             let (mut free, mut blocked) = (0, 0);
             for k in 0..20_000u32 {

@@ -299,8 +299,9 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
             })
             .count()
     };
-    let (with, without) = (solved(0.9), solved(0.0));
-    eprintln!("SERP {with} {without} {} {}", solved(0.6), solved(0.3));
+    let default = params_for("sst", []).unwrap().real("explore_share");
+    assert!(default > 0.0, "explore_share is on by default");
+    let (with, without) = (solved(default), solved(0.0));
     assert!(
         with >= 5 && without <= 2,
         "solved {with}/6 with the grid, {without}/6 without"

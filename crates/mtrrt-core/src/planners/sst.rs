@@ -70,7 +70,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::real(
             "explore_share",
-            "probability that an iteration propagates from a motion of KPIECE1's most important border cell (cells of v_max dt) instead of BestNear's (SST paper: 0)",
+            "probability that an iteration other than a goal approach propagates from a motion of the most important cell of KPIECE1's grid (a border cell 4 times in 5; cells of v_max dt) instead of from BestNear's node (SST paper: 0; 1 never uses BestNear)",
             EXPLORE_SHARE,
             0.0,
             1.0,
