@@ -50,6 +50,12 @@ impl Ord for Entry {
     }
 }
 
+/// KPIECE1's defaults (OMPL's): the probability of expanding a border cell, and the
+/// factors of a cell's score after an expansion that added motions and one that failed.
+pub const BORDER_FRACTION: f64 = 0.8;
+pub const GOOD_SCORE: f64 = 0.9;
+pub const BAD_SCORE: f64 = 0.45;
+
 /// The score a cell starts with, made at `iteration` at a distance from the goal of
 /// `steps` (fractional) times one step's reach.
 pub fn new_cell_score(iteration: u64, steps: f64) -> f64 {

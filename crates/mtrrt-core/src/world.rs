@@ -702,11 +702,16 @@ impl World {
     /// (0 inside one); far from every wall, the field's lower bound.
     #[inline]
     pub fn point_clearance(&self, x: f64, y: f64) -> f64 {
+        self.far_clearance(x, y)
+            .unwrap_or_else(|| self.point_distance(x, y))
+    }
+
+    /// Far from every wall, the field's lower bound (capped by the outside) stands for
+    /// the clearance; None nearer.
+    #[inline]
+    fn far_clearance(&self, x: f64, y: f64) -> Option<f64> {
         let lb = self.field.lower_bound(x, y);
-        if lb > 2.0 * self.field.spacing {
-            return lb.min(self.outside_distance(x, y).max(0.0));
-        }
-        self.point_distance(x, y)
+        (lb > 2.0 * self.field.spacing).then(|| lb.min(self.outside_distance(x, y).max(0.0)))
     }
 
     /// `point_clearance(x, y) > clearance`, the same decision, made by the field alone
@@ -716,9 +721,8 @@ impl World {
     /// tb3_sandbox map they were half of RRT's time.
     #[inline]
     pub fn point_clears(&self, x: f64, y: f64, clearance: f64) -> bool {
-        let lb = self.field.lower_bound(x, y);
-        if lb > 2.0 * self.field.spacing {
-            return lb.min(self.outside_distance(x, y).max(0.0)) > clearance;
+        if let Some(d) = self.far_clearance(x, y) {
+            return d > clearance;
         }
         let (k, nx, ny) = self.field.cell(x, y);
         let (dx, dy) = (x - nx, y - ny);

@@ -14,7 +14,7 @@
 //! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
 //! CloseSamples).
 
-use crate::cells::{new_cell_score, CellGrid};
+use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
 use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING, MAX_STEPS};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
@@ -52,21 +52,21 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ParamSpec::real(
             "border_fraction",
             "probability of expanding an exterior (border) cell",
-            0.8,
+            BORDER_FRACTION,
             0.0,
             1.0,
         ),
         ParamSpec::real(
             "good_score",
             "score factor of a cell whose expansion added motions",
-            0.9,
+            GOOD_SCORE,
             0.0,
             1.0,
         ),
         ParamSpec::real(
             "bad_score",
             "score factor of a cell whose expansion failed",
-            0.45,
+            BAD_SCORE,
             0.0,
             1.0,
         ),

@@ -21,7 +21,9 @@
 //! tree still grows as the paper's does.
 
 use super::{PlannerInfo, Search, BUDGETS, MAX_STEPS, STOPPING};
-use crate::cells::{new_cell_score, CellGrid};
+// The grid SST explores with keeps KPIECE1's defaults; a kept motion counts as a good
+// expansion, one the witness test drops as a bad one.
+use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -82,11 +84,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
 
 /// The default `explore_share` (docs/PLANNERS.md has the sweep).
 const EXPLORE_SHARE: f64 = 0.9;
-/// KPIECE1's defaults for the grid SST explores with: its border share, and its
-/// score factors after an expansion that kept a node and one that did not.
-const BORDER_FRACTION: f64 = 0.8;
-const GOOD_SCORE: f64 = 0.9;
-const BAD_SCORE: f64 = 0.45;
 /// Tries at finding an active motion in a selected cell (most of its motions may
 /// have been pruned or be inactive links of a chain).
 const ACTIVE_TRIES: usize = 8;
