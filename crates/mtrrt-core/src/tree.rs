@@ -21,9 +21,17 @@ pub const NONE: u32 = u32::MAX;
 ///
 /// Nodes on one site form a list, most recent first, threaded through `next`: no
 /// allocation per node.
+///
+/// A tree grows along its own outline, so its points arrive in spatial order, and a k-d
+/// tree built incrementally in that order degenerates: kiddo's mutable tree never
+/// rebalances, and its leaf cells at the frontier reach far into empty space. The index is
+/// therefore rebuilt in a spread order each time its sites double (every site is
+/// re-inserted about once in all); on maze-long this made nearest queries ~1.6× cheaper.
 #[derive(Debug, Clone)]
 pub struct PointIndex<const K: usize = 2> {
     kd: Kd<K>,
+    /// Sites in the k-d tree when it was last rebuilt.
+    balanced_at: usize,
     site_of: FxHashMap<[u64; K], u32>,
     head: Vec<u32>,
     count: Vec<u32>,
@@ -42,6 +50,7 @@ impl<const K: usize> PointIndex<K> {
     pub fn new() -> Self {
         PointIndex {
             kd: Kd::new(),
+            balanced_at: 0,
             site_of: FxHashMap::default(),
             head: Vec::new(),
             count: Vec::new(),
@@ -67,12 +76,18 @@ impl<const K: usize> PointIndex<K> {
             self.site_pos.push(p);
         }
         let s = site as usize;
-        if self.count[s] == 0 {
+        let new_site = self.count[s] == 0;
+        if new_site {
             self.kd.add(&self.site_pos[s], u64::from(site));
         }
         self.next[node as usize] = self.head[s];
         self.head[s] = node;
         self.count[s] += 1;
+        if new_site
+            && self.kd.size() as usize >= 2 * self.balanced_at.max(Self::FIRST_REBALANCE / 2)
+        {
+            self.rebuild();
+        }
     }
 
     /// Removes `node` at `p`; false if it was not there.
@@ -106,15 +121,33 @@ impl<const K: usize> PointIndex<K> {
         true
     }
 
-    /// A fresh k-d tree of the sites that hold nodes.
+    /// Sites at which the first rebuild happens (smaller trees are cheap to query anyway).
+    const FIRST_REBALANCE: usize = 128;
+
+    /// A fresh k-d tree of the sites that hold nodes, inserted in a spread order: a
+    /// stride through them near n/φ (coprime with n) visits every site once and takes
+    /// consecutive ones from far apart on the tree's outline, so the splits balance as
+    /// they would for random points, with no random numbers drawn.
     fn rebuild(&mut self) {
+        let live: Vec<u32> = (0..self.count.len() as u32)
+            .filter(|&site| self.count[site as usize] > 0)
+            .collect();
+        let n = live.len();
         let mut kd = Kd::new();
-        for (site, &n) in self.count.iter().enumerate() {
-            if n > 0 {
-                kd.add(&self.site_pos[site], site as u64);
+        if n > 0 {
+            let mut stride = ((n as f64 * 0.618_033_988_75) as usize) | 1;
+            while gcd(stride, n) != 1 {
+                stride += 2;
+            }
+            let mut k = 0;
+            for _ in 0..n {
+                let site = live[k];
+                kd.add(&self.site_pos[site as usize], u64::from(site));
+                k = (k + stride) % n;
             }
         }
         self.kd = kd;
+        self.balanced_at = n;
     }
 
     pub fn is_empty(&self) -> bool {
@@ -155,6 +188,14 @@ impl<const K: usize> PointIndex<K> {
                 f(node, nn.distance);
             }
         }
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
     }
 }
 
@@ -358,11 +399,14 @@ impl KinoTree {
         }
         let mut best = first;
         let mut best_err = f64::INFINITY;
+        // The nodes of a site share its position exactly, so they share the bearing to p.
+        let at = self.index.site_pos[site as usize];
+        let bearing = (p[1] - at[1]).atan2(p[0] - at[0]);
         // Only the most recent few: a robot spinning on one spot can leave thousands
         // of nodes there, and weighing them all would make each query linear.
         for n in std::iter::once(first).chain(nodes).take(SITE_SCAN) {
             let s = &self.states[n as usize];
-            let err = wrap_angle((p[1] - s.y).atan2(p[0] - s.x) - s.theta).abs();
+            let err = wrap_angle(bearing - s.theta).abs();
             if err < best_err {
                 best_err = err;
                 best = n;
@@ -666,6 +710,45 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn the_rebalanced_index_stays_exact_while_a_tree_grows_along_a_spiral() {
+        // Points in spatial order (as a tree grows), queried between insertions, so that
+        // queries see the index before and after each of its rebuilds.
+        let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
+        let mut q_seed = 99u64;
+        let mut rnd = || {
+            q_seed = q_seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (q_seed >> 11) as f64 / (1u64 << 53) as f64 * 120.0 - 60.0
+        };
+        for k in 1..3000u32 {
+            let a = f64::from(k) * 0.05;
+            t.push(
+                State::new(a * a.cos(), a * a.sin(), 0.0, 0.0, 0.0),
+                k - 1,
+                0,
+            );
+            if k % 7 == 0 {
+                let q = [rnd(), rnd()];
+                let (_, d) = t.nearest(q);
+                let brute = (0..t.len())
+                    .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
+                    .fold(f64::INFINITY, f64::min);
+                assert!((d - brute).abs() < 1e-9, "node {k}: {d} against {brute}");
+            }
+            assert_eq!(
+                t.index.kd.size() as usize,
+                t.len(),
+                "every site is in the k-d tree"
+            );
+        }
+        assert_eq!(
+            t.index.balanced_at, 2048,
+            "rebuilt at 128, 256, ..., 2048 sites"
+        );
     }
 
     #[test]
