@@ -143,6 +143,7 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         p["guided_extensions"] = draw(st.integers(1, 40))
         p["gmm_nodes"] = draw(st.integers(0, 8))
         p["gmm_selection"] = draw(st.sampled_from(["random", "farthest"]))
+        p["goal_route"] = draw(st.sampled_from(["retry", "once"]))
     if planner == "b2u-rrt":
         p["heuristic_probability"] = draw(st.floats(0.0, 1.0))
     return p

@@ -307,3 +307,57 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
         "solved {with}/6 with the grid, {without}/6 without"
     );
 }
+
+#[test]
+fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
+    // The serpentine above, longer: the goal tree spans the corridors early, and the
+    // rooted tree, too fast for the turns, stalls on its route at the first corners.
+    let walls = 10;
+    let rectangles = (0..walls)
+        .map(|k| {
+            let y = 10.0 + 14.0 * k as f64;
+            if k % 2 == 0 {
+                [0.0, y, 86.0, y + 4.0]
+            } else {
+                [14.0, y, 100.0, y + 4.0]
+            }
+        })
+        .collect();
+    let shapes = Shapes {
+        rectangles,
+        ..Default::default()
+    };
+    let height = 10.0 + 14.0 * walls as f64;
+    let w = World::new([0.0, 0.0, 100.0, height], None, &shapes).unwrap();
+    let r = Robot::new(Footprint::Disk { radius: 2.0 }, BUNDLED_LIMITS).unwrap();
+    let start = State {
+        x: 5.0,
+        y: 5.0,
+        ..START
+    };
+    let goal = GoalRegion {
+        centre: [50.0, height - 5.0],
+        radius: 4.0,
+        ..GOAL
+    };
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let extends = |route: &str| -> Vec<u64> {
+        (0..8)
+            .map(|seed| {
+                let params =
+                    params_for("mt-rrt", [("goal_route", ParamValue::Text(route.into()))]).unwrap();
+                let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+                assert!(out.solved(), "goal_route {route}, seed {seed}");
+                out.stats.extend_calls
+            })
+            .collect()
+    };
+    let (retry, once) = (extends("retry"), extends("once"));
+    // Measured: 48 077 against 87 020 Extends, fewer in all 8 seeds.
+    let wins = retry.iter().zip(&once).filter(|(r, o)| r < o).count();
+    let (r, o): (u64, u64) = (retry.iter().sum(), once.iter().sum());
+    assert!(
+        4 * r < 3 * o && wins >= 6,
+        "retry {retry:?} against once {once:?}"
+    );
+}

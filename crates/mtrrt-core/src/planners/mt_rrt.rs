@@ -20,7 +20,10 @@
 //!
 //! With `goal_tree = on` one heuristic tree is planted at the goal: a contact with the
 //! tree that holds it is followed along its path to the goal, and a rooted node closer
-//! to the goal than any before that sees it starts a run for it.
+//! to the goal than any before that sees it starts a run for it. With `goal_route =
+//! retry` that tree outlives a follow that stalls: the walk stops at the node that
+//! stalled, and a later contact takes it up from there once the rooted tree has come
+//! within reach of that node, while follows that cover nothing new back off.
 //!
 //! A contact of the rooted tree with a heuristic tree guides the rooted tree:
 //! - `guidance = gmm` (paper, eq. 2–3): kappa of its nodes become an equal-weight
@@ -41,7 +44,7 @@ use crate::sampling::{self, Gmm};
 use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::VecDeque;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -108,6 +111,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "on: one heuristic tree is planted at the goal (with guidance = follow, a contact with it is followed along its path to the goal; with contact = sight, the closest rooted node yet that sees the goal runs for it); off: all heuristic trees at random states (paper)",
             "on",
             &["on", "off"],
+        ),
+        ParamSpec::choice(
+            "goal_route",
+            "with goal_tree and guidance = follow: retry, the goal tree outlives a follow that stalls (the walk stops at the node that stalled and resumes there once the rooted tree reaches it; follows that cover nothing back off, doubling); once, the walk passes over stalled nodes and the tree is deleted after one follow",
+            "retry",
+            &["retry", "once"],
         ),
         ParamSpec::whole(
             "initial_trees",
@@ -195,6 +204,15 @@ struct Run<'s, 'a, P, V> {
     goal_best: f64,
     /// A run for the goal is queued or under way (`Contact::GoalInSight`).
     goal_run_queued: bool,
+    /// `goal_route = retry`, and its memory of the route walks: heuristic nodes covered
+    /// (with the rooted node that covered them) and nodes that stalled.
+    route_retry: bool,
+    route_covered: FxHashMap<u32, u32>,
+    route_stalled: FxHashSet<u32>,
+    /// Iterations a route walk that covered nothing makes the next one wait, and the
+    /// iteration before which the next one waits.
+    route_backoff: u64,
+    route_retry_at: u64,
 }
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
@@ -241,6 +259,11 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         goal_tree: p.text("goal_tree") == "on",
         goal_best: f64::INFINITY,
         goal_run_queued: false,
+        route_retry: p.text("goal_route") == "retry",
+        route_covered: FxHashMap::default(),
+        route_stalled: FxHashSet::default(),
+        route_backoff: 0,
+        route_retry_at: 0,
     };
     let goal = run.grow();
     let Run {
@@ -547,11 +570,17 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 if !self.forest.is_alive(tree) {
                     return None;
                 }
+                let holds_goal =
+                    self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree);
                 let goal = if self.follow {
                     self.follow_tree(info_node, rooted)
                 } else {
                     self.gmm_guidance(tree, info_node)
                 };
+                // The route to the goal stays for the next contact to take up.
+                if goal.is_none() && holds_goal && self.follow && self.route_retry {
+                    return None;
+                }
                 self.forest.remove_tree(tree);
                 if self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree) {
                     self.goal_node = None;
@@ -617,7 +646,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Follows the heuristic tree from the contact, node by node in breadth-first
     /// order (a walk that visits only as far as the rooted tree gets), until every node
     /// is covered or the rooted tree stalls. The tree that holds the goal node is
-    /// followed along its path to the goal only (`follow_route`).
+    /// followed along its path to the goal only (`follow_goal_route`).
     ///
     /// Extends toward a node alternate between two starts. The first is the rooted
     /// tree's nearest node, as in the paper's Extend; on a map of walls it often lies
@@ -633,8 +662,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             .goal_node
             .filter(|&g| self.forest.tree_of[g as usize] == tree)
         {
-            let route = self.forest.path(contact, g);
-            return self.follow_route(&route, rooted);
+            return self.follow_goal_route(contact, g, rooted);
         }
         let mut stalled = 0;
         let mut seen: FxHashSet<u32> = FxHashSet::default();
@@ -656,15 +684,65 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         None
     }
 
-    /// Follows the heuristic nodes of `route` in order from `anchor`; a node that stalls
-    /// is passed over and the anchor stays (the next node is still on the way).
+    /// Follows the goal tree's path from `contact` to the goal node `g`. With
+    /// `goal_route = retry` a walk that covers no new node makes the next one wait,
+    /// twice as long each time (from `stall_after` iterations): on a maze the rooted tree
+    /// touches the goal tree again and again behind the same corner, and every walk would
+    /// spend `stall_after` Extends there.
+    fn follow_goal_route(&mut self, contact: u32, g: u32, rooted: u32) -> Option<u32> {
+        if self.route_retry && self.search.stats.iterations < self.route_retry_at {
+            return None;
+        }
+        let route = self.forest.path(contact, g);
+        let known = self.route_covered.len();
+        let goal = self.follow_route(&route, rooted);
+        if self.route_retry && goal.is_none() {
+            if self.route_covered.len() > known {
+                self.route_backoff = 0;
+            } else {
+                self.route_backoff = (2 * self.route_backoff).max(self.stall_after);
+                self.route_retry_at = self.search.stats.iterations + self.route_backoff;
+            }
+        }
+        goal
+    }
+
+    /// Follows the heuristic nodes of `route` in order from `anchor`. With `goal_route =
+    /// once`, a node that stalls is passed over and the anchor stays (the next node is
+    /// still on the way). With `retry` the walk stops there: on a maze the next node is
+    /// round the corner that stalled it. Nodes covered before are passed at once, from
+    /// the rooted node that covered them; a node that stalled before lets the walk on
+    /// only once a rooted node has come within reach of it.
     fn follow_route(&mut self, route: &[u32], mut anchor: u32) -> Option<u32> {
         let mut stalled = 0;
         for &target in route {
+            if let Some(&n) = self.route_covered.get(&target) {
+                anchor = n;
+                continue;
+            }
+            if self.route_stalled.contains(&target) {
+                let (n, d) = self.root.nearest(self.forest.position(target));
+                if d > self.cover {
+                    return None;
+                }
+                self.counts.covered += 1;
+                self.route_covered.insert(target, n);
+                anchor = n;
+                continue;
+            }
             match self.cover_node(target, anchor, &mut stalled) {
-                Reach::Covered(n) => anchor = n,
+                Reach::Covered(n) => {
+                    if self.route_retry {
+                        self.route_covered.insert(target, n);
+                    }
+                    anchor = n;
+                }
                 Reach::Goal(goal) => return Some(goal),
                 Reach::OutOfBudget => return None,
+                Reach::Stalled if self.route_retry => {
+                    self.route_stalled.insert(target);
+                    return None;
+                }
                 Reach::Stalled => {}
             }
         }
