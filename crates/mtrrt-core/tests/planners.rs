@@ -353,7 +353,7 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
             .collect()
     };
     let (retry, once) = (extends("retry"), extends("once"));
-    // Measured: 48 077 against 87 020 Extends, fewer in all 8 seeds.
+    // Measured: 54 708 against 95 683 Extends, fewer in 7 of the 8 seeds.
     let wins = retry.iter().zip(&once).filter(|(r, o)| r < o).count();
     let (r, o): (u64, u64) = (retry.iter().sum(), once.iter().sum());
     assert!(

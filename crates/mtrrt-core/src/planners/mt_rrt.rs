@@ -75,7 +75,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ParamSpec::whole(
             "stall_after",
             "follow guidance: guided Extends toward one heuristic node before it is skipped, with the branch beyond it",
-            50,
+            25,
             1,
             1 << 32,
         ),
