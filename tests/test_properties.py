@@ -144,6 +144,7 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         p["gmm_nodes"] = draw(st.integers(0, 8))
         p["gmm_selection"] = draw(st.sampled_from(["random", "farthest"]))
         p["goal_route"] = draw(st.sampled_from(["retry", "once"]))
+        p["stall_bias"] = draw(st.sampled_from([0.0, 0.3, 1.0]))
     if planner == "b2u-rrt":
         p["heuristic_probability"] = draw(st.floats(0.0, 1.0))
     return p

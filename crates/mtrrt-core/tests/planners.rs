@@ -341,23 +341,38 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
         ..GOAL
     };
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let extends = |route: &str| -> Vec<u64> {
+    let extends = |route: &str, stall_bias: f64| -> Vec<u64> {
         (0..8)
             .map(|seed| {
-                let params =
-                    params_for("mt-rrt", [("goal_route", ParamValue::Text(route.into()))]).unwrap();
+                let params = params_for(
+                    "mt-rrt",
+                    [
+                        ("goal_route", ParamValue::Text(route.into())),
+                        ("stall_bias", ParamValue::Number(stall_bias)),
+                    ],
+                )
+                .unwrap();
                 let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
                 assert!(out.solved(), "goal_route {route}, seed {seed}");
                 out.stats.extend_calls
             })
             .collect()
     };
-    let (retry, once) = (extends("retry"), extends("once"));
-    // Measured: 54 708 against 95 683 Extends, fewer in 7 of the 8 seeds.
+    let total = |a: &[u64]| a.iter().sum::<u64>();
+    let (once, retry, biased) = (
+        extends("once", 0.0),
+        extends("retry", 0.0),
+        extends("retry", 0.3),
+    );
+    // Measured: 95 683 (once), 54 708 (retry, fewer in 7 of the 8 seeds), 39 082 (retry
+    // with the default stall_bias; each seed's run is chaotic, so only the total).
     let wins = retry.iter().zip(&once).filter(|(r, o)| r < o).count();
-    let (r, o): (u64, u64) = (retry.iter().sum(), once.iter().sum());
     assert!(
-        4 * r < 3 * o && wins >= 6,
+        4 * total(&retry) < 3 * total(&once) && wins >= 6,
         "retry {retry:?} against once {once:?}"
+    );
+    assert!(
+        5 * total(&biased) < 4 * total(&retry),
+        "stall_bias 0.3 {biased:?} against 0 {retry:?}"
     );
 }

@@ -23,7 +23,9 @@
 //! to the goal than any before that sees it starts a run for it. With `goal_route =
 //! retry` that tree outlives a follow that stalls: the walk stops at the node that
 //! stalled, and a later contact takes it up from there once the rooted tree has come
-//! within reach of that node, while follows that cover nothing new back off.
+//! within reach of that node, while follows that cover nothing new back off. Until the
+//! rooted tree reaches that node, a share of the iterations (`stall_bias`) extend it
+//! toward samples around the node.
 //!
 //! A contact of the rooted tree with a heuristic tree guides the rooted tree:
 //! - `guidance = gmm` (paper, eq. 2–3): kappa of its nodes become an equal-weight
@@ -44,6 +46,7 @@ use crate::sampling::{self, Gmm};
 use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
+use rand::Rng;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::VecDeque;
 
@@ -117,6 +120,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "with goal_tree and guidance = follow: retry, the goal tree outlives a follow that stalls (the walk stops at the node that stalled and resumes there once the rooted tree reaches it; follows that cover nothing back off, doubling); once, the walk passes over stalled nodes and the tree is deleted after one follow",
             "retry",
             &["retry", "once"],
+        ),
+        ParamSpec::real(
+            "stall_bias",
+            "with goal_route = retry: while the walk to the goal is stalled at a node, this share of iterations extend the rooted tree's nearest node toward a sample around it (spread v_max dt) instead of a uniform one (0 = off)",
+            0.3,
+            0.0,
+            1.0,
         ),
         ParamSpec::whole(
             "initial_trees",
@@ -213,6 +223,10 @@ struct Run<'s, 'a, P, V> {
     /// iteration before which the next one waits.
     route_backoff: u64,
     route_retry_at: u64,
+    /// The heuristic node the walk to the goal last stalled at, until a rooted node
+    /// comes within `cover` of it; `stall_bias`.
+    stalled_at: Option<u32>,
+    stall_bias: f64,
 }
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
@@ -264,6 +278,8 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         route_stalled: FxHashSet::default(),
         route_backoff: 0,
         route_retry_at: 0,
+        stalled_at: None,
+        stall_bias: p.real("stall_bias"),
     };
     let goal = run.grow();
     let Run {
@@ -320,11 +336,43 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 }
                 continue;
             }
+            if self.stall_turn() {
+                if let Some(goal) = self.extend_toward_stall() {
+                    return Some(goal);
+                }
+                continue;
+            }
             let x = self.search.sample();
             if let Some(goal) = self.connect_nodes(x) {
                 return Some(goal);
             }
         }
+    }
+
+    /// True (with probability `stall_bias`) when the walk to the goal is stalled and this
+    /// iteration should work at the node it stalled at. No random number is drawn while
+    /// nothing is stalled, so runs that never stall are the same as without it.
+    fn stall_turn(&mut self) -> bool {
+        self.stalled_at.is_some()
+            && self.stall_bias > 0.0
+            && self.search.rng.random::<f64>() < self.stall_bias
+    }
+
+    /// An Extend of the rooted tree from its nearest node toward a sample around the node
+    /// the walk to the goal stalled at. The walk's own Extends (from the anchor, then the
+    /// nearest, toward that node) have failed `stall_after` times; samples spread over a
+    /// step around it come at the corner from the sides, as uniform samples would, but
+    /// here and not all over the map. Returns the goal node if one was reached.
+    fn extend_toward_stall(&mut self) -> Option<u32> {
+        let t = self.forest.position(self.stalled_at?);
+        let spread = self.cover;
+        let x = Gmm::new(vec![t], [spread, spread]).sample(&mut self.search.rng);
+        let (near, _) = self.search.node_to_extend(&self.root, x);
+        let goal = self.extend_root(near, x);
+        if self.root.nearest(t).1 <= self.cover {
+            self.stalled_at = None;
+        }
+        goal
     }
 
     /// RandomGenerate: heuristic trees at random free states before the search.
@@ -741,6 +789,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 Reach::OutOfBudget => return None,
                 Reach::Stalled if self.route_retry => {
                     self.route_stalled.insert(target);
+                    self.stalled_at = Some(target);
                     return None;
                 }
                 Reach::Stalled => {}
