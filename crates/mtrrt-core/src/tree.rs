@@ -132,22 +132,13 @@ impl<const K: usize> PointIndex<K> {
         let live: Vec<u32> = (0..self.count.len() as u32)
             .filter(|&site| self.count[site as usize] > 0)
             .collect();
-        let n = live.len();
         let mut kd = Kd::new();
-        if n > 0 {
-            let mut stride = ((n as f64 * 0.618_033_988_75) as usize) | 1;
-            while gcd(stride, n) != 1 {
-                stride += 2;
-            }
-            let mut k = 0;
-            for _ in 0..n {
-                let site = live[k];
-                kd.add(&self.site_pos[site as usize], u64::from(site));
-                k = (k + stride) % n;
-            }
+        for k in spread_order(live.len()) {
+            let site = live[k];
+            kd.add(&self.site_pos[site as usize], u64::from(site));
         }
         self.kd = kd;
-        self.balanced_at = n;
+        self.balanced_at = live.len();
     }
 
     pub fn is_empty(&self) -> bool {
@@ -189,6 +180,20 @@ impl<const K: usize> PointIndex<K> {
             }
         }
     }
+}
+
+/// 0..n in the order of a stride near n/φ, coprime with n: every index once, consecutive
+/// ones far apart.
+fn spread_order(n: usize) -> impl Iterator<Item = usize> {
+    let mut stride = ((n as f64 * 0.618_033_988_75) as usize) | 1;
+    while n > 0 && gcd(stride, n) != 1 {
+        stride += 2;
+    }
+    (0..n).scan(0, move |k, _| {
+        let here = *k;
+        *k = (*k + stride) % n;
+        Some(here)
+    })
 }
 
 fn gcd(a: usize, b: usize) -> usize {
@@ -709,6 +714,18 @@ mod tests {
                 .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
                 .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn the_spread_order_visits_every_index_once() {
+        for n in 0..1000 {
+            let mut seen = vec![false; n];
+            for k in spread_order(n) {
+                assert!(!seen[k], "n = {n}: {k} twice");
+                seen[k] = true;
+            }
+            assert!(seen.iter().all(|&s| s), "n = {n}: one missed");
         }
     }
 

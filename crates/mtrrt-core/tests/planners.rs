@@ -349,6 +349,8 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
                     [
                         ("goal_route", ParamValue::Text(route.into())),
                         ("stall_bias", ParamValue::Number(stall_bias)),
+                        // Extends, not time, decide it (a debug build is slow).
+                        ("time_limit", ParamValue::Number(600.0)),
                     ],
                 )
                 .unwrap();

@@ -24,8 +24,9 @@
 //! retry` that tree outlives a follow that stalls: the walk stops at the node that
 //! stalled, and a later contact takes it up from there once the rooted tree has come
 //! within reach of that node, while follows that cover nothing new back off. Until the
-//! rooted tree reaches that node, a share of the iterations (`stall_bias`) extend it
-//! toward samples around the node.
+//! rooted tree reaches that node, a share of the sampling iterations (`stall_bias`)
+//! extend it toward samples around the node; after 160 × `stall_after` of them the node
+//! is given up and passed over.
 //!
 //! A contact of the rooted tree with a heuristic tree guides the rooted tree:
 //! - `guidance = gmm` (paper, eq. 2–3): kappa of its nodes become an equal-weight
@@ -77,7 +78,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::whole(
             "stall_after",
-            "follow guidance: guided Extends toward one heuristic node before it is skipped, with the branch beyond it",
+            "follow guidance: guided Extends toward one heuristic node before it is skipped, with the branch beyond it (on the route to the goal with goal_route = retry, the walk stops there instead)",
             25,
             1,
             1 << 32,
@@ -223,11 +224,23 @@ struct Run<'s, 'a, P, V> {
     /// iteration before which the next one waits.
     route_backoff: u64,
     route_retry_at: u64,
+    /// Route nodes given up on (passed over, as with `once`; see `extend_toward_stall`).
+    route_passed: FxHashSet<u32>,
+    /// The last walk to the goal left part of its route to walk: it stopped at a stalled
+    /// node, or waits out the back-off. Only then does the goal tree outlive the walk.
+    route_pending: bool,
     /// The heuristic node the walk to the goal last stalled at, until a rooted node
-    /// comes within `cover` of it; `stall_bias`.
+    /// comes within `cover` of it, and the iterations `stall_bias` has spent at it.
     stalled_at: Option<u32>,
+    stall_turns: u64,
     stall_bias: f64,
 }
+
+/// Iterations of `stall_bias` at one stalled node, in units of `stall_after`, before the
+/// walk gives it up and passes over it (a corner the robot can never come within a step
+/// of would otherwise hold the route, and a share of the iterations, for good).
+/// 40 gave maze-long's corners up too soon (21 532 → 32 176 median Extends); 160 never did.
+const STALL_TURNS: u64 = 160;
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
@@ -278,7 +291,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         route_stalled: FxHashSet::default(),
         route_backoff: 0,
         route_retry_at: 0,
+        route_passed: FxHashSet::default(),
+        route_pending: false,
         stalled_at: None,
+        stall_turns: 0,
         stall_bias: p.real("stall_bias"),
     };
     let goal = run.grow();
@@ -364,15 +380,33 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// step around it come at the corner from the sides, as uniform samples would, but
     /// here and not all over the map. Returns the goal node if one was reached.
     fn extend_toward_stall(&mut self) -> Option<u32> {
-        let t = self.forest.position(self.stalled_at?);
+        let node = self.stalled_at?;
+        let t = self.forest.position(node);
         let spread = self.cover;
         let x = Gmm::new(vec![t], [spread, spread]).sample(&mut self.search.rng);
         let (near, _) = self.search.node_to_extend(&self.root, x);
         let goal = self.extend_root(near, x);
+        self.stall_turns += 1;
         if self.root.nearest(t).1 <= self.cover {
             self.stalled_at = None;
+        } else if self.stall_turns >= STALL_TURNS * self.stall_after {
+            // Given up: the next walk passes over it, at once.
+            self.route_stalled.remove(&node);
+            self.route_passed.insert(node);
+            self.stalled_at = None;
+            self.route_retry_at = 0;
+            self.route_backoff = 0;
         }
         goal
+    }
+
+    /// Marks `node` as the one the walk to the goal is stalled at.
+    fn stall_at(&mut self, node: u32) {
+        if self.stalled_at != Some(node) {
+            self.stalled_at = Some(node);
+            self.stall_turns = 0;
+        }
+        self.route_pending = true;
     }
 
     /// RandomGenerate: heuristic trees at random free states before the search.
@@ -625,8 +659,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 } else {
                     self.gmm_guidance(tree, info_node)
                 };
-                // The route to the goal stays for the next contact to take up.
-                if goal.is_none() && holds_goal && self.follow && self.route_retry {
+                // The rest of the route to the goal stays for the next contact to take up.
+                if goal.is_none() && holds_goal && self.follow && self.route_retry && self.route_pending
+                {
                     return None;
                 }
                 self.forest.remove_tree(tree);
@@ -739,6 +774,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// spend `stall_after` Extends there.
     fn follow_goal_route(&mut self, contact: u32, g: u32, rooted: u32) -> Option<u32> {
         if self.route_retry && self.search.stats.iterations < self.route_retry_at {
+            self.route_pending = true;
             return None;
         }
         let route = self.forest.path(contact, g);
@@ -763,14 +799,21 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// only once a rooted node has come within reach of it.
     fn follow_route(&mut self, route: &[u32], mut anchor: u32) -> Option<u32> {
         let mut stalled = 0;
+        self.route_pending = false;
         for &target in route {
             if let Some(&n) = self.route_covered.get(&target) {
                 anchor = n;
                 continue;
             }
+            if self.route_passed.contains(&target) {
+                continue;
+            }
             if self.route_stalled.contains(&target) {
                 let (n, d) = self.root.nearest(self.forest.position(target));
                 if d > self.cover {
+                    // `stall_bias` stays at the node that stalled a walk last: pointing it
+                    // back here measured worse (door: 7853 → 10 548 median Extends).
+                    self.route_pending = true;
                     return None;
                 }
                 self.counts.covered += 1;
@@ -789,7 +832,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 Reach::OutOfBudget => return None,
                 Reach::Stalled if self.route_retry => {
                     self.route_stalled.insert(target);
-                    self.stalled_at = Some(target);
+                    self.stall_at(target);
                     return None;
                 }
                 Reach::Stalled => {}
