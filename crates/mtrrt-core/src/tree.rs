@@ -644,6 +644,18 @@ impl Forest {
     }
 }
 
+/// A seeded stream of numbers uniform in [0, 1) for the tests: a 64-bit LCG's top 53 bits.
+#[cfg(test)]
+fn test_uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -696,13 +708,8 @@ mod tests {
     #[test]
     fn nearest_matches_brute_force() {
         let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 100.0
-        };
+        let mut unit = test_uniform(12345);
+        let mut rnd = move || unit() * 100.0;
         for _ in 0..2000 {
             let (x, y) = (rnd(), rnd());
             t.push(State::new(x, y, 0.0, 0.0, 0.0), 0, 0);
@@ -734,13 +741,8 @@ mod tests {
         // Points in spatial order (as a tree grows), queried between insertions, so that
         // queries see the index before and after each of its rebuilds.
         let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
-        let mut q_seed = 99u64;
-        let mut rnd = || {
-            q_seed = q_seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (q_seed >> 11) as f64 / (1u64 << 53) as f64 * 120.0 - 60.0
-        };
+        let mut unit = test_uniform(99);
+        let mut rnd = move || unit() * 120.0 - 60.0;
         for k in 1..3000u32 {
             let a = f64::from(k) * 0.05;
             t.push(
@@ -857,13 +859,7 @@ mod retire_tests {
     #[test]
     fn retiring_keeps_the_index_consistent() {
         let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = test_uniform(7);
         for k in 0..20000u32 {
             // Coarse coordinates: many nodes share a site or an axis value.
             let (x, y) = ((rnd() * 50.0).floor(), (rnd() * 50.0).floor());

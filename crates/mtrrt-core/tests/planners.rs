@@ -248,13 +248,10 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
     );
 }
 
-#[test]
-fn sst_explores_a_serpentine_through_its_border_cells() {
-    // A serpentine of 10-unit corridors between 4-unit walls, each open at alternate
-    // ends, for a disk of radius 2 with 10-unit steps (the hard suite's mazes). The
-    // samples' Voronoi regions send BestNear to the walls of the first corridors; the
-    // border cells of KPIECE1's grid lead along them.
-    let walls = 6;
+/// A serpentine of 10-unit corridors between `walls` 4-unit walls, each open at
+/// alternate ends, for a disk of radius 2 with 10-unit steps (the hard suite's mazes):
+/// the world, the robot, a start in the first corridor and a goal in the last.
+fn serpentine(walls: usize) -> (World, Robot, State, GoalRegion) {
     let rectangles = (0..walls)
         .map(|k| {
             let y = 10.0 + 14.0 * k as f64;
@@ -282,6 +279,14 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
         radius: 4.0,
         ..GOAL
     };
+    (w, r, start, goal)
+}
+
+#[test]
+fn sst_explores_a_serpentine_through_its_border_cells() {
+    // The samples' Voronoi regions send BestNear to the walls of the first corridors; the
+    // border cells of KPIECE1's grid lead along them.
+    let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let solved = |share: f64| {
         (0..6)
@@ -310,36 +315,9 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
 
 #[test]
 fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
-    // The serpentine above, longer: the goal tree spans the corridors early, and the
+    // A longer serpentine: the goal tree spans the corridors early, and the
     // rooted tree, too fast for the turns, stalls on its route at the first corners.
-    let walls = 10;
-    let rectangles = (0..walls)
-        .map(|k| {
-            let y = 10.0 + 14.0 * k as f64;
-            if k % 2 == 0 {
-                [0.0, y, 86.0, y + 4.0]
-            } else {
-                [14.0, y, 100.0, y + 4.0]
-            }
-        })
-        .collect();
-    let shapes = Shapes {
-        rectangles,
-        ..Default::default()
-    };
-    let height = 10.0 + 14.0 * walls as f64;
-    let w = World::new([0.0, 0.0, 100.0, height], None, &shapes).unwrap();
-    let r = Robot::new(Footprint::Disk { radius: 2.0 }, BUNDLED_LIMITS).unwrap();
-    let start = State {
-        x: 5.0,
-        y: 5.0,
-        ..START
-    };
-    let goal = GoalRegion {
-        centre: [50.0, height - 5.0],
-        radius: 4.0,
-        ..GOAL
-    };
+    let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let extends = |route: &str, stall_bias: f64| -> Vec<u64> {
         (0..8)

@@ -387,7 +387,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         let (near, _) = self.search.node_to_extend(&self.root, x);
         let goal = self.extend_root(near, x);
         self.stall_turns += 1;
-        if self.root.nearest(t).1 <= self.cover {
+        if self.covering(t).is_some() {
             self.stalled_at = None;
         } else if self.stall_turns >= STALL_TURNS * self.stall_after {
             // Given up: the next walk passes over it, at once.
@@ -665,7 +665,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     return None;
                 }
                 self.forest.remove_tree(tree);
-                if self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree) {
+                if holds_goal {
                     self.goal_node = None;
                 }
                 self.counts.consumed += 1;
@@ -809,13 +809,12 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 continue;
             }
             if self.route_stalled.contains(&target) {
-                let (n, d) = self.root.nearest(self.forest.position(target));
-                if d > self.cover {
+                let Some(n) = self.covering(self.forest.position(target)) else {
                     // `stall_bias` stays at the node that stalled a walk last: pointing it
                     // back here measured worse (door: 7853 → 10 548 median Extends).
                     self.route_pending = true;
                     return None;
-                }
+                };
                 self.counts.covered += 1;
                 self.route_covered.insert(target, n);
                 anchor = n;
@@ -846,16 +845,21 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// count starts again for the next node.
     fn cover_node(&mut self, target: u32, anchor: u32, stalled: &mut u64) -> Reach {
         let t = self.forest.position(target);
-        let (nearest, d) = self.root.nearest(t);
-        if d <= self.cover {
+        if let Some(n) = self.covering(t) {
             self.counts.covered += 1;
-            return Reach::Covered(nearest);
+            return Reach::Covered(n);
         }
         let reach = self.reach_target(t, anchor, stalled, true);
         if matches!(reach, Reach::Stalled) {
             *stalled = 0;
         }
         reach
+    }
+
+    /// The rooted tree's nearest node to `t` if it is within `cover` of it.
+    fn covering(&self, t: [f64; 2]) -> Option<u32> {
+        let (n, d) = self.root.nearest(t);
+        (d <= self.cover).then_some(n)
     }
 
     /// Guided Extends toward heuristic node position `t` until a new rooted node lands
