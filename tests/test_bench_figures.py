@@ -46,6 +46,31 @@ def test_figure3_png(tmp_path: Path) -> None:
     assert img.shape[1] > img.shape[0]  # 2 rows x 3 columns: wider than tall
 
 
+def test_figure3_turns_to_a_log_scale_when_one_ratio_dwarfs_the_rest(tmp_path: Path) -> None:
+    runs = [
+        {
+            "map": "maze",
+            "planner": p,
+            "solved": 1,
+            "time": t,
+            "solution_length": 10.0,
+            "invalid_connections": t * (300.0 if p == "sst" else 1.0 + i),
+        }
+        for i, p in enumerate(("rrt", "mt-rrt", "sst"))
+        for t in (1.0, 2.0, 4.0)
+    ]
+    table = compute_table(runs, reference="rrt")
+    auto = _png(figure3(table, tmp_path / "auto.png"), (300, 300))
+    log = _png(figure3(table, tmp_path / "log.png", log=True), (300, 300))
+    linear = _png(figure3(table, tmp_path / "linear.png", log=False), (300, 300))
+    assert np.array_equal(auto, log)
+    assert not np.array_equal(auto, linear)
+    narrow = compute_table([r for r in runs if r["planner"] != "sst"], reference="rrt")
+    auto = _png(figure3(narrow, tmp_path / "auto-narrow.png"), (300, 300))
+    linear = _png(figure3(narrow, tmp_path / "linear-narrow.png", log=False), (300, 300))
+    assert np.array_equal(auto, linear)
+
+
 def test_figure2_png(tmp_path: Path) -> None:
     problem = bench_fake.load_problem(bench_fake.make_suite(tmp_path).parent.parent / "maps" / "wall.png")
     ills = {}

@@ -261,12 +261,29 @@ def figure3(
     metrics: Sequence[tuple[str, str]] = METRICS,
     colors: Mapping[str, str] | None = None,
     dpi: int = 150,
+    log: bool | None = None,
 ) -> Path:
-    """Fig. 3 of the paper from a statistics table; returns the PNG path."""
+    """Fig. 3 of the paper from a statistics table; returns the PNG path.
+
+    ``log=None`` picks a log scale when the ratios span more than 10x (an anytime planner's
+    invalid connections can reach hundreds of times RRT's and flatten every other bar); on a
+    log scale the bars start at 1, so a bar pointing down beats the reference.
+    """
     plt = _pyplot()
     planners = list(planners or table.planners)
     palette = _colors(planners, colors)
     maps = list(table.maps)
+    ratios = [
+        getattr(table.cell(m, p, c), attr)
+        for m in maps
+        for p in planners
+        for c, _ in metrics
+        for attr in ("mean_norm", "var_norm")
+    ]
+    positive = [v for v in ratios if math.isfinite(v) and v > 0]
+    if log is None:
+        log = bool(positive) and max(positive) / min(positive) > 10.0
+    floor = min(positive) / 2 if positive else 1.0
     fig, axes = plt.subplots(2, len(maps), figsize=(4.2 * len(maps), 6.4), squeeze=False)
     letters = "abcdefghijklmnopqrstuvwxyz"
     width = 0.8 / max(1, len(planners))
@@ -276,11 +293,16 @@ def figure3(
             ax = axes[row][col]
             for k, p in enumerate(planners):
                 vals = [getattr(table.cell(m, p, c), attr) for c, _ in metrics]
-                heights = [v if math.isfinite(v) else 0.0 for v in vals]
+                if log:
+                    tops = [max(v, floor) if math.isfinite(v) else 1.0 for v in vals]
+                    heights, bottom = [t - 1.0 for t in tops], 1.0
+                else:
+                    heights, bottom = [v if math.isfinite(v) else 0.0 for v in vals], 0.0
                 bars = ax.bar(
                     x + (k - (len(planners) - 1) / 2) * width,
                     heights,
                     width,
+                    bottom=bottom,
                     label=display_name(p),
                     color=palette[p],
                 )
@@ -288,19 +310,22 @@ def figure3(
                     if not math.isfinite(v):
                         ax.annotate(
                             "n/a",
-                            (bar.get_x() + bar.get_width() / 2, 0),
+                            (bar.get_x() + bar.get_width() / 2, bottom),
                             ha="center",
                             va="bottom",
                             fontsize=6,
                             rotation=90,
                         )
             ax.axhline(1.0, color="0.3", lw=0.8, ls="--")
+            if log:
+                ax.set_yscale("log")
             ax.set_xticks(x)
             ax.set_xticklabels([label for _, label in metrics], fontsize=8)
             ax.set_title(f"({letters[row * len(maps) + col]}) {m.capitalize()}, {what}.", fontsize=10)
             if col == 0:
-                ax.set_ylabel(f"{what} / {display_name(table.reference)}")
-            ax.grid(axis="y", alpha=0.3)
+                ax.set_ylabel(f"{what} / {display_name(table.reference)}" + (" (log)" if log else ""))
+            ax.set_axisbelow(True)
+            ax.grid(axis="y", alpha=0.3, which="both" if log else "major")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=len(planners), frameon=False)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
