@@ -133,6 +133,7 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         "n_omega": draw(st.integers(1, 6)),
         "goal_bias": draw(st.sampled_from([0.0, 0.05, 0.3])),
         "w2": draw(st.floats(0.0, 1.0)),
+        "sight_filter": draw(st.sampled_from(["on", "off"])),
     }
     if planner != "rrt":
         p["connect_radius"] = draw(st.floats(1.0, 15.0))

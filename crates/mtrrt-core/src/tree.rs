@@ -397,10 +397,30 @@ impl KinoTree {
             .index
             .nearest_site(p)
             .expect("a tree always has its root");
+        (self.facing_on_site(site, p), d2.sqrt())
+    }
+
+    /// The node nearest to `p` by position (as `nearest`) when `sees(its position)`
+    /// accepts it, else None.
+    pub fn nearest_if(
+        &self,
+        p: [f64; 2],
+        sees: impl FnOnce([f64; 2]) -> bool,
+    ) -> Option<(u32, f64)> {
+        let (d2, site) = self
+            .index
+            .nearest_site(p)
+            .expect("a tree always has its root");
+        sees(self.index.site_pos[site as usize]).then(|| (self.facing_on_site(site, p), d2.sqrt()))
+    }
+
+    /// The node on `site` whose heading points most nearly at `p` (of the `SITE_SCAN`
+    /// most recent there).
+    fn facing_on_site(&self, site: u32, p: [f64; 2]) -> u32 {
         let mut nodes = self.index.site_nodes(site);
         let first = nodes.next().expect("a site in the k-d tree has nodes");
         if self.index.count[site as usize] == 1 {
-            return (first, d2.sqrt());
+            return first;
         }
         let mut best = first;
         let mut best_err = f64::INFINITY;
@@ -417,7 +437,7 @@ impl KinoTree {
                 best = n;
             }
         }
-        (best, d2.sqrt())
+        best
     }
 
     pub fn index(&self) -> &PointIndex {

@@ -314,6 +314,38 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
 }
 
 #[test]
+fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
+    // In a serpentine most samples lie beyond a wall from their nearest node: without the
+    // filter each one costs an Extend that runs into that wall.
+    let (w, r, start, goal) = serpentine(6);
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let totals = |filter: &str| {
+        (0..6).fold((0, 0), |(extends, invalid), seed| {
+            let params = params_for(
+                "rrt",
+                [
+                    ("sight_filter", ParamValue::Text(filter.into())),
+                    ("time_limit", ParamValue::Number(600.0)),
+                ],
+            )
+            .unwrap();
+            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+            assert!(out.solved(), "sight_filter {filter}, seed {seed}");
+            (
+                extends + out.stats.extend_calls,
+                invalid + out.stats.rooted_invalid,
+            )
+        })
+    };
+    assert_eq!(params_for("rrt", []).unwrap().text("sight_filter"), "on");
+    let (on, off) = (totals("on"), totals("off"));
+    assert!(
+        2 * on.0 < off.0 && 4 * on.1 < off.1,
+        "(Extends, invalid) with the filter {on:?}, without {off:?}"
+    );
+}
+
+#[test]
 fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
     // A longer serpentine: the goal tree spans the corridors early, and the
     // rooted tree, too fast for the turns, stalls on its route at the first corners.
@@ -327,6 +359,9 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
                     [
                         ("goal_route", ParamValue::Text(route.into())),
                         ("stall_bias", ParamValue::Number(stall_bias)),
+                        // The measurement below predates the sight filter, which makes
+                        // every variant cheaper here and narrows their gaps.
+                        ("sight_filter", ParamValue::Text("off".into())),
                         // Extends, not time, decide it (a debug build is slow).
                         ("time_limit", ParamValue::Number(600.0)),
                     ],

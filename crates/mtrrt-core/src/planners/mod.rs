@@ -174,6 +174,12 @@ pub static EXTEND: &[ParamSpec] = &[
         100_000,
     ),
     ParamSpec::choice(
+        "sight_filter",
+        "on: a sample that its nearest node does not see (the robot cannot sweep the straight segment between them) is dropped without an Extend; off: it extends that node (paper); with the position metric only",
+        "on",
+        SWITCH,
+    ),
+    ParamSpec::choice(
         "metric",
         "the node to extend: the nearest by position (paper), or by pose to the sample given a random heading; auto: by pose for footprints other than a disk, whose heading decides where they fit",
         "auto",
@@ -363,6 +369,8 @@ pub struct Search<'a, P, V> {
     approach_bias: f64,
     /// Map units a radian of heading weighs in the nearest-node choice (0 = position only).
     heading_rho: f64,
+    /// `sight_filter`: only a nearest node in sight of its sample is extended.
+    sight_filter: bool,
     close: CloseSamples,
     /// Heading and speed excesses are weighed in units of one step's reach.
     reach: f64,
@@ -488,6 +496,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 0.0
             },
             heading_rho: heading_rho(params, problem.robot),
+            sight_filter: has(params, "sight_filter") && params.on("sight_filter"),
             close,
             reach,
             motion: Vec::new(),
@@ -618,6 +627,12 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             .find(|&th| self.position_free(centre, th))
     }
 
+    /// True when a sample extends its nearest node only in sight of it (`sight_filter`;
+    /// by position only: under the pose metric the nearest node is chosen by heading too).
+    pub fn filters_by_sight(&self) -> bool {
+        self.sight_filter && !self.weighs_heading()
+    }
+
     /// True when the node to extend is chosen by pose (`metric`).
     pub fn weighs_heading(&self) -> bool {
         self.heading_rho > 0.0
@@ -637,9 +652,16 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         tree.nearest(target)
     }
 
-    /// Alg. 2: extends the rooted `tree` from the node nearest `target`.
+    /// Alg. 2: extends the rooted `tree` from the node nearest `target`; with
+    /// `sight_filter`, None without an Extend when that node does not see `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
-        let (near, _) = self.node_to_extend(tree, target);
+        let near = if self.filters_by_sight() {
+            let valid = &self.valid;
+            tree.nearest_if(target, |q| valid.segment_free(q, target))?
+                .0
+        } else {
+            self.node_to_extend(tree, target).0
+        };
         self.extend_from(tree, near, target)
     }
 

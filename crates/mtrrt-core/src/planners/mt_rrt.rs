@@ -448,11 +448,22 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
 
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
-        // Within lambda a sample always extends the rooted tree (the paper), and with
-        // `contact = distance` within `join_radius`.
+        // Within lambda a sample extends the rooted tree (the paper: always; with
+        // `sight_filter`, when its nearest node sees it), and with `contact = distance`
+        // within `join_radius`.
         let nearest = self.nearest_rooted_if_near(x);
         if let Some((near, d)) = nearest {
             if d < self.local {
+                // With `sight_filter`, as in RRT: a sample its nearest node does not see
+                // is dropped (handing it to the heuristic trees instead measured worse:
+                // maze-short 1323 -> 2106 median Extends).
+                if self.search.filters_by_sight()
+                    && !self
+                        .search
+                        .segment_free(self.root.state(near).position(), x)
+                {
+                    return None;
+                }
                 // The node to extend is the nearest by the Extend's metric (by pose with
                 // the pose `metric`); lambda is a distance by position.
                 let near = if self.search.weighs_heading() {
