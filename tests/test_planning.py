@@ -118,6 +118,23 @@ def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:
         assert not _violations(problem, r), planner
 
 
+def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone(bundled: dict) -> None:
+    # A box would be swept turned to face each sample, a pose it may never need: the filter
+    # stays off for it, even under the position metric, so both settings make the same run.
+    def run(problem: mtrrt.Problem, sight: str) -> dict:
+        return mtrrt.plan(problem, "rrt", seed=4, metric="position", sight_filter=sight).stats
+
+    disk = bundled["maze"]
+    assert run(disk, "on")["extend_calls"] < run(disk, "off")["extend_calls"]
+    robot = disk.robot.__class__(
+        mtrrt.Footprint.rectangle(6.0, 4.0),
+        **{k: getattr(disk.robot, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
+    )
+    box = disk.replace(robot=robot)
+    on, off = run(box, "on"), run(box, "off")
+    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+
+
 def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:
     # This seed made kiddo 5.3's `remove` miss a retired node's point: the k-d tree kept an
     # empty site and the next nearest-neighbour query panicked. The index is now rebuilt then.

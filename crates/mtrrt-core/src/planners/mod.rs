@@ -175,7 +175,7 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
     ParamSpec::choice(
         "sight_filter",
-        "on: a sample that its nearest node does not see (the robot cannot sweep the straight segment between them) is dropped without an Extend; off: it extends that node (paper); with the position metric only",
+        "on: a sample that its nearest node does not see (the robot cannot sweep the straight segment between them) is dropped without an Extend (RRT, B2U-RRT; MT-RRT: the samples within lambda of its rooted tree); off: it extends that node (paper); disk robots under the position metric only",
         "on",
         SWITCH,
     ),
@@ -496,7 +496,14 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                 0.0
             },
             heading_rho: heading_rho(params, problem.robot),
-            sight_filter: has(params, "sight_filter") && params.on("sight_filter"),
+            // A disk sweeps a segment facing any way; another footprint is swept turned
+            // to face the sample, a pose it may never need (a box in a corridor).
+            sight_filter: has(params, "sight_filter")
+                && params.on("sight_filter")
+                && matches!(
+                    problem.robot.footprint,
+                    crate::robot::Footprint::Disk { .. }
+                ),
             close,
             reach,
             motion: Vec::new(),
@@ -627,8 +634,8 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             .find(|&th| self.position_free(centre, th))
     }
 
-    /// True when a sample extends its nearest node only in sight of it (`sight_filter`;
-    /// by position only: under the pose metric the nearest node is chosen by heading too).
+    /// True when a sample extends its nearest node only in sight of it (`sight_filter`,
+    /// for a disk robot under the position metric).
     pub fn filters_by_sight(&self) -> bool {
         self.sight_filter && !self.weighs_heading()
     }
@@ -656,6 +663,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// `sight_filter`, None without an Extend when that node does not see `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
         let near = if self.filters_by_sight() {
+            self.stats.collision_checks += 1;
             let valid = &self.valid;
             tree.nearest_if(target, |q| valid.segment_free(q, target))?
                 .0

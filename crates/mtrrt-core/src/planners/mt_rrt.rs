@@ -3,7 +3,8 @@
 //!
 //! Each iteration either handles one pending contact (Connect-Trees stage) or
 //! draws one uniform sample (Connect-Nodes stage):
-//! - within lambda of the rooted tree, or (with `contact = sight`) in sight of its
+//! - within lambda of the rooted tree (with `sight_filter`, and in sight of its nearest
+//!   node, else the sample is dropped), or (with `contact = sight`) in sight of its
 //!   nearest node within `join_radius`: Extend the rooted tree toward it. A coarse
 //!   grid of the cells holding rooted nodes rules out "within lambda" for most samples
 //!   without a nearest query; the sight join beyond lambda is tried on a share of
@@ -105,7 +106,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::real(
             "join_radius",
-            "a sample this close to the rooted tree extends it, beyond lambda only in sight with contact = sight (0 = unbounded with contact = sight, else the larger of lambda and extend_steps v_max dt; paper: lambda)",
+            "a sample this close to the rooted tree extends it, beyond lambda only in sight with contact = sight (within lambda too with sight_filter) (0 = unbounded with contact = sight, else the larger of lambda and extend_steps v_max dt; paper: lambda)",
             0.0,
             0.0,
             1e12,
@@ -187,8 +188,9 @@ struct Run<'s, 'a, P, V> {
     lambda: f64,
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
-    /// Samples this close to the rooted tree extend it whatever lies between: lambda, or
-    /// with `contact = distance` the larger of lambda and `join`.
+    /// Samples this close to the rooted tree extend it without a sight join (with
+    /// `sight_filter` still only in sight of the nearest node): lambda, or with
+    /// `contact = distance` the larger of lambda and `join`.
     local: f64,
     /// Cells of at least `local` that hold a rooted node, up to node `marked`.
     near_root: CoarseGrid,
@@ -248,7 +250,8 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let reach = search.model.max_speed() * search.model.dt();
     let sight = p.text("contact") == "sight";
     // In sight, a sample at any distance is one the rooted tree can head for (RRT's move
-    // where the map is open); heuristic trees take the samples the tree cannot see.
+    // where the map is open); heuristic trees take the samples beyond lambda that the
+    // tree cannot see.
     let join = match p.real("join_radius") {
         r if r > 0.0 => r,
         _ if sight => f64::INFINITY,
