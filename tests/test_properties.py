@@ -74,7 +74,20 @@ def star_polygons(draw: st.DrawFn) -> list[list[float]]:
     total = sum(gaps)
     angles = np.cumsum([g / total * 2 * math.pi for g in gaps])
     radii = [draw(st.floats(0.6, 2.0)) for _ in range(k)]
-    return [[r * math.cos(t), r * math.sin(t)] for r, t in zip(radii, angles, strict=True)]
+    pts = [[r * math.cos(t), r * math.sin(t)] for r, t in zip(radii, angles, strict=True)]
+    # Varying radii can line three vertices up, which the map loader rightly rejects as
+    # degenerate (a turn within 2e-4 rad of straight or of folding back).
+    assume(min(_turns(pts)) > 1e-3 and max(_turns(pts)) < math.pi - 1e-3)
+    return pts
+
+
+def _turns(pts: list[list[float]]) -> list[float]:
+    """The turn at each vertex of a closed polygon, in [0, pi] (0 = straight on)."""
+    p = np.asarray(pts)
+    e_in, e_out = p - np.roll(p, 1, axis=0), np.roll(p, -1, axis=0) - p
+    cross = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+    dot = (e_in * e_out).sum(axis=1)
+    return [float(t) for t in np.arctan2(np.abs(cross), dot)]
 
 
 @st.composite
