@@ -174,6 +174,39 @@ pub struct Robot {
     pub footprint: Footprint,
     shape: SharedShape,
     bounding_radius: f64,
+    /// `inscribed_radius`, computed once: every rejected pose check reads it.
+    inscribed_radius: f64,
+}
+
+/// Radius of the largest disk about the robot origin inside the footprint (0 when
+/// the origin is outside it): where the origin cannot be this close to an
+/// obstacle, no pose fits.
+fn inscribed_radius(footprint: &Footprint) -> f64 {
+    match footprint {
+        Footprint::Disk { radius } => *radius,
+        Footprint::Rectangle { length, width } => 0.5 * length.min(*width),
+        Footprint::Polygon { vertices } => {
+            let n = vertices.len();
+            let mut r = f64::INFINITY;
+            let mut sign = 0.0f64;
+            for i in 0..n {
+                let a = vertices[i];
+                let b = vertices[(i + 1) % n];
+                let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                let len = ex.hypot(ey);
+                // Signed distance of the origin from the edge's line.
+                let d = (ex * (-a[1]) - ey * (-a[0])) / len;
+                if sign == 0.0 {
+                    sign = d.signum();
+                }
+                if d * sign <= 0.0 {
+                    return 0.0;
+                }
+                r = r.min(d.abs());
+            }
+            r
+        }
+    }
 }
 
 impl std::fmt::Debug for Robot {
@@ -225,11 +258,13 @@ impl Robot {
                 (shape, r)
             }
         };
+        let inscribed_radius = inscribed_radius(&footprint);
         Ok(Robot {
             limits,
             footprint,
             shape,
             bounding_radius,
+            inscribed_radius,
         })
     }
 
@@ -247,31 +282,7 @@ impl Robot {
     /// the origin is outside it): where the origin cannot be this close to an
     /// obstacle, no pose fits.
     pub fn inscribed_radius(&self) -> f64 {
-        match &self.footprint {
-            Footprint::Disk { radius } => *radius,
-            Footprint::Rectangle { length, width } => 0.5 * length.min(*width),
-            Footprint::Polygon { vertices } => {
-                let n = vertices.len();
-                let mut r = f64::INFINITY;
-                let mut sign = 0.0f64;
-                for i in 0..n {
-                    let a = vertices[i];
-                    let b = vertices[(i + 1) % n];
-                    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-                    let len = ex.hypot(ey);
-                    // Signed distance of the origin from the edge's line.
-                    let d = (ex * (-a[1]) - ey * (-a[0])) / len;
-                    if sign == 0.0 {
-                        sign = d.signum();
-                    }
-                    if d * sign <= 0.0 {
-                        return 0.0;
-                    }
-                    r = r.min(d.abs());
-                }
-                r
-            }
-        }
+        self.inscribed_radius
     }
 
     /// True when (v, omega) lies inside the velocity limits.

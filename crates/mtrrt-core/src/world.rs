@@ -724,17 +724,23 @@ impl World {
         if let Some(d) = self.far_clearance(x, y) {
             return d > clearance;
         }
+        if self.distance_upper_bound(x, y) <= clearance {
+            return false;
+        }
+        self.point_distance(x, y) > clearance
+    }
+
+    /// An upper bound of `point_clearance(x, y)` from the field alone: the distance at
+    /// the cell's centre bounds it from above too, d(p) ≤ d(centre) + |p − centre|.
+    #[inline]
+    fn distance_upper_bound(&self, x: f64, y: f64) -> f64 {
         let (k, nx, ny) = self.field.cell(x, y);
         let (dx, dy) = (x - nx, y - ny);
         let upper = f64::from(self.field.values[k]) + (dx * dx + dy * dy).sqrt();
         // The slack covers the stored value's round-down to an f32 and the sums, and a
         // raster's transform measuring the outside from the raster's own extent, which
         // may differ from `bounds` by 1e-9 of a coordinate (`check_raster`).
-        let slack = 1e-6 * upper + 1e-8 * (x.abs() + y.abs() + upper + self.field.spacing);
-        if upper + slack <= clearance {
-            return false;
-        }
-        self.point_distance(x, y) > clearance
+        upper + 1e-6 * upper + 1e-8 * (x.abs() + y.abs() + upper + self.field.spacing)
     }
 
     /// Exact distance from the point (x, y) to the nearest obstacle or the outside.
@@ -841,8 +847,18 @@ impl World {
         if !self.contains(s.x, s.y) || !s.theta.is_finite() {
             return false;
         }
-        self.field.lower_bound(s.x, s.y) - robot.bounding_radius() > CONTACT_EPS
-            || self.clearance(robot, s) > CONTACT_EPS
+        if self.field.lower_bound(s.x, s.y) - robot.bounding_radius() > CONTACT_EPS {
+            return true;
+        }
+        // The disk of the inscribed radius about the origin lies inside the footprint: when
+        // the field shows an obstacle within it, no exact query is needed (the same
+        // decision: the exact clearance would be 0). Most poses that planners reject are
+        // in or against a wall.
+        let inscribed = robot.inscribed_radius();
+        if inscribed > 0.0 && self.distance_upper_bound(s.x, s.y) <= inscribed {
+            return false;
+        }
+        self.clearance(robot, s) > CONTACT_EPS
     }
 
     /// True when holding (v, omega) for `duration` from `s` keeps the footprint free.
@@ -1532,6 +1548,50 @@ mod tests {
                 free > 10_000 && blocked > 10_000,
                 "{free} free, {blocked} blocked"
             );
+        }
+        // Pose checks reject by the field's upper bound where the inscribed disk already
+        // meets a wall: the same decisions as the exact clearance, for every footprint.
+        let robots = [
+            Robot::new(Footprint::Disk { radius: 0.4 }, BUNDLED_LIMITS).unwrap(),
+            Robot::new(
+                Footprint::Rectangle {
+                    length: 1.2,
+                    width: 0.5,
+                },
+                BUNDLED_LIMITS,
+            )
+            .unwrap(),
+            Robot::new(
+                Footprint::Polygon {
+                    vertices: vec![[-0.5, -0.4], [0.8, 0.0], [-0.5, 0.4]],
+                },
+                BUNDLED_LIMITS,
+            )
+            .unwrap(),
+        ];
+        for w in &worlds {
+            for robot in &robots {
+                let mut rejected_by_bound = 0;
+                for k in 0..5_000u32 {
+                    let h = |i: u32| f64::from(k.wrapping_mul(2654435761).rotate_left(i) % 100_000);
+                    let s = State::new(h(0) / 4000.0, h(11) / 5000.0, h(5) / 15_000.0, 0.0, 0.0);
+                    let exact = w.contains(s.x, s.y) && w.clearance(robot, &s) > CONTACT_EPS;
+                    assert_eq!(
+                        w.pose_free(robot, &s),
+                        exact,
+                        "{s:?}, {:?}",
+                        robot.footprint
+                    );
+                    rejected_by_bound += usize::from(
+                        w.contains(s.x, s.y)
+                            && w.distance_upper_bound(s.x, s.y) <= robot.inscribed_radius(),
+                    );
+                }
+                assert!(
+                    rejected_by_bound > 200,
+                    "{rejected_by_bound} rejected by the bound"
+                );
+            }
         }
     }
 
