@@ -76,10 +76,10 @@ fn budgets_and_cancel_stop_the_search() {
     let p = Problem::new(&w, &r, START, goal).unwrap();
     for info in PLANNERS {
         let name = info.name;
-        let params = params_for(name, [("max_iterations", ParamValue::Whole(10))]).unwrap();
+        let params = params_for(name, [("max_iterations", ParamValue::Whole(3))]).unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert!(!out.solved());
-        assert!(out.stats.iterations <= 10);
+        assert!(out.stats.iterations <= 3);
         // Unsolved: an approximate path to the closest state, with its distance.
         assert!(out.approximate && !out.path.is_empty());
         assert_eq!(out.path[0], p.start);
@@ -90,10 +90,10 @@ fn budgets_and_cancel_stop_the_search() {
         let params = params_for(name, []).unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || true).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::Cancelled, "{name}");
-        let params = params_for(name, [("max_nodes", ParamValue::Whole(50))]).unwrap();
+        let params = params_for(name, [("max_nodes", ParamValue::Whole(12))]).unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::NodeLimit, "{name}");
-        assert!(out.stats.nodes <= 50, "{name}: {}", out.stats.nodes);
+        assert!(out.stats.nodes <= 12, "{name}: {}", out.stats.nodes);
     }
 }
 

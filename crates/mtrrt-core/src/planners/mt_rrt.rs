@@ -132,8 +132,8 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::whole(
             "initial_trees",
-            "heuristic trees planted at random free states before the search",
-            20,
+            "heuristic trees planted at random free states before the search (0: none but the goal tree; the others are planted where samples fall far from every tree; the paper reading: 20)",
+            0,
             0,
             1 << 20,
         ),
