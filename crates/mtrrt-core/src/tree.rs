@@ -393,11 +393,8 @@ impl KinoTree {
     /// Nearest node to `p` by position; among nodes on one spot, the one whose
     /// heading points most nearly at `p` (of the `SITE_SCAN` most recent there).
     pub fn nearest(&self, p: [f64; 2]) -> (u32, f64) {
-        let (d2, site) = self
-            .index
-            .nearest_site(p)
-            .expect("a tree always has its root");
-        (self.facing_on_site(site, p), d2.sqrt())
+        self.nearest_if(p, |_| true)
+            .expect("nearest_if accepts every node here")
     }
 
     /// The node nearest to `p` by position (as `nearest`) when `sees(its position)`

@@ -663,10 +663,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// `sight_filter`, None without an Extend when that node does not see `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
         let near = if self.filters_by_sight() {
-            self.stats.collision_checks += 1;
-            let valid = &self.valid;
-            tree.nearest_if(target, |q| valid.segment_free(q, target))?
-                .0
+            tree.nearest_if(target, |q| self.segment_free(q, target))?.0
         } else {
             self.node_to_extend(tree, target).0
         };

@@ -460,11 +460,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 // With `sight_filter`, as in RRT: a sample its nearest node does not see
                 // is dropped (handing it to the heuristic trees instead measured worse:
                 // maze-short 1323 -> 2106 median Extends).
-                if self.search.filters_by_sight()
-                    && !self
-                        .search
-                        .segment_free(self.root.state(near).position(), x)
-                {
+                if self.search.filters_by_sight() && !self.root_sees(near, x) {
                     return None;
                 }
                 // The node to extend is the nearest by the Extend's metric (by pose with
@@ -546,13 +542,18 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         false
     }
 
-    /// True when the segment from the rooted node `near` to `x` is free.
+    /// A sight join's check (`root_sees`), tallied for `sight_join_pays`.
     fn joins_in_sight(&mut self, near: u32, x: [f64; 2]) -> bool {
         self.counts.sight_joins_tried += 1;
-        let free = self.search.segment_free(self.root.state(near).position(), x);
+        let free = self.root_sees(near, x);
         self.counts.sight_joins += u64::from(free);
         self.join_rate += (f64::from(u8::from(free)) - self.join_rate) / 64.0;
         free
+    }
+
+    /// True when the segment from the rooted node `near` to `x` is free (one collision check).
+    fn root_sees(&mut self, near: u32, x: [f64; 2]) -> bool {
+        self.search.segment_free(self.root.state(near).position(), x)
     }
 
     /// True when a contact between points a and b counts (line of sight if asked).
