@@ -77,10 +77,11 @@ pub fn cheapest<P: Propagator, C: ControlSampler, R: Rng>(
     w: &CostWeights,
 ) -> State {
     let window = model.window(near);
+    let (sin_t, cos_t) = near.theta.sin_cos();
     let mut best = *near;
     let mut best_cost = f64::INFINITY;
     controls.columns(&window, rng, |omega, vs| {
-        model.successors(near, omega, vs, |e, heading| {
+        model.successors(near, [cos_t, sin_t], omega, vs, |e, heading| {
             if let Some(c) = scored(e, motion_dir(e, heading), target, w, best_cost) {
                 if c < best_cost {
                     best_cost = c;
@@ -104,8 +105,9 @@ pub fn ranked<P: Propagator, C: ControlSampler, R: Rng>(
 ) {
     out.clear();
     let window = model.window(near);
+    let (sin_t, cos_t) = near.theta.sin_cos();
     controls.columns(&window, rng, |omega, vs| {
-        model.successors(near, omega, vs, |e, heading| {
+        model.successors(near, [cos_t, sin_t], omega, vs, |e, heading| {
             let c = scored(e, motion_dir(e, heading), target, w, f64::INFINITY)
                 .unwrap_or(f64::INFINITY);
             out.push((c, *e));

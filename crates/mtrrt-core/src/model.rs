@@ -27,9 +27,17 @@ pub trait Propagator {
     fn propagate(&self, s: &State, v: f64, omega: f64) -> State;
 
     /// Calls `f(end state, (cos, sin) of its heading)` for each v in `vs` at one omega.
+    /// `heading` is (cos, sin) of `s.theta`, computed once by the caller for all columns.
     /// Models override it to share work across the column (the unicycle shares one turn).
     #[inline]
-    fn successors(&self, s: &State, omega: f64, vs: &[f64], mut f: impl FnMut(&State, [f64; 2])) {
+    fn successors(
+        &self,
+        s: &State,
+        _heading: [f64; 2],
+        omega: f64,
+        vs: &[f64],
+        mut f: impl FnMut(&State, [f64; 2]),
+    ) {
         for &v in vs {
             let e = self.propagate(s, v, omega);
             let (sn, cs) = e.theta.sin_cos();
@@ -87,8 +95,14 @@ impl Propagator for Unicycle {
     }
 
     #[inline]
-    fn successors(&self, s: &State, omega: f64, vs: &[f64], mut f: impl FnMut(&State, [f64; 2])) {
-        let (sin_t, cos_t) = s.theta.sin_cos();
+    fn successors(
+        &self,
+        s: &State,
+        [cos_t, sin_t]: [f64; 2],
+        omega: f64,
+        vs: &[f64],
+        mut f: impl FnMut(&State, [f64; 2]),
+    ) {
         // One sin_cos per omega column, shared by its candidates.
         let turn = Turn::new(cos_t, sin_t, omega, self.limits.dt);
         let theta = crate::robot::wrap_angle(s.theta + omega * self.limits.dt);
@@ -136,7 +150,8 @@ mod tests {
         let s = State::new(3.0, 4.0, 2.9, 7.0, 0.4);
         let vs = [0.0, 3.0, 9.5, 17.0];
         let mut k = 0;
-        m.successors(&s, -0.7, &vs, |e, [c, sn]| {
+        let (sin_t, cos_t) = s.theta.sin_cos();
+        m.successors(&s, [cos_t, sin_t], -0.7, &vs, |e, [c, sn]| {
             let want = m.propagate(&s, vs[k], -0.7);
             assert!((e.x - want.x).abs() < 1e-12 && (e.y - want.y).abs() < 1e-12);
             assert_eq!(e.theta, want.theta);
