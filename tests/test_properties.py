@@ -147,6 +147,7 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         "goal_bias": draw(st.sampled_from([0.0, 0.05, 0.3])),
         "w2": draw(st.floats(0.0, 1.0)),
         "sight_filter": draw(st.sampled_from(["on", "off"])),
+        "sample_gap": draw(st.sampled_from([0.0, 0.25, 1.0])),
     }
     if planner != "rrt":
         p["connect_radius"] = draw(st.floats(1.0, 15.0))

@@ -48,6 +48,13 @@ pub trait Propagator {
     /// Fastest |v| the model allows (sets the scale of step-relative defaults).
     fn max_speed(&self) -> f64;
 
+    /// The smallest share of its control ranges (speed, turn rate) that one step can
+    /// change, in [0, 1]: 1 when a node can take any control next step, near 0 under
+    /// tight accelerations. 0 when unknown.
+    fn agility(&self) -> f64 {
+        0.0
+    }
+
     /// An upper bound of the distance `s` covers braking to rest (infinite when
     /// unknown: the braking is then always simulated).
     fn stopping_distance(&self, _s: &State) -> f64 {
@@ -117,6 +124,14 @@ impl Propagator for Unicycle {
         self.limits.v_max.abs().max(self.limits.v_min.abs())
     }
 
+    fn agility(&self) -> f64 {
+        let l = &self.limits;
+        let share = |change: f64, range: f64| if range > 0.0 { change / range } else { 1.0 };
+        share(2.0 * l.a_v * l.dt, l.v_max - l.v_min)
+            .min(share(2.0 * l.a_omega * l.dt, 2.0 * l.omega_max))
+            .clamp(0.0, 1.0)
+    }
+
     #[inline]
     fn stopping_distance(&self, s: &State) -> f64 {
         let l = &self.limits;
@@ -140,6 +155,35 @@ mod tests {
         let w = m.window(&State::new(0.0, 0.0, 0.0, 5.0, 1.0));
         assert_eq!(w.v, [0.0, 15.0]);
         assert_eq!(w.omega, [-0.5, 1.5]);
+    }
+
+    #[test]
+    fn agility_is_the_least_share_of_a_control_range_one_step_spans() {
+        let m = |limits| Unicycle { limits };
+        // The bundled robot's window spans its whole speed and turn-rate ranges.
+        assert_eq!(m(BUNDLED_LIMITS).agility(), 1.0);
+        // Tight accelerations: 2·0.25·0.1 of a 1.0 speed range, of a 1.0 turn-rate range.
+        let tight = Limits {
+            v_min: -0.5,
+            v_max: 0.5,
+            omega_max: 0.5,
+            a_v: 0.25,
+            a_omega: 0.25,
+            dt: 0.1,
+        };
+        assert!((m(tight).agility() - 0.05).abs() < 1e-12);
+        // The turn rate alone binds; a robot that cannot turn leaves the speed to decide.
+        let slow_turns = Limits {
+            a_omega: 0.3,
+            ..BUNDLED_LIMITS
+        };
+        assert!((m(slow_turns).agility() - 0.1).abs() < 1e-12);
+        let straight = Limits {
+            omega_max: 0.0,
+            a_v: 5.0,
+            ..BUNDLED_LIMITS
+        };
+        assert!((m(straight).agility() - 0.25).abs() < 1e-12);
     }
 
     #[test]

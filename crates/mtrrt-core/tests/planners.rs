@@ -346,6 +346,37 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
 }
 
 #[test]
+fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
+    // In a serpentine of corridors about one step wide, most uniform samples land inside
+    // the covered corridor; their Extends only made the tree denser.
+    let (w, r, start, goal) = serpentine(6);
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    for planner in ["rrt", "mt-rrt"] {
+        let totals = |gap: f64| {
+            (0..6).fold((0, 0), |(extends, nodes), seed| {
+                let params = params_for(
+                    planner,
+                    [
+                        ("sample_gap", ParamValue::Number(gap)),
+                        ("time_limit", ParamValue::Number(600.0)),
+                    ],
+                )
+                .unwrap();
+                let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+                assert!(out.solved(), "{planner}, sample_gap {gap}, seed {seed}");
+                (extends + out.stats.extend_calls, nodes + out.stats.nodes)
+            })
+        };
+        assert_eq!(params_for(planner, []).unwrap().real("sample_gap"), 0.25);
+        let (on, off) = (totals(0.25), totals(0.0));
+        assert!(
+            4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
+            "{planner}: (Extends, nodes) with the gap {on:?}, without {off:?}"
+        );
+    }
+}
+
+#[test]
 fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
     // A longer serpentine: the goal tree spans the corridors early, and the
     // rooted tree, too fast for the turns, stalls on its route at the first corners.
@@ -359,9 +390,10 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
                     [
                         ("goal_route", ParamValue::Text(route.into())),
                         ("stall_bias", ParamValue::Number(stall_bias)),
-                        // The measurement below predates the sight filter, which makes
-                        // every variant cheaper here and narrows their gaps.
+                        // The measurement below predates the sight filter and the sample
+                        // gap, which make every variant cheaper here and narrow their gaps.
                         ("sight_filter", ParamValue::Text("off".into())),
+                        ("sample_gap", ParamValue::Number(0.0)),
                         // Extends, not time, decide it (a debug build is slow).
                         ("time_limit", ParamValue::Number(600.0)),
                     ],

@@ -179,6 +179,13 @@ pub static EXTEND: &[ParamSpec] = &[
         "on",
         SWITCH,
     ),
+    ParamSpec::real(
+        "sample_gap",
+        "a sample nearer than this many steps (v_max*dt, scaled by the robot's agility: the share of its speed and turn-rate ranges one step can change) to its nearest node is dropped 4 times in 5 without an Extend: where the tree already is, it only adds density (position metric; 0 = never, paper)",
+        0.25,
+        0.0,
+        100.0,
+    ),
     ParamSpec::choice(
         "metric",
         "the node to extend: the nearest by position (paper), or by pose to the sample given a random heading; auto: by pose for footprints other than a disk, whose heading decides where they fit",
@@ -193,6 +200,9 @@ pub static EXTEND: &[ParamSpec] = &[
         1e6,
     ),
 ];
+
+/// The share of crowded samples (`sample_gap`) that still extend their nearest node.
+const CROWDED_KEEP: f64 = 0.2;
 
 /// Steps a Monte-Carlo motion holds its control for at most, by default (OMPL's 10).
 const MOTION_STEPS: u64 = 10;
@@ -371,6 +381,8 @@ pub struct Search<'a, P, V> {
     heading_rho: f64,
     /// `sight_filter`: only a nearest node in sight of its sample is extended.
     sight_filter: bool,
+    /// `sample_gap` in map units (0 = off): samples nearer their nearest node are crowded.
+    sample_gap: f64,
     close: CloseSamples,
     /// Heading and speed excesses are weighed in units of one step's reach.
     reach: f64,
@@ -460,6 +472,11 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         weights.inv_scale = 1.0 / problem.scale();
         let start = problem.start;
         let reach = model.max_speed() * model.dt();
+        let sample_gap = if has(params, "sample_gap") {
+            params.real("sample_gap") * reach * model.agility()
+        } else {
+            0.0
+        };
         // A robot that can never stand still (v_min > 0) has no braking to test.
         let can_rest = model.can_stop(&State {
             v: 0.0,
@@ -504,6 +521,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
                     problem.robot.footprint,
                     crate::robot::Footprint::Disk { .. }
                 ),
+            sample_gap,
             close,
             reach,
             motion: Vec::new(),
@@ -640,6 +658,17 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.sight_filter && !self.weighs_heading()
     }
 
+    /// True (four times in five) when a sample `d` from its nearest node (by position)
+    /// lies where the tree already is (`sample_gap`), so that it is dropped without an
+    /// Extend. On a corridor maze most uniform samples land inside the covered corridor,
+    /// within a pixel of some node, and their Extends only made the tree denser, which
+    /// drew the next samples nearer still. One in five still extends: with none, a node
+    /// pressed into a corner gets no new states near it (maze-short, seed 13, failed
+    /// in 5 s). A random number is drawn only for a crowded sample.
+    pub fn crowded(&mut self, d: f64) -> bool {
+        d < self.sample_gap && !self.weighs_heading() && self.rng.random::<f64>() >= CROWDED_KEEP
+    }
+
     /// True when the node to extend is chosen by pose (`metric`).
     pub fn weighs_heading(&self) -> bool {
         self.heading_rho > 0.0
@@ -662,11 +691,14 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// Alg. 2: extends the rooted `tree` from the node nearest `target`; with
     /// `sight_filter`, None without an Extend when that node does not see `target`.
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
-        let near = if self.filters_by_sight() {
-            tree.nearest_if(target, |q| self.segment_free(q, target))?.0
+        let (near, d) = if self.filters_by_sight() {
+            tree.nearest_if(target, |q| self.segment_free(q, target))?
         } else {
-            self.node_to_extend(tree, target).0
+            self.node_to_extend(tree, target)
         };
+        if self.crowded(d) {
+            return None;
+        }
         self.extend_from(tree, near, target)
     }
 

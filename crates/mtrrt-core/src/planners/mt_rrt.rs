@@ -463,6 +463,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 if self.search.filters_by_sight() && !self.root_sees(near, x) {
                     return None;
                 }
+                if self.search.crowded(d) {
+                    return None;
+                }
                 // The node to extend is the nearest by the Extend's metric (by pose with
                 // the pose `metric`); lambda is a distance by position.
                 let near = if self.search.weighs_heading() {
