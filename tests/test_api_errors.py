@@ -65,6 +65,8 @@ def test_start_and_goal(bundled: dict) -> None:
         ({"n_v": 0}, "n_v"),
         ({"lambda": 3.0}, "lambda"),
         ({"w2": True}, "w2"),
+        ({"sample_gap": -1.0}, r"sample_gap.*-1"),
+        ({"sample_gap": 101.0}, r"sample_gap.*101"),
     ],
 )
 def test_planner_parameters(bundled: dict, params: dict, needle: str) -> None:

@@ -39,6 +39,9 @@ def test_paper_suite_is_the_papers_experiment() -> None:
     paper = next(p for p in suite.ours if p.label == "mt-rrt-paper")
     assert paper.params["guidance"] == "gmm" and paper.params["contact"] == "distance"
     assert paper.params["goal_tree"] == "off"
+    # Every paper reading turns this library's search-efficiency filters off.
+    for reading in (p for p in suite.ours if p.label.endswith("-paper")):
+        assert reading.params["sight_filter"] == "off" and reading.params["sample_gap"] == 0, reading.label
     assert {p.label for p in suite.peers} >= {"control_RRT", "control_KPIECE1"}
     assert all("max_iterations" not in p.params for p in suite.peers)
     assert suite.maps[2].path == (REPO / "maps" / "maze.png").resolve()

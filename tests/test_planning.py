@@ -135,6 +135,23 @@ def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone
     assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
 
 
+def test_sample_gap_thins_a_disk_under_the_position_metric_only(bundled: dict) -> None:
+    # Crowded samples are dropped only where the distance to the nearest node is a
+    # position's: a box picks its node by pose, so both settings make the same run.
+    def run(problem: mtrrt.Problem, gap: float) -> dict:
+        return mtrrt.plan(problem, "rrt", seed=4, sample_gap=gap).stats
+
+    disk = bundled["maze"]
+    assert run(disk, 0.25)["extend_calls"] < run(disk, 0.0)["extend_calls"]
+    robot = disk.robot.__class__(
+        mtrrt.Footprint.rectangle(6.0, 4.0),
+        **{k: getattr(disk.robot, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
+    )
+    box = disk.replace(robot=robot)
+    on, off = run(box, 0.25), run(box, 0.0)
+    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+
+
 def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:
     # This seed made kiddo 5.3's `remove` miss a retired node's point: the k-d tree kept an
     # empty site and the next nearest-neighbour query panicked. The index is now rebuilt then.

@@ -2,7 +2,8 @@
 within minutes, so each round times both on the same problem back to back, and the ratio
 of the two medians is taken per round (median over rounds). Both are CPU time of the
 solving thread, as the driver measures it: for mtrrt, of the whole `mtrrt.plan` call
-(set-up and the result's conversion included, so it errs against mtrrt).
+(set-up and the result's conversion included, so it errs against mtrrt). Seeds are
+1..N for OMPL (as `run.py`) and 0..N-1 for mtrrt (as `medians.py`).
 
     python benches/ompl_cpp/pairs.py maps/hard/maze-short.problem.yaml maps/hard/warehouse.problem.yaml --rounds 3
 """

@@ -351,7 +351,7 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // the covered corridor; their Extends only made the tree denser.
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    for planner in ["rrt", "mt-rrt"] {
+    for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
         let totals = |gap: f64| {
             (0..6).fold((0, 0), |(extends, nodes), seed| {
                 let params = params_for(

@@ -1,7 +1,8 @@
 //! B2U-RRT, the paper's stronger baseline: bidirectional, then unidirectional.
 //!
 //! While the trees are apart, every sample grows both: the start tree with the
-//! control-grid Extend (with `sight_filter`, when its nearest node sees the sample), the goal tree geometrically (straight steps of
+//! control-grid Extend (with `sight_filter`, when its nearest node sees the sample; with
+//! `sample_gap`, mostly not when the sample crowds that node), the goal tree geometrically (straight steps of
 //! `goal_tree_step`, footprint-checked). Once a node of one comes within lambda
 //! of the other, the goal tree stops and its nodes become an equal-weight GMM: with
 //! probability `heuristic_probability` a sample is drawn from it. With `guide =

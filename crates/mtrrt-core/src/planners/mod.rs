@@ -181,7 +181,7 @@ pub static EXTEND: &[ParamSpec] = &[
     ),
     ParamSpec::real(
         "sample_gap",
-        "a sample nearer than this many steps (v_max*dt, scaled by the robot's agility: the share of its speed and turn-rate ranges one step can change) to its nearest node is dropped 4 times in 5 without an Extend: where the tree already is, it only adds density (position metric; 0 = never, paper)",
+        "a sample nearer than this many steps (of the largest |v| times dt, scaled by the robot's agility: the least share of its speed and turn-rate ranges that one step can change) to its nearest node is dropped 4 times in 5 without an Extend, as where the tree already is it only adds density (RRT, B2U-RRT; MT-RRT: the samples within lambda of its rooted tree); position metric only; 0 = never (paper)",
         0.25,
         0.0,
         100.0,
@@ -688,8 +688,9 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         tree.nearest(target)
     }
 
-    /// Alg. 2: extends the rooted `tree` from the node nearest `target`; with
-    /// `sight_filter`, None without an Extend when that node does not see `target`.
+    /// Alg. 2: extends the rooted `tree` from the node nearest `target`; None without an
+    /// Extend when, with `sight_filter`, that node does not see `target`, or when `target`
+    /// is crowded (`sample_gap`).
     pub fn extend(&mut self, tree: &mut KinoTree, target: [f64; 2]) -> Option<u32> {
         let (near, d) = if self.filters_by_sight() {
             tree.nearest_if(target, |q| self.segment_free(q, target))?

@@ -4,7 +4,8 @@
 //! Each iteration either handles one pending contact (Connect-Trees stage) or
 //! draws one uniform sample (Connect-Nodes stage):
 //! - within lambda of the rooted tree (with `sight_filter`, and in sight of its nearest
-//!   node, else the sample is dropped), or (with `contact = sight`) in sight of its
+//!   node, else the sample is dropped; with `sample_gap`, a sample crowding that node is
+//!   dropped four times in five), or (with `contact = sight`) in sight of its
 //!   nearest node within `join_radius`: Extend the rooted tree toward it. A coarse
 //!   grid of the cells holding rooted nodes rules out "within lambda" for most samples
 //!   without a nearest query; the sight join beyond lambda is tried on a share of
@@ -189,7 +190,8 @@ struct Run<'s, 'a, P, V> {
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
     /// Samples this close to the rooted tree extend it without a sight join (with
-    /// `sight_filter` still only in sight of the nearest node): lambda, or with
+    /// `sight_filter` still only in sight of the nearest node, and with `sample_gap` mostly
+    /// not when they crowd it): lambda, or with
     /// `contact = distance` the larger of lambda and `join`.
     local: f64,
     /// Cells of at least `local` that hold a rooted node, up to node `marked`.
@@ -452,8 +454,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Connect-Nodes stage (Alg. 4 lines 4–13).
     fn connect_nodes(&mut self, x: [f64; 2]) -> Option<u32> {
         // Within lambda a sample extends the rooted tree (the paper: always; with
-        // `sight_filter`, when its nearest node sees it), and with `contact = distance`
-        // within `join_radius`.
+        // `sight_filter`, when its nearest node sees it; with `sample_gap`, mostly not when
+        // it crowds that node), and with `contact = distance` within `join_radius`.
         let nearest = self.nearest_rooted_if_near(x);
         if let Some((near, d)) = nearest {
             if d < self.local {
