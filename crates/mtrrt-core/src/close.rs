@@ -22,16 +22,6 @@ impl CloseSamples {
         self.samples.truncate(CLOSE);
     }
 
-    /// True when `consider(distance, _)` would keep the state.
-    #[inline]
-    pub fn admits(&self, distance: f64) -> bool {
-        self.samples.len() < CLOSE || distance < self.samples[CLOSE - 1].0
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.samples.is_empty()
-    }
-
     /// The closest one; its distance grows by 10 % for the next pick.
     pub fn pick(&mut self) -> Option<u32> {
         if self.samples.is_empty() {
@@ -61,9 +51,5 @@ mod tests {
         }
         assert_ne!(c.pick(), Some(99), "pushed back behind distance 2 by now");
         assert!(c.samples.windows(2).all(|w| w[0].0 <= w[1].0));
-        // Full: only a state nearer than the farthest kept is admitted.
-        let farthest = c.samples[CLOSE - 1].0;
-        assert!(c.admits(farthest - 0.5) && !c.admits(farthest) && !c.is_empty());
-        assert!(CloseSamples::default().admits(f64::MAX) && CloseSamples::default().is_empty());
     }
 }

@@ -346,46 +346,6 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
 }
 
 #[test]
-fn the_goal_approach_waits_for_a_state_in_sight_of_a_position_goal() {
-    use mtrrt_core::model::Unicycle;
-    use mtrrt_core::planners::Search;
-    use mtrrt_core::validity::WorldValidity;
-    // The start is within the approach's reach of the goal but behind the wall: random
-    // motions from the states nearest the goal would only run into it.
-    let (w, r) = (world(), robot());
-    let p = Problem::new(&w, &r, START, GOAL).unwrap();
-    let turns = |sight: &str, seen: bool| -> usize {
-        let params = params_for("rrt", [("sight_filter", ParamValue::Text(sight.into()))]).unwrap();
-        let mut never = || false;
-        let valid = WorldValidity {
-            world: &w,
-            robot: &r,
-        };
-        let model = Unicycle { limits: r.limits };
-        let mut search = Search::new(&p, model, valid, &params, Options::seed(1), &mut never);
-        let mut tree = search.rooted_tree(START);
-        // Nearer the goal, still behind the wall.
-        search.add_node(&mut tree, State { x: 90.0, ..START }, 0);
-        if seen {
-            search.add_node(
-                &mut tree,
-                State {
-                    x: 150.0,
-                    y: 60.0,
-                    ..START
-                },
-                1,
-            );
-        }
-        (0..2000).filter(|_| search.approach_turn()).count()
-    };
-    // approach_bias = 0.05: about 100 turns in 2000 once the approach may start.
-    assert_eq!(turns("on", false), 0);
-    assert!(turns("on", true) > 50);
-    assert!(turns("off", false) > 50);
-}
-
-#[test]
 fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // In a serpentine of corridors about one step wide, most uniform samples land inside
     // the covered corridor; their Extends only made the tree denser.

@@ -381,9 +381,6 @@ pub struct Search<'a, P, V> {
     heading_rho: f64,
     /// `sight_filter`: only a nearest node in sight of its sample is extended.
     sight_filter: bool,
-    /// With the sight filter and a position goal, a state joins `close` only in sight of
-    /// the goal centre.
-    close_by_sight: bool,
     /// `sample_gap` in map units (0 = off): samples nearer their nearest node are crowded.
     sample_gap: f64,
     close: CloseSamples,
@@ -486,28 +483,9 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             omega: 0.0,
             ..start
         });
-        let rho = heading_rho(params, problem.robot);
-        // A disk sweeps a segment facing any way; another footprint is swept turned
-        // to face the sample, a pose it may never need (a box in a corridor).
-        let sight_filter = has(params, "sight_filter")
-            && params.on("sight_filter")
-            && matches!(
-                problem.robot.footprint,
-                crate::robot::Footprint::Disk { .. }
-            );
-        // For a goal that asks for a heading or a stop, the approach is how the tree gets
-        // them, and a state that sees the goal centre from a bad angle may be the only
-        // one close: it stays by distance (parking-disk: 1091 -> 1993 median Extends
-        // with the sight rule).
-        let goal = &problem.goal;
-        let position_goal =
-            goal.heading.is_none() && goal.speed.is_none() && goal.turn_rate.is_none();
-        let close_by_sight = sight_filter && rho == 0.0 && position_goal;
         let mut close = CloseSamples::default();
         let e = problem.goal.excess(&start);
-        if !close_by_sight || valid.segment_free(start.position(), problem.goal.centre) {
-            close.consider(e.0 + e.1 * reach, 0);
-        }
+        close.consider(e.0 + e.1 * reach, 0);
         Search {
             problem,
             model,
@@ -534,9 +512,15 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             } else {
                 0.0
             },
-            heading_rho: rho,
-            sight_filter,
-            close_by_sight,
+            heading_rho: heading_rho(params, problem.robot),
+            // A disk sweeps a segment facing any way; another footprint is swept turned
+            // to face the sample, a pose it may never need (a box in a corridor).
+            sight_filter: has(params, "sight_filter")
+                && params.on("sight_filter")
+                && matches!(
+                    problem.robot.footprint,
+                    crate::robot::Footprint::Disk { .. }
+                ),
             sample_gap,
             close,
             reach,
@@ -630,14 +614,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.stats.nodes += 1;
         let n = tree.push(s, parent, self.stats.iterations);
         let e = self.problem.goal.excess(&s);
-        let score = e.0 + e.1 * self.reach;
-        // With the sight filter, only a state in sight of the goal centre is one to approach
-        // the goal from: on a maze the closest states by distance lie behind its walls.
-        if self.close.admits(score)
-            && (!self.close_by_sight || self.segment_free(s.position(), self.problem.goal.centre))
-        {
-            self.close.consider(score, n);
-        }
+        self.close.consider(e.0 + e.1 * self.reach, n);
         if e.0 < self.closest.0 .0 || (e.0 == self.closest.0 .0 && e.1 < self.closest.0 .1) {
             self.closest = (e, n);
         }
@@ -888,11 +865,9 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// Only once the tree has come within `APPROACH_STEPS` steps' reach of the goal disk:
     /// farther off, the closest states are the ones pressed against the wall between
     /// tree and goal (a bug trap's), and motions from them only thicken that trap.
-    /// With the sight filter, also only once some state sees the goal centre.
     pub fn approach_turn(&mut self) -> bool {
         self.approach_bias > 0.0
             && self.closest.0 .0 <= APPROACH_STEPS * self.reach
-            && !self.close.is_empty()
             && self.rng.random::<f64>() < self.approach_bias
     }
 
