@@ -118,6 +118,15 @@ def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:
         assert not _violations(problem, r), planner
 
 
+def _as_box(problem: mtrrt.Problem) -> mtrrt.Problem:
+    """The same problem with a 6 x 4 box for the robot (same limits)."""
+    limits = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
+    robot = problem.robot.__class__(
+        mtrrt.Footprint.rectangle(6.0, 4.0), **{k: getattr(problem.robot, k) for k in limits}
+    )
+    return problem.replace(robot=robot)
+
+
 def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone(bundled: dict) -> None:
     # A box would be swept turned to face each sample, a pose it may never need: the filter
     # stays off for it, even under the position metric, so both settings make the same run.
@@ -126,11 +135,7 @@ def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone
 
     disk = bundled["maze"]
     assert run(disk, "on")["extend_calls"] < run(disk, "off")["extend_calls"]
-    robot = disk.robot.__class__(
-        mtrrt.Footprint.rectangle(6.0, 4.0),
-        **{k: getattr(disk.robot, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
-    )
-    box = disk.replace(robot=robot)
+    box = _as_box(disk)
     on, off = run(box, "on"), run(box, "off")
     assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
 
@@ -143,11 +148,7 @@ def test_sample_gap_thins_a_disk_under_the_position_metric_only(bundled: dict) -
 
     disk = bundled["maze"]
     assert run(disk, 0.25)["extend_calls"] < run(disk, 0.0)["extend_calls"]
-    robot = disk.robot.__class__(
-        mtrrt.Footprint.rectangle(6.0, 4.0),
-        **{k: getattr(disk.robot, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
-    )
-    box = disk.replace(robot=robot)
+    box = _as_box(disk)
     on, off = run(box, 0.25), run(box, 0.0)
     assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
 

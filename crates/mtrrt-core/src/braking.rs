@@ -156,14 +156,7 @@ mod tests {
         (ok, out)
     }
 
-    const TIGHT: Limits = Limits {
-        v_min: -0.5,
-        v_max: 0.5,
-        omega_max: 0.5,
-        a_v: 0.25,
-        a_omega: 0.25,
-        dt: 0.1,
-    };
+    const TIGHT: Limits = crate::robot::TIGHT_LIMITS;
 
     #[test]
     fn stopping_distance_matches_the_simulated_brake() {

@@ -163,15 +163,7 @@ mod tests {
         // The bundled robot's window spans its whole speed and turn-rate ranges.
         assert_eq!(m(BUNDLED_LIMITS).agility(), 1.0);
         // Tight accelerations: 2·0.25·0.1 of a 1.0 speed range, of a 1.0 turn-rate range.
-        let tight = Limits {
-            v_min: -0.5,
-            v_max: 0.5,
-            omega_max: 0.5,
-            a_v: 0.25,
-            a_omega: 0.25,
-            dt: 0.1,
-        };
-        assert!((m(tight).agility() - 0.05).abs() < 1e-12);
+        assert!((m(crate::robot::TIGHT_LIMITS).agility() - 0.05).abs() < 1e-12);
         // The turn rate alone binds; a robot that cannot turn leaves the speed to decide.
         let slow_turns = Limits {
             a_omega: 0.3,

@@ -154,6 +154,18 @@ pub const BUNDLED_LIMITS: Limits = Limits {
     dt: 0.5,
 };
 
+/// The dynamics suite's limits (`maps/dynamics/`): a·Δt = 0.025 against speed and
+/// turn-rate ranges of 1.0, for tests of tight accelerations.
+#[cfg(test)]
+pub(crate) const TIGHT_LIMITS: Limits = Limits {
+    v_min: -0.5,
+    v_max: 0.5,
+    omega_max: 0.5,
+    a_v: 0.25,
+    a_omega: 0.25,
+    dt: 0.1,
+};
+
 /// A footprint dimension: finite, > 0 and at most `MAX_COORDINATE`.
 fn check_size(field: &str, value: f64) -> Result<f64> {
     check_positive(field, value)?;

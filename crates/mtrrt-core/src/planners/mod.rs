@@ -381,7 +381,8 @@ pub struct Search<'a, P, V> {
     heading_rho: f64,
     /// `sight_filter`: only a nearest node in sight of its sample is extended.
     sight_filter: bool,
-    /// `sample_gap` in map units (0 = off): samples nearer their nearest node are crowded.
+    /// `sample_gap` in map units (0 = off, and under the pose metric): samples nearer
+    /// their nearest node are crowded.
     sample_gap: f64,
     close: CloseSamples,
     /// Heading and speed excesses are weighed in units of one step's reach.
@@ -472,7 +473,9 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         weights.inv_scale = 1.0 / problem.scale();
         let start = problem.start;
         let reach = model.max_speed() * model.dt();
-        let sample_gap = if has(params, "sample_gap") {
+        let rho = heading_rho(params, problem.robot);
+        // Under the pose metric the nearest node's distance is not a position's: no gap.
+        let sample_gap = if has(params, "sample_gap") && rho == 0.0 {
             params.real("sample_gap") * reach * model.agility()
         } else {
             0.0
@@ -512,7 +515,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             } else {
                 0.0
             },
-            heading_rho: heading_rho(params, problem.robot),
+            heading_rho: rho,
             // A disk sweeps a segment facing any way; another footprint is swept turned
             // to face the sample, a pose it may never need (a box in a corridor).
             sight_filter: has(params, "sight_filter")
@@ -666,7 +669,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     /// pressed into a corner gets no new states near it (maze-short, seed 13, failed
     /// in 5 s). A random number is drawn only for a crowded sample.
     pub fn crowded(&mut self, d: f64) -> bool {
-        d < self.sample_gap && !self.weighs_heading() && self.rng.random::<f64>() >= CROWDED_KEEP
+        d < self.sample_gap && self.rng.random::<f64>() >= CROWDED_KEEP
     }
 
     /// True when the node to extend is chosen by pose (`metric`).
