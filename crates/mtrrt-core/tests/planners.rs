@@ -248,6 +248,60 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
     );
 }
 
+#[test]
+fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
+    // The start in a room open at its far end, the goal behind a second wall: the
+    // heuristic trees span the hall while the rooted tree finds the way out, and the goal
+    // tree's route zigzags through their uniform samples. A walk that aims past the
+    // route nodes in sight lays a shorter branch, with fewer nodes, than one that covers
+    // them one by one.
+    let shapes = Shapes {
+        rectangles: vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
+        ..Default::default()
+    };
+    let w = World::new([0.0, 0.0, 400.0, 300.0], None, &shapes).unwrap();
+    let r = robot();
+    let start = State {
+        x: 20.0,
+        y: 20.0,
+        ..START
+    };
+    let goal = GoalRegion {
+        centre: [370.0, 20.0],
+        ..GOAL
+    };
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let totals = |shortcut: &str| {
+        (0..16).fold((0.0, 0.0), |(length, rooted), seed| {
+            let params = params_for(
+                "mt-rrt",
+                [
+                    ("route_shortcut", ParamValue::Text(shortcut.into())),
+                    ("time_limit", ParamValue::Number(600.0)),
+                ],
+            )
+            .unwrap();
+            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+            assert!(out.solved(), "route_shortcut {shortcut}, seed {seed}");
+            let nodes = out.stats.extras.iter().find(|e| e.0 == "rooted_nodes");
+            (
+                length + out.stats.trajectory_length.unwrap(),
+                rooted + nodes.unwrap().1,
+            )
+        })
+    };
+    assert_eq!(
+        params_for("mt-rrt", []).unwrap().text("route_shortcut"),
+        "on"
+    );
+    let (on, off) = (totals("on"), totals("off"));
+    // Measured: 0.92 of the length and 0.84 of the rooted nodes.
+    assert!(
+        on.0 < 0.96 * off.0 && on.1 < 0.92 * off.1,
+        "(path length, rooted nodes) with shortcuts {on:?}, without {off:?}"
+    );
+}
+
 /// A serpentine of 10-unit corridors between `walls` 4-unit walls, each open at
 /// alternate ends, for a disk of radius 2 with 10-unit steps (the hard suite's mazes):
 /// the world, the robot, a start in the first corridor and a goal in the last.
@@ -390,10 +444,13 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
                     [
                         ("goal_route", ParamValue::Text(route.into())),
                         ("stall_bias", ParamValue::Number(stall_bias)),
-                        // The measurement below predates the sight filter and the sample
-                        // gap, which make every variant cheaper here and narrow their gaps.
+                        // The measurement below predates the sight filter, the sample
+                        // gap and the route shortcuts, which make every variant cheaper
+                        // here and narrow their gaps (with shortcuts, stall_bias 0.3
+                        // saves 5 % of the Extends, not 29 %).
                         ("sight_filter", ParamValue::Text("off".into())),
                         ("sample_gap", ParamValue::Number(0.0)),
+                        ("route_shortcut", ParamValue::Text("off".into())),
                         // Extends, not time, decide it (a debug build is slow).
                         ("time_limit", ParamValue::Number(600.0)),
                     ],

@@ -124,6 +124,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "retry",
             &["retry", "once"],
         ),
+        ParamSpec::choice(
+            "route_shortcut",
+            "with goal_tree and guidance = follow: on, the walk to the goal aims at the farthest node of its route ahead that its anchor sees within one Extend's reach (extend_steps steps), and passes the nodes before it; off, node by node",
+            "on",
+            &["on", "off"],
+        ),
         ParamSpec::real(
             "stall_bias",
             "with goal_route = retry: while the walk to the goal is stalled at a node, this share of iterations extend the rooted tree's nearest node toward a sample around it (spread v_max dt) instead of a uniform one (0 = off)",
@@ -238,6 +244,9 @@ struct Run<'s, 'a, P, V> {
     stalled_at: Option<u32>,
     stall_turns: u64,
     stall_bias: f64,
+    /// `route_shortcut`: how far ahead of its anchor the walk to the goal may aim (one
+    /// Extend's reach), or 0.
+    shortcut_reach: f64,
 }
 
 /// Iterations of `stall_bias` at one stalled node, in units of `stall_after`, before the
@@ -245,6 +254,7 @@ struct Run<'s, 'a, P, V> {
 /// of would otherwise hold the route, and a share of the iterations, for good).
 /// 40 gave maze-long's corners up too soon (21 532 → 32 176 median Extends); 160 never did.
 const STALL_TURNS: u64 = 160;
+
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
@@ -267,6 +277,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let sigma = gmm_sigma(p, &search.model);
     let local = if sight { lambda } else { lambda.max(join) };
     let near_root = CoarseGrid::new(search.problem.world.bounds(), local);
+    let agility = search.model.agility();
     let mut run = Run {
         root: search.rooted_tree(search.problem.start),
         search: &mut search,
@@ -301,6 +312,11 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         stalled_at: None,
         stall_turns: 0,
         stall_bias: p.real("stall_bias"),
+        shortcut_reach: if p.text("route_shortcut") == "on" {
+            p.count("extend_steps") as f64 * reach * agility
+        } else {
+            0.0
+        },
     };
     let goal = run.grow();
     let Run {
@@ -820,7 +836,10 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     fn follow_route(&mut self, route: &[u32], mut anchor: u32) -> Option<u32> {
         let mut stalled = 0;
         self.route_pending = false;
-        for &target in route {
+        let mut at = 0;
+        while at < route.len() {
+            let target = route[at];
+            at += 1;
             if let Some(&n) = self.route_covered.get(&target) {
                 anchor = n;
                 continue;
@@ -840,11 +859,26 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 anchor = n;
                 continue;
             }
-            match self.cover_node(target, anchor, &mut stalled) {
+            // A shortcut that stalls falls back to the next node itself.
+            let ahead = self.route_ahead(route, at - 1, anchor);
+            let mut reach = Reach::Stalled;
+            if ahead >= at {
+                reach = self.cover_node(route[ahead], anchor, &mut stalled);
+            }
+            let passed = if matches!(reach, Reach::Stalled) {
+                reach = self.cover_node(target, anchor, &mut stalled);
+                &route[at - 1..at]
+            } else {
+                &route[at - 1..=ahead]
+            };
+            match reach {
                 Reach::Covered(n) => {
                     if self.route_retry {
-                        self.route_covered.insert(target, n);
+                        for &k in passed {
+                            self.route_covered.insert(k, n);
+                        }
                     }
+                    at += passed.len() - 1;
                     anchor = n;
                 }
                 Reach::Goal(goal) => return Some(goal),
@@ -858,6 +892,34 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         None
+    }
+
+    /// `route_shortcut`: the farthest index of `route` after `at` whose node the walk may
+    /// aim at straight from `anchor`, or `at`. Every node up to it is within
+    /// `shortcut_reach` of the anchor and in its sight, and was not covered, passed over
+    /// or stalled at before (those keep their own handling). A heuristic route zigzags
+    /// (its nodes are uniform samples within lambda of each other): node by node, the
+    /// rooted tree copied every zigzag (warehouse: paths 1.6x the geodesic).
+    fn route_ahead(&mut self, route: &[u32], at: usize, anchor: u32) -> usize {
+        let reach = self.shortcut_reach;
+        if reach <= 0.0 {
+            return at;
+        }
+        let a = self.root.state(anchor).position();
+        let mut best = at;
+        for (k, &node) in route.iter().enumerate().skip(at + 1) {
+            let p = self.forest.position(node);
+            if (p[0] - a[0]).hypot(p[1] - a[1]) > reach
+                || self.route_covered.contains_key(&node)
+                || self.route_passed.contains(&node)
+                || self.route_stalled.contains(&node)
+                || !self.search.segment_free(a, p)
+            {
+                break;
+            }
+            best = k;
+        }
+        best
     }
 
     /// Covers heuristic node `target`: at once if a rooted node is within `cover`, else
