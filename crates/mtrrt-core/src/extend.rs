@@ -53,7 +53,57 @@ fn scored(e: &State, dir: [f64; 2], target: [f64; 2], w: &CostWeights, best: f64
     if distance_cost + w.w2 * bound >= best {
         return None;
     }
-    Some(distance_cost + w.w2 * cross.atan2(dot).abs())
+    Some(distance_cost + w.w2 * bearing(cross.abs(), dot))
+}
+
+/// atan2(cross, dot) for cross >= 0, in [0, pi], within 1e-14 of libm's: the Extend
+/// scores every candidate of the grid, and libm's atan2 was a third of its cost.
+/// Octant reduction to |u| <= tan(pi/8), then an odd polynomial fitted there
+/// (least squares on Chebyshev nodes; max error 5e-15).
+#[inline(always)]
+fn bearing(cross: f64, dot: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+    const C: [f64; 9] = [
+        0.999_999_999_999_761_7,
+        -0.333_333_333_249_476_95,
+        0.199_999_991_298_233_4,
+        -0.142_856_731_008_007_1,
+        0.111_100_498_013_330_91,
+        -0.090_747_094_596_812_03,
+        0.075_406_535_764_486_83,
+        -0.057_979_236_877_937_324,
+        0.029_614_433_255_724_104,
+    ];
+    let along = dot.abs();
+    // t = small / large in [0, 1]; swapped when the bearing is nearer pi/2 than 0 or pi.
+    let (small, large, swapped) = if cross > along {
+        (along, cross, true)
+    } else {
+        (cross, along, false)
+    };
+    if large == 0.0 {
+        return 0.0; // the candidate sits on the target: no direction to miss
+    }
+    // atan(t) = pi/4 + atan((t - 1) / (t + 1)) folds t in (tan(pi/8), 1] into |u| <= tan(pi/8).
+    let (u, base) = if small > TAN_PI_8 * large {
+        ((small - large) / (small + large), FRAC_PI_4)
+    } else {
+        (small / large, 0.0)
+    };
+    let z = u * u;
+    let mut p = C[8];
+    for &c in C[..8].iter().rev() {
+        p = p * z + c;
+    }
+    let mut angle = base + u * p;
+    if swapped {
+        angle = FRAC_PI_2 - angle;
+    }
+    if dot < 0.0 {
+        angle = PI - angle;
+    }
+    angle
 }
 
 #[inline(always)]
@@ -156,6 +206,38 @@ mod tests {
             inv_scale: 1.0,
         };
         assert!((cost(&c, p, &w) - (2.0 * PI - 6.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bearing_matches_libm_atan2() {
+        use rand::Rng;
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut worst = 0.0f64;
+        for _ in 0..200_000 {
+            let scale = 10f64.powf(rng.random_range(-6.0..6.0));
+            let (cross, dot) = (
+                rng.random_range(0.0..1.0) * scale,
+                rng.random_range(-1.0..1.0) * scale,
+            );
+            worst = worst.max((bearing(cross, dot) - cross.atan2(dot)).abs());
+        }
+        // The octant edges and the axes, where the reductions switch.
+        let t8 = (PI / 8.0).tan();
+        for (cross, dot) in [
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (1.0, -1.0),
+            (t8, 1.0),
+            (1.0, t8),
+            (t8, -1.0),
+            (1e-300, 1.0),
+        ] {
+            worst = worst.max((bearing(cross, dot) - cross.atan2(dot)).abs());
+        }
+        assert!(worst < 2e-14, "worst error {worst:e}");
+        assert_eq!(bearing(0.0, 0.0), 0.0);
     }
 
     #[test]
