@@ -126,7 +126,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::choice(
             "route_shortcut",
-            "with goal_tree and guidance = follow: on, the walk to the goal aims at the farthest node of its route ahead that its anchor sees within one Extend's reach (extend_steps steps), and passes the nodes before it; off, node by node",
+            "with goal_tree and guidance = follow: on, the walk to the goal aims at the farthest node of its route ahead that its anchor sees within one Extend's reach (extend_steps steps, scaled by the robot's agility), and passes the nodes before it; off, node by node",
             "on",
             &["on", "off"],
         ),
