@@ -480,3 +480,58 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
         "stall_bias 0.3 {biased:?} against 0 {retry:?}"
     );
 }
+
+#[test]
+fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
+    // A wide hall split by one long wall: open space, where merges find their segments
+    // free. With adaptive_merge the merge radius grows while they do, so the same
+    // samples join into fewer, larger heuristic trees.
+    let shapes = Shapes {
+        rectangles: vec![[495.0, 0.0, 505.0, 560.0]],
+        ..Default::default()
+    };
+    let w = World::new([0.0, 0.0, 1000.0, 600.0], None, &shapes).unwrap();
+    let r = robot();
+    let start = State {
+        x: 20.0,
+        y: 20.0,
+        ..START
+    };
+    let goal = GoalRegion {
+        centre: [980.0, 20.0],
+        ..GOAL
+    };
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let extra = |out: &mtrrt_core::outcome::Outcome, name: &str| {
+        out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
+    };
+    let totals = |adaptive: &str| {
+        (0..16).fold((0.0, 0.0, 0.0), |(merged, created, iterations), seed| {
+            let params = params_for(
+                "mt-rrt",
+                [
+                    ("adaptive_merge", ParamValue::Text(adaptive.into())),
+                    ("time_limit", ParamValue::Number(600.0)),
+                ],
+            )
+            .unwrap();
+            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
+            assert!(out.solved(), "adaptive_merge {adaptive}, seed {seed}");
+            (
+                merged + extra(&out, "info_trees_merged"),
+                created + extra(&out, "info_trees_created"),
+                iterations + out.stats.iterations as f64,
+            )
+        })
+    };
+    assert_eq!(
+        params_for("mt-rrt", []).unwrap().text("adaptive_merge"),
+        "off"
+    );
+    let (on, off) = (totals("on"), totals("off"));
+    // Measured: 547 of 1267 trees merged with it, 362 of 1267 without.
+    assert!(
+        on.0 / on.1 > 1.25 * off.0 / off.1,
+        "(merged, created, iterations) adaptive {on:?}, lambda only {off:?}"
+    );
+}

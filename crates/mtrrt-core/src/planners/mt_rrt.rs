@@ -130,6 +130,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "on",
             &["on", "off"],
         ),
+        ParamSpec::choice(
+            "adaptive_merge",
+            "on: the radius within which two heuristic trees merge grows from lambda up to 3 lambda while most recent merges find their segment free (open space), and stays lambda where walls block them; off: lambda (paper)",
+            "off",
+            &["off", "on"],
+        ),
         ParamSpec::real(
             "stall_bias",
             "with goal_route = retry: while the walk to the goal is stalled at a node, this share of iterations extend the rooted tree's nearest node toward a sample around it (spread v_max dt) instead of a uniform one (0 = off)",
@@ -186,6 +192,18 @@ struct Counts {
     sight_joins: u64,
 }
 
+/// `adaptive_merge`: the heuristic trees' merge radius is lambda times a scale in
+/// [1, MERGE_SCALE_MAX], raised in proportion to how far the recent merge success rate
+/// (a moving average over about MERGE_RATE_WINDOW segment checks, from 0.5) lies above
+/// MERGE_RATE_FLOOR. Where long merges pass (open rooms, halls) the forest links up in
+/// fewer samples; where walls block them (mazes) the rate stays low and the radius stays
+/// lambda. Twelfth session, callgrind: 8room 4.011 -> 2.858 G (12 seeds), warehouse 0.484
+/// -> 0.428 (20), berlin 0.703 -> 0.630 (20), maze-short 1.386 -> 1.403 (20). Floor 0.5
+/// was chaotic (8room 2.351 -> 2.696 G over 6 seeds).
+const MERGE_SCALE_MAX: f64 = 3.0;
+const MERGE_RATE_FLOOR: f64 = 0.75;
+const MERGE_RATE_WINDOW: f64 = 32.0;
+
 struct Run<'s, 'a, P, V> {
     search: &'s mut Search<'a, P, V>,
     root: KinoTree,
@@ -193,6 +211,11 @@ struct Run<'s, 'a, P, V> {
     contacts: VecDeque<Contact>,
     counts: Counts,
     lambda: f64,
+    /// `adaptive_merge`: on or off, the recent share of heuristic merges whose segment
+    /// was free, and lambda's multiplier for the merge radius.
+    adaptive_merge: bool,
+    merge_rate: f64,
+    merge_scale: f64,
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
     /// Samples this close to the rooted tree extend it without a sight join (with
@@ -285,6 +308,9 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         contacts: VecDeque::new(),
         counts: Counts::default(),
         lambda,
+        adaptive_merge: p.text("adaptive_merge") == "on",
+        merge_rate: 0.5,
+        merge_scale: 1.0,
         join,
         local,
         near_root,
@@ -660,7 +686,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         // The nearest node of each other tree within lambda.
         let mut best: Vec<(u32, f64)> = Vec::new();
         let forest = &self.forest;
-        forest.for_each_within(p, self.lambda, |m, d| {
+        forest.for_each_within(p, self.lambda * self.merge_scale, |m, d| {
             let t = forest.tree_of[m as usize];
             if t == own {
                 return;
@@ -732,7 +758,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     return None;
                 }
                 let (pa, pb) = (self.forest.position(a), self.forest.position(b));
-                if self.search.segment_free(pa, pb) {
+                let ok = self.search.segment_free(pa, pb);
+                if self.adaptive_merge {
+                    self.adapt_merge_radius(ok);
+                }
+                if ok {
                     self.forest.merge(a, b);
                     self.counts.merged += 1;
                 } else {
@@ -743,6 +773,14 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 None
             }
         }
+    }
+
+    /// `adaptive_merge`: one more merge check passed (`ok`) or was blocked.
+    fn adapt_merge_radius(&mut self, ok: bool) {
+        let hit = if ok { 1.0 } else { 0.0 };
+        self.merge_rate += (hit - self.merge_rate) / MERGE_RATE_WINDOW;
+        let share = ((self.merge_rate - MERGE_RATE_FLOOR) / (1.0 - MERGE_RATE_FLOOR)).clamp(0.0, 1.0);
+        self.merge_scale = 1.0 + (MERGE_SCALE_MAX - 1.0) * share;
     }
 
     /// The paper's guidance: a fixed budget of Extends toward GMM samples.
