@@ -248,6 +248,26 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
     );
 }
 
+/// An open hall of `size` with `walls`, for the bundled robot: the start 20 units in
+/// from the bottom-left corner, the goal at (`goal_x`, 20).
+fn hall(size: [f64; 2], walls: Vec<[f64; 4]>, goal_x: f64) -> (World, Robot, State, GoalRegion) {
+    let shapes = Shapes {
+        rectangles: walls,
+        ..Default::default()
+    };
+    let w = World::new([0.0, 0.0, size[0], size[1]], None, &shapes).unwrap();
+    let start = State {
+        x: 20.0,
+        y: 20.0,
+        ..START
+    };
+    let goal = GoalRegion {
+        centre: [goal_x, 20.0],
+        ..GOAL
+    };
+    (w, robot(), start, goal)
+}
+
 #[test]
 fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
     // The start in a room open at its far end, the goal behind a second wall: the
@@ -255,21 +275,11 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
     // tree's route zigzags through their uniform samples. A walk that aims past the
     // route nodes in sight lays a shorter branch, with fewer nodes, than one that covers
     // them one by one.
-    let shapes = Shapes {
-        rectangles: vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
-        ..Default::default()
-    };
-    let w = World::new([0.0, 0.0, 400.0, 300.0], None, &shapes).unwrap();
-    let r = robot();
-    let start = State {
-        x: 20.0,
-        y: 20.0,
-        ..START
-    };
-    let goal = GoalRegion {
-        centre: [370.0, 20.0],
-        ..GOAL
-    };
+    let (w, r, start, goal) = hall(
+        [400.0, 300.0],
+        vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
+        370.0,
+    );
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |shortcut: &str| {
         (0..16).fold((0.0, 0.0), |(length, rooted), seed| {
@@ -486,21 +496,7 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
     // A wide hall split by one long wall: open space, where merges find their segments
     // free. With adaptive_merge the merge radius grows while they do, so the same
     // samples join into fewer, larger heuristic trees.
-    let shapes = Shapes {
-        rectangles: vec![[495.0, 0.0, 505.0, 560.0]],
-        ..Default::default()
-    };
-    let w = World::new([0.0, 0.0, 1000.0, 600.0], None, &shapes).unwrap();
-    let r = robot();
-    let start = State {
-        x: 20.0,
-        y: 20.0,
-        ..START
-    };
-    let goal = GoalRegion {
-        centre: [980.0, 20.0],
-        ..GOAL
-    };
+    let (w, r, start, goal) = hall([1000.0, 600.0], vec![[495.0, 0.0, 505.0, 560.0]], 980.0);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let extra = |out: &mtrrt_core::outcome::Outcome, name: &str| {
         out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
