@@ -211,11 +211,10 @@ struct Run<'s, 'a, P, V> {
     contacts: VecDeque<Contact>,
     counts: Counts,
     lambda: f64,
-    /// `adaptive_merge`: on or off, the recent share of heuristic merges whose segment
-    /// was free, and lambda's multiplier for the merge radius.
+    /// `adaptive_merge`: on or off, and the recent share of heuristic merges whose
+    /// segment was free (stays at its start, below the floor, while off).
     adaptive_merge: bool,
     merge_rate: f64,
-    merge_scale: f64,
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
     /// Samples this close to the rooted tree extend it without a sight join (with
@@ -310,7 +309,6 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         lambda,
         adaptive_merge: p.text("adaptive_merge") == "on",
         merge_rate: 0.5,
-        merge_scale: 1.0,
         join,
         local,
         near_root,
@@ -685,8 +683,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         let own = self.forest.tree_of[n as usize];
         // The nearest node of each other tree within lambda.
         let mut best: Vec<(u32, f64)> = Vec::new();
+        let radius = self.merge_radius();
         let forest = &self.forest;
-        forest.for_each_within(p, self.lambda * self.merge_scale, |m, d| {
+        forest.for_each_within(p, radius, |m, d| {
             let t = forest.tree_of[m as usize];
             if t == own {
                 return;
@@ -760,7 +759,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 let (pa, pb) = (self.forest.position(a), self.forest.position(b));
                 let ok = self.search.segment_free(pa, pb);
                 if self.adaptive_merge {
-                    self.adapt_merge_radius(ok);
+                    let hit = if ok { 1.0 } else { 0.0 };
+                    self.merge_rate += (hit - self.merge_rate) / MERGE_RATE_WINDOW;
                 }
                 if ok {
                     self.forest.merge(a, b);
@@ -775,12 +775,11 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         }
     }
 
-    /// `adaptive_merge`: one more merge check passed (`ok`) or was blocked.
-    fn adapt_merge_radius(&mut self, ok: bool) {
-        let hit = if ok { 1.0 } else { 0.0 };
-        self.merge_rate += (hit - self.merge_rate) / MERGE_RATE_WINDOW;
-        let share = ((self.merge_rate - MERGE_RATE_FLOOR) / (1.0 - MERGE_RATE_FLOOR)).clamp(0.0, 1.0);
-        self.merge_scale = 1.0 + (MERGE_SCALE_MAX - 1.0) * share;
+    /// The radius within which two heuristic trees merge: lambda, raised with
+    /// `adaptive_merge` by how far the recent merge success rate lies above the floor.
+    fn merge_radius(&self) -> f64 {
+        let share = (self.merge_rate - MERGE_RATE_FLOOR) / (1.0 - MERGE_RATE_FLOOR);
+        self.lambda * (1.0 + (MERGE_SCALE_MAX - 1.0) * share.clamp(0.0, 1.0))
     }
 
     /// The paper's guidance: a fixed budget of Extends toward GMM samples.
