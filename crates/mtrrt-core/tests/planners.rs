@@ -2,8 +2,8 @@
 
 use mtrrt_core::robot::propagate;
 use mtrrt_core::{
-    params_for, solve, Footprint, GoalRegion, Options, ParamValue, Problem, Robot, Shapes, State,
-    World, BUNDLED_LIMITS, PLANNERS,
+    params_for, solve, Footprint, GoalRegion, Options, Outcome, ParamValue, Problem, Robot, Shapes,
+    State, World, BUNDLED_LIMITS, PLANNERS,
 };
 
 fn world() -> World {
@@ -33,6 +33,31 @@ const START: State = State {
     v: 0.0,
     omega: 0.0,
 };
+
+/// `planner` with `pairs` on seeds 0..`seeds`, each run required to solve. The budget is
+/// Extends, not time (a debug build is slow), so the time limit is 600 s.
+fn solved_runs(
+    p: &Problem,
+    planner: &str,
+    pairs: &[(&str, ParamValue)],
+    seeds: u64,
+) -> Vec<Outcome> {
+    let mut all = pairs.to_vec();
+    all.push(("time_limit", ParamValue::Number(600.0)));
+    let params = params_for(planner, all).unwrap();
+    (0..seeds)
+        .map(|seed| {
+            let out = solve(p, &params, Options::seed(seed), &mut || false).unwrap();
+            assert!(out.solved(), "{planner} {pairs:?}, seed {seed}");
+            out
+        })
+        .collect()
+}
+
+/// A stats extra by name.
+fn extra(out: &Outcome, name: &str) -> f64 {
+    out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
+}
 
 #[test]
 fn each_planner_solves_and_its_path_is_consistent() {
@@ -282,23 +307,15 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
     );
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |shortcut: &str| {
-        (0..16).fold((0.0, 0.0), |(length, rooted), seed| {
-            let params = params_for(
-                "mt-rrt",
-                [
-                    ("route_shortcut", ParamValue::Text(shortcut.into())),
-                    ("time_limit", ParamValue::Number(600.0)),
-                ],
-            )
-            .unwrap();
-            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
-            assert!(out.solved(), "route_shortcut {shortcut}, seed {seed}");
-            let nodes = out.stats.extras.iter().find(|e| e.0 == "rooted_nodes");
-            (
-                length + out.stats.trajectory_length.unwrap(),
-                rooted + nodes.unwrap().1,
-            )
-        })
+        let pairs = [("route_shortcut", ParamValue::Text(shortcut.into()))];
+        solved_runs(&p, "mt-rrt", &pairs, 16)
+            .iter()
+            .fold((0.0, 0.0), |(length, rooted), out| {
+                (
+                    length + out.stats.trajectory_length.unwrap(),
+                    rooted + extra(out, "rooted_nodes"),
+                )
+            })
     };
     assert_eq!(
         params_for("mt-rrt", []).unwrap().text("route_shortcut"),
@@ -384,22 +401,15 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |filter: &str| {
-        (0..6).fold((0, 0), |(extends, invalid), seed| {
-            let params = params_for(
-                "rrt",
-                [
-                    ("sight_filter", ParamValue::Text(filter.into())),
-                    ("time_limit", ParamValue::Number(600.0)),
-                ],
-            )
-            .unwrap();
-            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
-            assert!(out.solved(), "sight_filter {filter}, seed {seed}");
-            (
-                extends + out.stats.extend_calls,
-                invalid + out.stats.rooted_invalid,
-            )
-        })
+        let pairs = [("sight_filter", ParamValue::Text(filter.into()))];
+        solved_runs(&p, "rrt", &pairs, 6)
+            .iter()
+            .fold((0, 0), |(extends, invalid), out| {
+                (
+                    extends + out.stats.extend_calls,
+                    invalid + out.stats.rooted_invalid,
+                )
+            })
     };
     assert_eq!(params_for("rrt", []).unwrap().text("sight_filter"), "on");
     let (on, off) = (totals("on"), totals("off"));
@@ -417,19 +427,12 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     let p = Problem::new(&w, &r, start, goal).unwrap();
     for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
         let totals = |gap: f64| {
-            (0..6).fold((0, 0), |(extends, nodes), seed| {
-                let params = params_for(
-                    planner,
-                    [
-                        ("sample_gap", ParamValue::Number(gap)),
-                        ("time_limit", ParamValue::Number(600.0)),
-                    ],
-                )
-                .unwrap();
-                let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
-                assert!(out.solved(), "{planner}, sample_gap {gap}, seed {seed}");
-                (extends + out.stats.extend_calls, nodes + out.stats.nodes)
-            })
+            let pairs = [("sample_gap", ParamValue::Number(gap))];
+            solved_runs(&p, planner, &pairs, 6)
+                .iter()
+                .fold((0, 0), |(extends, nodes), out| {
+                    (extends + out.stats.extend_calls, nodes + out.stats.nodes)
+                })
         };
         assert_eq!(params_for(planner, []).unwrap().real("sample_gap"), 0.25);
         let (on, off) = (totals(0.25), totals(0.0));
@@ -447,29 +450,19 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
     let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let extends = |route: &str, stall_bias: f64| -> Vec<u64> {
-        (0..8)
-            .map(|seed| {
-                let params = params_for(
-                    "mt-rrt",
-                    [
-                        ("goal_route", ParamValue::Text(route.into())),
-                        ("stall_bias", ParamValue::Number(stall_bias)),
-                        // The measurement below predates the sight filter, the sample
-                        // gap and the route shortcuts, which make every variant cheaper
-                        // here and narrow their gaps (with shortcuts, stall_bias 0.3
-                        // saves 5 % of the Extends, not 29 %).
-                        ("sight_filter", ParamValue::Text("off".into())),
-                        ("sample_gap", ParamValue::Number(0.0)),
-                        ("route_shortcut", ParamValue::Text("off".into())),
-                        // Extends, not time, decide it (a debug build is slow).
-                        ("time_limit", ParamValue::Number(600.0)),
-                    ],
-                )
-                .unwrap();
-                let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
-                assert!(out.solved(), "goal_route {route}, seed {seed}");
-                out.stats.extend_calls
-            })
+        let pairs = [
+            ("goal_route", ParamValue::Text(route.into())),
+            ("stall_bias", ParamValue::Number(stall_bias)),
+            // The measurement below predates the sight filter, the sample gap and the
+            // route shortcuts, which make every variant cheaper here and narrow their
+            // gaps (with shortcuts, stall_bias 0.3 saves 5 % of the Extends, not 29 %).
+            ("sight_filter", ParamValue::Text("off".into())),
+            ("sample_gap", ParamValue::Number(0.0)),
+            ("route_shortcut", ParamValue::Text("off".into())),
+        ];
+        solved_runs(&p, "mt-rrt", &pairs, 8)
+            .iter()
+            .map(|out| out.stats.extend_calls)
             .collect()
     };
     let total = |a: &[u64]| a.iter().sum::<u64>();
@@ -498,27 +491,16 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
     // samples join into fewer, larger heuristic trees.
     let (w, r, start, goal) = hall([1000.0, 600.0], vec![[495.0, 0.0, 505.0, 560.0]], 980.0);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let extra = |out: &mtrrt_core::outcome::Outcome, name: &str| {
-        out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
-    };
     let totals = |adaptive: &str| {
-        (0..16).fold((0.0, 0.0, 0.0), |(merged, created, iterations), seed| {
-            let params = params_for(
-                "mt-rrt",
-                [
-                    ("adaptive_merge", ParamValue::Text(adaptive.into())),
-                    ("time_limit", ParamValue::Number(600.0)),
-                ],
-            )
-            .unwrap();
-            let out = solve(&p, &params, Options::seed(seed), &mut || false).unwrap();
-            assert!(out.solved(), "adaptive_merge {adaptive}, seed {seed}");
-            (
-                merged + extra(&out, "info_trees_merged"),
-                created + extra(&out, "info_trees_created"),
-                iterations + out.stats.iterations as f64,
-            )
-        })
+        let pairs = [("adaptive_merge", ParamValue::Text(adaptive.into()))];
+        solved_runs(&p, "mt-rrt", &pairs, 16)
+            .iter()
+            .fold((0.0, 0.0), |(merged, created), out| {
+                (
+                    merged + extra(out, "info_trees_merged"),
+                    created + extra(out, "info_trees_created"),
+                )
+            })
     };
     assert_eq!(
         params_for("mt-rrt", []).unwrap().text("adaptive_merge"),
@@ -528,6 +510,6 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
     // Measured: 547 of 1267 trees merged with it, 362 of 1267 without.
     assert!(
         on.0 / on.1 > 1.25 * off.0 / off.1,
-        "(merged, created, iterations) adaptive {on:?}, lambda only {off:?}"
+        "(merged, created) adaptive {on:?}, lambda only {off:?}"
     );
 }
