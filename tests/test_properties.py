@@ -162,6 +162,7 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         p["stall_bias"] = draw(st.sampled_from([0.0, 0.3, 1.0]))
         p["route_shortcut"] = draw(st.sampled_from(["on", "off"]))
         p["adaptive_merge"] = draw(st.sampled_from(["on", "off"]))
+        p["goal_steer"] = draw(st.sampled_from(["on", "off"]))
     if planner == "b2u-rrt":
         p["heuristic_probability"] = draw(st.floats(0.0, 1.0))
     return p

@@ -488,11 +488,15 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
 fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
     // A wide hall split by one long wall: open space, where merges find their segments
     // free. With adaptive_merge the merge radius grows while they do, so the same
-    // samples join into fewer, larger heuristic trees.
+    // samples join into fewer, larger heuristic trees. Without goal_steer, whose goal tree
+    // would take most of the samples in the goal's half of the hall.
     let (w, r, start, goal) = hall([1000.0, 600.0], vec![[495.0, 0.0, 505.0, 560.0]], 980.0);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |adaptive: &str| {
-        let pairs = [("adaptive_merge", ParamValue::Text(adaptive.into()))];
+        let pairs = [
+            ("adaptive_merge", ParamValue::Text(adaptive.into())),
+            ("goal_steer", ParamValue::Text("off".into())),
+        ];
         solved_runs(&p, "mt-rrt", &pairs, 16)
             .iter()
             .fold((0.0, 0.0), |(merged, created), out| {
@@ -511,5 +515,39 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
     assert!(
         on.0 / on.1 > 1.25 * off.0 / off.1,
         "(merged, created) adaptive {on:?}, lambda only {off:?}"
+    );
+}
+
+#[test]
+fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
+    // The start in a narrow room open at its far end, the goal behind a second wall: the
+    // rooted tree sees little of the hall, so most samples reach the heuristic trees.
+    // Without goal_steer the goal tree takes only those within lambda of it; with it,
+    // each also pulls the goal tree one lambda toward itself, and the tree spreads over
+    // the hall and meets the rooted tree sooner, with fewer rooted nodes.
+    let (w, r, start, goal) = hall(
+        [400.0, 300.0],
+        vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
+        370.0,
+    );
+    let p = Problem::new(&w, &r, start, goal).unwrap();
+    let totals = |steer: &str| {
+        let pairs = [("goal_steer", ParamValue::Text(steer.into()))];
+        solved_runs(&p, "mt-rrt", &pairs, 16)
+            .iter()
+            .fold((0.0, 0.0), |(rooted, steers), out| {
+                (
+                    rooted + extra(out, "rooted_nodes"),
+                    steers + extra(out, "goal_steers"),
+                )
+            })
+    };
+    assert_eq!(params_for("mt-rrt", []).unwrap().text("goal_steer"), "on");
+    let (on, off) = (totals("on"), totals("off"));
+    assert_eq!(off.1, 0.0, "no goal steers while it is off");
+    // Measured: 4299 rooted nodes with it (440 goal steers), 6397 without.
+    assert!(
+        on.1 > 0.0 && on.0 < 0.8 * off.0,
+        "(rooted nodes, goal steers) with goal_steer {on:?}, without {off:?}"
     );
 }

@@ -10,8 +10,10 @@
 //!   grid of the cells holding rooted nodes rules out "within lambda" for most samples
 //!   without a nearest query; the sight join beyond lambda is tried on a share of
 //!   the samples that follows its success rate;
-//! - else within lambda of a heuristic tree: add it to the nearest one if the
-//!   straight edge is free;
+//! - else (with `goal_steer`) it first pulls the goal tree one lambda toward itself, from
+//!   the goal tree's nearest node, if that edge is free; then,
+//! - within lambda of a heuristic tree: add it to the nearest one if the straight edge
+//!   is free;
 //! - else: plant a new heuristic tree there (if the footprint fits).
 //!
 //! C_Tree is incremental: each new node is checked against the other trees'
@@ -46,7 +48,7 @@ use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
 use crate::sampling::{self, Gmm};
-use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
+use crate::tree::{CoarseGrid, Forest, KinoTree, PointIndex, NO_PARENT};
 use crate::validity::Validity;
 use rand::seq::index::sample as sample_indices;
 use rand::Rng;
@@ -136,6 +138,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
             "off",
             &["off", "on"],
         ),
+        ParamSpec::choice(
+            "goal_steer",
+            "with goal_tree: on, a sample that reaches the heuristic trees also grows the goal tree one lambda toward it from its nearest node, as a geometric RRT from the goal would (the sample is then handled as before; tries are rationed by their success rate); off: the goal tree takes only samples within lambda (paper)",
+            "on",
+            &["on", "off"],
+        ),
         ParamSpec::real(
             "stall_bias",
             "with goal_route = retry: while the walk to the goal is stalled at a node, this share of iterations extend the rooted tree's nearest node toward a sample around it (spread v_max dt) instead of a uniform one (0 = off)",
@@ -190,6 +198,7 @@ struct Counts {
     blocked_contacts: u64,
     sight_joins_tried: u64,
     sight_joins: u64,
+    goal_steers: u64,
 }
 
 /// `adaptive_merge`: the heuristic trees' merge radius is lambda times a scale in
@@ -225,10 +234,8 @@ struct Run<'s, 'a, P, V> {
     /// Cells of at least `local` that hold a rooted node, up to node `marked`.
     near_root: CoarseGrid,
     marked: usize,
-    /// Recent success rate of sight joins, and the accrued share of far samples owed
-    /// one (see `sight_join_pays`).
-    join_rate: f64,
-    join_credit: f64,
+    /// Which far samples get a sight join (see `sight_join_pays`).
+    join_gate: TryGate,
     spacing: f64,
     sight: bool,
     follow: bool,
@@ -243,6 +250,11 @@ struct Run<'s, 'a, P, V> {
     goal_node: Option<u32>,
     /// `goal_tree = on`.
     goal_tree: bool,
+    /// `goal_steer`, and the positions of the nodes in the goal tree (with the trees
+    /// merged into it) while it lives.
+    goal_steer: bool,
+    goal_index: PointIndex,
+    steer_gate: TryGate,
     /// The rooted tree's closest approach to the goal centre so far.
     goal_best: f64,
     /// A run for the goal is queued or under way (`Contact::GoalInSight`).
@@ -269,6 +281,39 @@ struct Run<'s, 'a, P, V> {
     /// `route_shortcut`: how far ahead of its anchor the walk to the goal may aim (one
     /// Extend's reach), or 0.
     shortcut_reach: f64,
+}
+
+/// A share of the chances to try something that often fails (a sight join, a goal steer):
+/// 8x its recent success rate (a moving average over about 64 tries, from 1), at least
+/// 1/32, the chances taken spread evenly without a random draw, so that the rest of the
+/// search is not reshuffled.
+struct TryGate {
+    rate: f64,
+    credit: f64,
+}
+
+impl TryGate {
+    fn new() -> Self {
+        TryGate {
+            rate: 1.0,
+            credit: 0.0,
+        }
+    }
+
+    /// Whether this chance is taken.
+    fn pays(&mut self) -> bool {
+        self.credit += (8.0 * self.rate).clamp(1.0 / 32.0, 1.0);
+        if self.credit >= 1.0 {
+            self.credit -= 1.0;
+            return true;
+        }
+        false
+    }
+
+    /// The outcome of a try that was taken.
+    fn record(&mut self, ok: bool) {
+        self.rate += (f64::from(u8::from(ok)) - self.rate) / 64.0;
+    }
 }
 
 /// Iterations of `stall_bias` at one stalled node, in units of `stall_after`, before the
@@ -313,8 +358,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         local,
         near_root,
         marked: 0,
-        join_rate: 1.0,
-        join_credit: 0.0,
+        join_gate: TryGate::new(),
         spacing,
         sight,
         follow,
@@ -324,6 +368,9 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         blocked: FxHashSet::default(),
         goal_node: None,
         goal_tree: p.text("goal_tree") == "on",
+        goal_steer: p.text("goal_steer") == "on",
+        goal_index: PointIndex::new(),
+        steer_gate: TryGate::new(),
         goal_best: f64::INFINITY,
         goal_run_queued: false,
         route_retry: p.text("goal_route") == "retry",
@@ -366,6 +413,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         ("blocked_contacts", c.blocked_contacts as f64),
         ("sight_joins_tried", c.sight_joins_tried as f64),
         ("sight_joins", c.sight_joins as f64),
+        ("goal_steers", c.goal_steers as f64),
         ("rooted_nodes", root.len() as f64),
     ];
     search.finish(&root, goal, || {
@@ -464,6 +512,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             let g = self.plant(goal, root_near);
             self.forest.set_root_heading(g, heading);
             self.goal_node = Some(g);
+            if self.goal_steer {
+                self.goal_index.insert(goal, g);
+            }
         }
         for _ in 0..self.search.params.count("initial_trees") {
             if !self.search.within_budget() {
@@ -530,6 +581,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 }
             }
         }
+        if self.goal_steer {
+            self.steer_goal_tree(x);
+        }
         let root_near = nearest.filter(|&(_, d)| d < self.lambda);
         match self.forest.nearest(x) {
             // Dense heuristic trees add nothing but cost: every new node's contact query
@@ -539,11 +593,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             Some((near, d)) if d < self.lambda => {
                 let from = self.forest.position(near);
                 if self.search.segment_free(from, x) {
-                    let tree = self.forest.tree_of[near as usize];
-                    let n = self
-                        .forest
-                        .add_node(tree, near, x, self.search.stats.iterations);
-                    self.search.stats.nodes += 1;
+                    let n = self.add_heuristic(near, x);
                     self.detect_from_heuristic(n, root_near);
                 } else {
                     self.search.invalid(from, x);
@@ -557,6 +607,67 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             }
         }
         None
+    }
+
+    /// A new heuristic node at `p`, joined to `parent` (in its tree) by a free edge.
+    fn add_heuristic(&mut self, parent: u32, p: [f64; 2]) -> u32 {
+        let tree = self.forest.tree_of[parent as usize];
+        let n = self
+            .forest
+            .add_node(tree, parent, p, self.search.stats.iterations);
+        self.search.stats.nodes += 1;
+        if self.goal_steer && self.holds_goal(tree) {
+            self.goal_index.insert(p, n);
+        }
+        n
+    }
+
+    /// True when `tree` is the live tree that holds the goal node.
+    fn holds_goal(&self, tree: u32) -> bool {
+        self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree)
+    }
+
+    /// `goal_steer`: grows the goal tree one lambda from its nearest node toward `x`, when
+    /// `x` lies beyond lambda of it, the new node keeps the spacing and the edge is free.
+    /// The goal tree then spreads through the free space as a geometric RRT rooted at the
+    /// goal would, at a segment check a sample, and the rooted tree meets it sooner. In
+    /// narrow corridors a lambda-long edge is nearly always blocked (1 in 4000 passed on
+    /// maze-short), so the tries are rationed by their success rate (`TryGate`).
+    fn steer_goal_tree(&mut self, x: [f64; 2]) {
+        if self.goal_node.is_none() || !self.search.has_node_room() || !self.steer_gate.pays() {
+            return;
+        }
+        let Some((d2, site)) = self.goal_index.nearest_site(x) else {
+            return;
+        };
+        let d = d2.sqrt();
+        if d <= self.lambda {
+            return;
+        }
+        let near = self
+            .goal_index
+            .site_nodes(site)
+            .next()
+            .expect("a site in the goal index has nodes");
+        let from = self.forest.position(near);
+        let k = self.lambda / d;
+        let y = [from[0] + k * (x[0] - from[0]), from[1] + k * (x[1] - from[1])];
+        if matches!(self.forest.nearest(y), Some((_, e)) if e < self.spacing) {
+            return;
+        }
+        let free = self.search.segment_free(from, y);
+        self.steer_gate.record(free);
+        if !free {
+            self.search.invalid(from, y);
+            self.counts.invalid_heuristic += 1;
+            return;
+        }
+        let n = self.add_heuristic(near, y);
+        self.counts.goal_steers += 1;
+        let root_near = self
+            .nearest_rooted_if_near(y)
+            .filter(|&(_, e)| e < self.lambda);
+        self.detect_from_heuristic(n, root_near);
     }
 
     /// The rooted tree's nearest node to `p` and its distance, or None when no node is
@@ -575,16 +686,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// Whether to try a sight join for a sample beyond lambda that the coarse grid placed
     /// far from the rooted tree. Each try costs a full nearest query and a segment check;
     /// in the open many succeed, on a maze almost none (2 in 10^5 on maze-long). So a
-    /// share of such samples gets one: 8x the recent success rate (a moving average over
-    /// about 64 tries, from 1), at least 1/32, spread evenly (no random draw, so that
-    /// the rest of the search is not reshuffled).
+    /// share of such samples gets one, as the `TryGate` sets it.
     fn sight_join_pays(&mut self) -> bool {
-        self.join_credit += (8.0 * self.join_rate).clamp(1.0 / 32.0, 1.0);
-        if self.join_credit >= 1.0 {
-            self.join_credit -= 1.0;
-            return true;
-        }
-        false
+        self.join_gate.pays()
     }
 
     /// A sight join's check (`root_sees`), tallied for `sight_join_pays`.
@@ -592,7 +696,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         self.counts.sight_joins_tried += 1;
         let free = self.root_sees(near, x);
         self.counts.sight_joins += u64::from(free);
-        self.join_rate += (f64::from(u8::from(free)) - self.join_rate) / 64.0;
+        self.join_gate.record(free);
         free
     }
 
@@ -713,8 +817,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 if !self.forest.is_alive(tree) {
                     return None;
                 }
-                let holds_goal =
-                    self.goal_node.map(|g| self.forest.tree_of[g as usize]) == Some(tree);
+                let holds_goal = self.holds_goal(tree);
                 let goal = if self.follow {
                     self.follow_tree(info_node, rooted)
                 } else {
@@ -728,6 +831,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 self.forest.remove_tree(tree);
                 if holds_goal {
                     self.goal_node = None;
+                    self.goal_index = PointIndex::new();
                 }
                 self.counts.consumed += 1;
                 goal
@@ -763,6 +867,12 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                     self.merge_rate += (hit - self.merge_rate) / MERGE_RATE_WINDOW;
                 }
                 if ok {
+                    if self.goal_steer && (self.holds_goal(ta) || self.holds_goal(tb)) {
+                        let other = if self.holds_goal(ta) { tb } else { ta };
+                        for &m in self.forest.nodes(other) {
+                            self.goal_index.insert(self.forest.position(m), m);
+                        }
+                    }
                     self.forest.merge(a, b);
                     self.counts.merged += 1;
                 } else {
