@@ -306,8 +306,13 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
         370.0,
     );
     let p = Problem::new(&w, &r, start, goal).unwrap();
+    // Without goal_steer, whose goal tree grows straight edges across the hall and leaves
+    // few zigzags to cut (the measurement below predates it).
     let totals = |shortcut: &str| {
-        let pairs = [("route_shortcut", ParamValue::Text(shortcut.into()))];
+        let pairs = [
+            ("route_shortcut", ParamValue::Text(shortcut.into())),
+            ("goal_steer", ParamValue::Text("off".into())),
+        ];
         solved_runs(&p, "mt-rrt", &pairs, 16)
             .iter()
             .fold((0.0, 0.0), |(length, rooted), out| {
@@ -453,12 +458,14 @@ fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
         let pairs = [
             ("goal_route", ParamValue::Text(route.into())),
             ("stall_bias", ParamValue::Number(stall_bias)),
-            // The measurement below predates the sight filter, the sample gap and the
-            // route shortcuts, which make every variant cheaper here and narrow their
-            // gaps (with shortcuts, stall_bias 0.3 saves 5 % of the Extends, not 29 %).
+            // The measurement below predates the sight filter, the sample gap, the route
+            // shortcuts and the goal steers, which make every variant cheaper here and
+            // narrow their gaps (with shortcuts, stall_bias 0.3 saves 5 % of the
+            // Extends, not 29 %).
             ("sight_filter", ParamValue::Text("off".into())),
             ("sample_gap", ParamValue::Number(0.0)),
             ("route_shortcut", ParamValue::Text("off".into())),
+            ("goal_steer", ParamValue::Text("off".into())),
         ];
         solved_runs(&p, "mt-rrt", &pairs, 8)
             .iter()

@@ -10,8 +10,10 @@
 //!   grid of the cells holding rooted nodes rules out "within lambda" for most samples
 //!   without a nearest query; the sight join beyond lambda is tried on a share of
 //!   the samples that follows its success rate;
-//! - else (with `goal_steer`) it first pulls the goal tree one lambda toward itself, from
-//!   the goal tree's nearest node, if that edge is free; then,
+//! - else (with `goal_steer`, on a share of these samples that follows the tries' success
+//!   rate) a sample beyond lambda of the goal tree first pulls it one lambda toward
+//!   itself, from its nearest node, if that edge is free and the new node keeps the
+//!   spacing; then, against the forest that now holds that node,
 //! - within lambda of a heuristic tree: add it to the nearest one if the straight edge
 //!   is free;
 //! - else: plant a new heuristic tree there (if the footprint fits).
@@ -140,7 +142,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
         ParamSpec::choice(
             "goal_steer",
-            "with goal_tree: on, a sample that reaches the heuristic trees also grows the goal tree one lambda toward it from its nearest node, as a geometric RRT from the goal would (the sample is then handled as before; tries are rationed by their success rate); off: the goal tree takes only samples within lambda (paper)",
+            "with goal_tree: on, a sample that reaches the heuristic trees beyond lambda of the goal tree first grows the goal tree one lambda toward it from its nearest node, as a geometric RRT from the goal would (then the sample is handled as before, by the forest that now holds that node; the chances are rationed by the tries' success rate); off: the goal tree takes only the samples within lambda of it, as the paper's heuristic trees do",
             "on",
             &["on", "off"],
         ),
@@ -198,6 +200,7 @@ struct Counts {
     blocked_contacts: u64,
     sight_joins_tried: u64,
     sight_joins: u64,
+    goal_steers_tried: u64,
     goal_steers: u64,
 }
 
@@ -413,6 +416,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         ("blocked_contacts", c.blocked_contacts as f64),
         ("sight_joins_tried", c.sight_joins_tried as f64),
         ("sight_joins", c.sight_joins as f64),
+        ("goal_steers_tried", c.goal_steers_tried as f64),
         ("goal_steers", c.goal_steers as f64),
         ("rooted_nodes", root.len() as f64),
     ];
@@ -632,7 +636,9 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// The goal tree then spreads through the free space as a geometric RRT rooted at the
     /// goal would, at a segment check a sample, and the rooted tree meets it sooner. In
     /// narrow corridors a lambda-long edge is nearly always blocked (1 in 4000 passed on
-    /// maze-short), so the tries are rationed by their success rate (`TryGate`).
+    /// maze-short), so the tries are rationed by their success rate (`TryGate`). The gate
+    /// rations the chances (every sample that reaches here), before the nearest query it
+    /// saves; a chance whose sample is within lambda of the goal tree is spent untried.
     fn steer_goal_tree(&mut self, x: [f64; 2]) {
         if self.goal_node.is_none() || !self.search.has_node_room() || !self.steer_gate.pays() {
             return;
@@ -649,6 +655,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             .site_nodes(site)
             .next()
             .expect("a site in the goal index has nodes");
+        debug_assert!(self.holds_goal(self.forest.tree_of[near as usize]));
         let from = self.forest.position(near);
         let k = self.lambda / d;
         let y = [from[0] + k * (x[0] - from[0]), from[1] + k * (x[1] - from[1])];
@@ -656,6 +663,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             return;
         }
         let free = self.search.segment_free(from, y);
+        self.counts.goal_steers_tried += 1;
         self.steer_gate.record(free);
         if !free {
             self.search.invalid(from, y);
