@@ -293,6 +293,16 @@ fn hall(size: [f64; 2], walls: Vec<[f64; 4]>, goal_x: f64) -> (World, Robot, Sta
     (w, robot(), start, goal)
 }
 
+/// A 400 × 300 hall with two walls from the floor: the start in a narrow room open at its
+/// far end, the goal behind the second wall.
+fn two_walls() -> (World, Robot, State, GoalRegion) {
+    hall(
+        [400.0, 300.0],
+        vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
+        370.0,
+    )
+}
+
 #[test]
 fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
     // The start in a room open at its far end, the goal behind a second wall: the
@@ -300,11 +310,7 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
     // tree's route zigzags through their uniform samples. A walk that aims past the
     // route nodes in sight lays a shorter branch, with fewer nodes, than one that covers
     // them one by one.
-    let (w, r, start, goal) = hall(
-        [400.0, 300.0],
-        vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
-        370.0,
-    );
+    let (w, r, start, goal) = two_walls();
     let p = Problem::new(&w, &r, start, goal).unwrap();
     // Without goal_steer, whose goal tree grows straight edges across the hall and leaves
     // few zigzags to cut (the measurement below predates it).
@@ -532,11 +538,7 @@ fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
     // Without goal_steer the goal tree takes only those within lambda of it; with it,
     // each also pulls the goal tree one lambda toward itself, and the tree spreads over
     // the hall and meets the rooted tree sooner, with fewer rooted nodes.
-    let (w, r, start, goal) = hall(
-        [400.0, 300.0],
-        vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
-        370.0,
-    );
+    let (w, r, start, goal) = two_walls();
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |steer: &str| {
         let pairs = [("goal_steer", ParamValue::Text(steer.into()))];
