@@ -226,7 +226,7 @@ struct Run<'s, 'a, P, V> {
     /// `adaptive_merge`: on or off, and the recent share of heuristic merges whose
     /// segment was free (stays at its start, below the floor, while off).
     adaptive_merge: bool,
-    merge_rate: f64,
+    merge_rate: RecentRate,
     /// Samples this close to the rooted tree extend it (lambda in the paper).
     join: f64,
     /// Samples this close to the rooted tree extend it without a sight join (with
@@ -286,26 +286,46 @@ struct Run<'s, 'a, P, V> {
     shortcut_reach: f64,
 }
 
+/// The recent share of successes among tries: a moving average of their outcomes (1 or 0)
+/// over about `window` of them.
+struct RecentRate {
+    value: f64,
+    window: f64,
+}
+
+impl RecentRate {
+    fn new(start: f64, window: f64) -> Self {
+        RecentRate {
+            value: start,
+            window,
+        }
+    }
+
+    fn record(&mut self, ok: bool) {
+        self.value += (f64::from(u8::from(ok)) - self.value) / self.window;
+    }
+}
+
 /// A share of the chances to try something that often fails (a sight join, a goal steer):
-/// 8x its recent success rate (a moving average over about 64 tries, from 1), at least
-/// 1/32, the chances taken spread evenly without a random draw, so that the rest of the
-/// search is not reshuffled.
+/// 8x its recent success rate (over about 64 tries, from 1), at least 1/32, the chances
+/// taken spread evenly without a random draw, so that the rest of the search is not
+/// reshuffled.
 struct TryGate {
-    rate: f64,
+    rate: RecentRate,
     credit: f64,
 }
 
 impl TryGate {
     fn new() -> Self {
         TryGate {
-            rate: 1.0,
+            rate: RecentRate::new(1.0, 64.0),
             credit: 0.0,
         }
     }
 
     /// Whether this chance is taken.
     fn pays(&mut self) -> bool {
-        self.credit += (8.0 * self.rate).clamp(1.0 / 32.0, 1.0);
+        self.credit += (8.0 * self.rate.value).clamp(1.0 / 32.0, 1.0);
         if self.credit >= 1.0 {
             self.credit -= 1.0;
             return true;
@@ -315,7 +335,7 @@ impl TryGate {
 
     /// The outcome of a try that was taken.
     fn record(&mut self, ok: bool) {
-        self.rate += (f64::from(u8::from(ok)) - self.rate) / 64.0;
+        self.rate.record(ok);
     }
 }
 
@@ -356,7 +376,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         counts: Counts::default(),
         lambda,
         adaptive_merge: p.text("adaptive_merge") == "on",
-        merge_rate: 0.5,
+        merge_rate: RecentRate::new(0.5, MERGE_RATE_WINDOW),
         join,
         local,
         near_root,
@@ -871,8 +891,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 let (pa, pb) = (self.forest.position(a), self.forest.position(b));
                 let ok = self.search.segment_free(pa, pb);
                 if self.adaptive_merge {
-                    let hit = if ok { 1.0 } else { 0.0 };
-                    self.merge_rate += (hit - self.merge_rate) / MERGE_RATE_WINDOW;
+                    self.merge_rate.record(ok);
                 }
                 if ok {
                     if self.goal_steer && (self.holds_goal(ta) || self.holds_goal(tb)) {
@@ -896,7 +915,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// The radius within which two heuristic trees merge: lambda, raised with
     /// `adaptive_merge` by how far the recent merge success rate lies above the floor.
     fn merge_radius(&self) -> f64 {
-        let share = (self.merge_rate - MERGE_RATE_FLOOR) / (1.0 - MERGE_RATE_FLOOR);
+        let share = (self.merge_rate.value - MERGE_RATE_FLOOR) / (1.0 - MERGE_RATE_FLOOR);
         self.lambda * (1.0 + (MERGE_SCALE_MAX - 1.0) * share.clamp(0.0, 1.0))
     }
 
