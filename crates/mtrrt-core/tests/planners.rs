@@ -54,6 +54,18 @@ fn solved_runs(
         .collect()
 }
 
+/// Two measures of each run, each summed over the runs.
+fn sums<T: Copy + Default + std::ops::Add<Output = T>>(
+    runs: &[Outcome],
+    measure: impl Fn(&Outcome) -> (T, T),
+) -> (T, T) {
+    runs.iter()
+        .fold((T::default(), T::default()), |(a, b), out| {
+            let (x, y) = measure(out);
+            (a + x, b + y)
+        })
+}
+
 /// A stats extra by name.
 fn extra(out: &Outcome, name: &str) -> f64 {
     out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
@@ -319,14 +331,12 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
             ("route_shortcut", ParamValue::Text(shortcut.into())),
             ("goal_steer", ParamValue::Text("off".into())),
         ];
-        solved_runs(&p, "mt-rrt", &pairs, 16)
-            .iter()
-            .fold((0.0, 0.0), |(length, rooted), out| {
-                (
-                    length + out.stats.trajectory_length.unwrap(),
-                    rooted + extra(out, "rooted_nodes"),
-                )
-            })
+        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
+            (
+                out.stats.trajectory_length.unwrap(),
+                extra(out, "rooted_nodes"),
+            )
+        })
     };
     assert_eq!(
         params_for("mt-rrt", []).unwrap().text("route_shortcut"),
@@ -413,14 +423,9 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |filter: &str| {
         let pairs = [("sight_filter", ParamValue::Text(filter.into()))];
-        solved_runs(&p, "rrt", &pairs, 6)
-            .iter()
-            .fold((0, 0), |(extends, invalid), out| {
-                (
-                    extends + out.stats.extend_calls,
-                    invalid + out.stats.rooted_invalid,
-                )
-            })
+        sums(&solved_runs(&p, "rrt", &pairs, 6), |out| {
+            (out.stats.extend_calls, out.stats.rooted_invalid)
+        })
     };
     assert_eq!(params_for("rrt", []).unwrap().text("sight_filter"), "on");
     let (on, off) = (totals("on"), totals("off"));
@@ -439,11 +444,9 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
         let totals = |gap: f64| {
             let pairs = [("sample_gap", ParamValue::Number(gap))];
-            solved_runs(&p, planner, &pairs, 6)
-                .iter()
-                .fold((0, 0), |(extends, nodes), out| {
-                    (extends + out.stats.extend_calls, nodes + out.stats.nodes)
-                })
+            sums(&solved_runs(&p, planner, &pairs, 6), |out| {
+                (out.stats.extend_calls, out.stats.nodes)
+            })
         };
         assert_eq!(params_for(planner, []).unwrap().real("sample_gap"), 0.25);
         let (on, off) = (totals(0.25), totals(0.0));
@@ -510,14 +513,12 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
             ("adaptive_merge", ParamValue::Text(adaptive.into())),
             ("goal_steer", ParamValue::Text("off".into())),
         ];
-        solved_runs(&p, "mt-rrt", &pairs, 16)
-            .iter()
-            .fold((0.0, 0.0), |(merged, created), out| {
-                (
-                    merged + extra(out, "info_trees_merged"),
-                    created + extra(out, "info_trees_created"),
-                )
-            })
+        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
+            (
+                extra(out, "info_trees_merged"),
+                extra(out, "info_trees_created"),
+            )
+        })
     };
     assert_eq!(
         params_for("mt-rrt", []).unwrap().text("adaptive_merge"),
@@ -542,14 +543,9 @@ fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let totals = |steer: &str| {
         let pairs = [("goal_steer", ParamValue::Text(steer.into()))];
-        solved_runs(&p, "mt-rrt", &pairs, 16)
-            .iter()
-            .fold((0.0, 0.0), |(rooted, steers), out| {
-                (
-                    rooted + extra(out, "rooted_nodes"),
-                    steers + extra(out, "goal_steers"),
-                )
-            })
+        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
+            (extra(out, "rooted_nodes"), extra(out, "goal_steers"))
+        })
     };
     assert_eq!(params_for("mt-rrt", []).unwrap().text("goal_steer"), "on");
     let (on, off) = (totals("on"), totals("off"));
