@@ -1,0 +1,290 @@
+//! The kinodynamic tree: states joined by constant-control arcs.
+
+use super::{PointIndex, NO_PARENT, SITE_SCAN};
+use crate::robot::{wrap_angle, State};
+
+/// A kinodynamic tree: states reached by constant-control arcs from their parents.
+/// States are stored whole (one cache line each): every query reads all five fields.
+#[derive(Debug, Clone)]
+pub struct KinoTree {
+    pub states: Vec<State>,
+    pub parent: Vec<u32>,
+    /// The iteration (sample count) at which each node was added.
+    pub born: Vec<u64>,
+    /// Failed Extends from each node (saturating), for retiring nodes that keep failing.
+    pub failures: Vec<u16>,
+    index: PointIndex,
+    indexed: usize,
+    /// With a heading weight rho: the same nodes by pose (x, y, rho cos theta,
+    /// rho sin theta), so that a sample's heading weighs in the choice of node.
+    poses: Option<(PointIndex<4>, f64)>,
+}
+
+impl KinoTree {
+    pub fn new(root: State) -> Self {
+        Self::rooted(root, None)
+    }
+
+    /// A tree whose nodes are also indexed by pose, the heading weighing `rho` map units
+    /// per radian (for small angles): see `nearest_pose`.
+    pub fn with_pose_index(root: State, rho: f64) -> Self {
+        Self::rooted(root, Some((PointIndex::new(), rho)))
+    }
+
+    fn rooted(root: State, poses: Option<(PointIndex<4>, f64)>) -> Self {
+        let mut t = KinoTree {
+            states: Vec::new(),
+            parent: Vec::new(),
+            born: Vec::new(),
+            failures: Vec::new(),
+            index: PointIndex::new(),
+            indexed: 0,
+            poses,
+        };
+        t.push(root, NO_PARENT, 0);
+        t
+    }
+
+    pub fn has_pose_index(&self) -> bool {
+        self.poses.is_some()
+    }
+
+    fn pose(s: &State, rho: f64) -> [f64; 4] {
+        let (sin, cos) = s.theta.sin_cos();
+        [s.x, s.y, rho * cos, rho * sin]
+    }
+
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    #[inline]
+    pub fn state(&self, i: u32) -> State {
+        self.states[i as usize]
+    }
+
+    pub fn push(&mut self, s: State, parent: u32, born: u64) -> u32 {
+        let id = self.states.len() as u32;
+        self.states.push(s);
+        self.parent.push(parent);
+        self.born.push(born);
+        self.failures.push(0);
+        self.index.insert([s.x, s.y], id);
+        if let Some((poses, rho)) = &mut self.poses {
+            poses.insert(Self::pose(&s, *rho), id);
+        }
+        self.indexed += 1;
+        id
+    }
+
+    /// Takes node `i` out of the nearest-neighbour index (it stays in the tree, so
+    /// branches through it remain); the last indexed node is never retired.
+    pub fn retire(&mut self, i: u32) -> bool {
+        if self.indexed <= 1 {
+            return false;
+        }
+        let s = self.states[i as usize];
+        if self.index.remove([s.x, s.y], i) {
+            if let Some((poses, rho)) = &mut self.poses {
+                let removed = poses.remove(Self::pose(&s, *rho), i);
+                debug_assert!(removed, "the two indexes hold the same nodes");
+            }
+            self.indexed -= 1;
+            return true;
+        }
+        false
+    }
+
+    /// The node nearest to the pose (p, theta) by the pose metric, with its distance by
+    /// position; by position alone (`nearest`) when the tree has no pose index.
+    pub fn nearest_pose(&self, p: [f64; 2], theta: f64) -> (u32, f64) {
+        let Some((poses, rho)) = &self.poses else {
+            return self.nearest(p);
+        };
+        let (sin, cos) = theta.sin_cos();
+        let (_, site) = poses
+            .nearest_site([p[0], p[1], rho * cos, rho * sin])
+            .expect("a tree always has its root");
+        let n = poses
+            .site_nodes(site)
+            .next()
+            .expect("a site in the k-d tree has nodes");
+        let s = &self.states[n as usize];
+        (n, (s.x - p[0]).hypot(s.y - p[1]))
+    }
+
+    /// Nodes still in the nearest-neighbour index.
+    pub fn indexed(&self) -> usize {
+        self.indexed
+    }
+
+    /// Nearest node to `p` by position; among nodes on one spot, the one whose
+    /// heading points most nearly at `p` (of the `SITE_SCAN` most recent there).
+    pub fn nearest(&self, p: [f64; 2]) -> (u32, f64) {
+        self.nearest_if(p, |_| true)
+            .expect("nearest_if accepts every node here")
+    }
+
+    /// The node nearest to `p` by position (as `nearest`) when `sees(its position)`
+    /// accepts it, else None.
+    pub fn nearest_if(
+        &self,
+        p: [f64; 2],
+        sees: impl FnOnce([f64; 2]) -> bool,
+    ) -> Option<(u32, f64)> {
+        let (d2, site) = self
+            .index
+            .nearest_site(p)
+            .expect("a tree always has its root");
+        sees(self.index.site_pos[site as usize]).then(|| (self.facing_on_site(site, p), d2.sqrt()))
+    }
+
+    /// The node on `site` whose heading points most nearly at `p` (of the `SITE_SCAN`
+    /// most recent there).
+    fn facing_on_site(&self, site: u32, p: [f64; 2]) -> u32 {
+        let mut nodes = self.index.site_nodes(site);
+        let first = nodes.next().expect("a site in the k-d tree has nodes");
+        if self.index.count[site as usize] == 1 {
+            return first;
+        }
+        let mut best = first;
+        let mut best_err = f64::INFINITY;
+        // The nodes of a site share its position exactly, so they share the bearing to p.
+        let at = self.index.site_pos[site as usize];
+        let bearing = (p[1] - at[1]).atan2(p[0] - at[0]);
+        // Only the most recent few: a robot spinning on one spot can leave thousands
+        // of nodes there, and weighing them all would make each query linear.
+        for n in std::iter::once(first).chain(nodes).take(SITE_SCAN) {
+            let s = &self.states[n as usize];
+            let err = wrap_angle(bearing - s.theta).abs();
+            if err < best_err {
+                best_err = err;
+                best = n;
+            }
+        }
+        best
+    }
+
+    pub fn index(&self) -> &PointIndex {
+        &self.index
+    }
+
+    /// States from the root to node `i`.
+    pub fn branch(&self, mut i: u32) -> Vec<State> {
+        let mut out = Vec::new();
+        while i != NO_PARENT {
+            out.push(self.state(i));
+            i = self.parent[i as usize];
+        }
+        out.reverse();
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tree::test_uniform;
+
+    #[test]
+    fn many_nodes_on_one_spot_do_not_break_the_index() {
+        let mut t = KinoTree::new(State::new(1.0, 1.0, 0.0, 0.0, 0.0));
+        for k in 0..200 {
+            t.push(State::new(1.0, 1.0, 1.0 + 0.01 * k as f64, 0.0, 0.5), 0, 0);
+        }
+        t.push(State::new(5.0, 1.0, 0.0, 0.0, 0.0), 0, 0);
+        // The sample sits at bearing 2.8 from (1, 1): among the 32 most recent headings
+        // there (2.68 ..= 2.99) the one nearest 2.8 wins.
+        let (n, d) = t.nearest([1.0 + 2.0 * 2.8f64.cos(), 1.0 + 2.0 * 2.8f64.sin()]);
+        assert!((d - 2.0).abs() < 1e-12);
+        let theta = t.states[n as usize].theta;
+        assert!((theta - 2.8).abs() < 0.006, "{theta}");
+        assert_eq!(t.nearest([4.0, 1.0]).0, 201);
+    }
+
+    #[test]
+    fn nearest_matches_brute_force() {
+        let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
+        let mut unit = test_uniform(12345);
+        let mut rnd = move || unit() * 100.0;
+        for _ in 0..2000 {
+            let (x, y) = (rnd(), rnd());
+            t.push(State::new(x, y, 0.0, 0.0, 0.0), 0, 0);
+        }
+        for _ in 0..200 {
+            let q = [rnd(), rnd()];
+            let (_, d) = t.nearest(q);
+            let brute = (0..t.len())
+                .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!((d - brute).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn nearest_pose_matches_brute_force_and_forgets_retired_nodes() {
+        use rand::{Rng, SeedableRng};
+        let rho = 7.0;
+        let mut t = KinoTree::with_pose_index(State::new(0.0, 0.0, 0.0, 0.0, 0.0), rho);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+        let mut rnd = || rng.random::<f64>();
+        for _ in 0..2000 {
+            let s = State::new(100.0 * rnd(), 100.0 * rnd(), 6.0 * rnd() - 3.0, 0.0, 0.0);
+            t.push(s, 0, 0);
+        }
+        let mut retired = vec![false; t.len()];
+        for i in (1..t.len()).step_by(3) {
+            assert!(t.retire(i as u32));
+            retired[i] = true;
+        }
+        let pose_d = |s: &State, q: [f64; 2], th: f64| {
+            let (dx, dy) = (s.x - q[0], s.y - q[1]);
+            let (dc, ds) = (
+                rho * (s.theta.cos() - th.cos()),
+                rho * (s.theta.sin() - th.sin()),
+            );
+            (dx * dx + dy * dy + dc * dc + ds * ds).sqrt()
+        };
+        let mut differs = 0;
+        for _ in 0..300 {
+            let (q, th) = ([100.0 * rnd(), 100.0 * rnd()], 6.0 * rnd() - 3.0);
+            let (n, d) = t.nearest_pose(q, th);
+            let brute = (0..t.len())
+                .filter(|&i| !retired[i])
+                .map(|i| pose_d(&t.states[i], q, th))
+                .fold(f64::INFINITY, f64::min);
+            let s = t.states[n as usize];
+            assert!(!retired[n as usize]);
+            assert!((pose_d(&s, q, th) - brute).abs() < 1e-9);
+            assert!((d - (s.x - q[0]).hypot(s.y - q[1])).abs() < 1e-12);
+            differs += usize::from(n != t.nearest(q).0);
+        }
+        // The heading changes the choice for most queries at this weight.
+        assert!(differs > 100, "{differs}");
+    }
+
+    #[test]
+    fn retiring_keeps_the_index_consistent() {
+        let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
+        let mut rnd = test_uniform(7);
+        for k in 0..20000u32 {
+            // Coarse coordinates: many nodes share a site or an axis value.
+            let (x, y) = ((rnd() * 50.0).floor(), (rnd() * 50.0).floor());
+            t.push(State::new(x, y, 0.0, 0.0, 0.0), 0, 0);
+            if rnd() < 0.5 {
+                let victim = (rnd() * (k + 1) as f64) as u32;
+                t.retire(victim);
+            }
+            if k % 97 == 0 {
+                let q = [rnd() * 50.0, rnd() * 50.0];
+                let _ = t.nearest(q);
+            }
+        }
+        let live_sites = t.index.count.iter().filter(|&&c| c > 0).count();
+        assert_eq!(t.index.kd.size() as usize, live_sites);
+    }
+}
