@@ -15,6 +15,8 @@
 //! speed and turn-rate tolerances are honoured: the pursuit must end inside the region,
 //! which a goal at rest it reaches by braking into it (`braking::braking_into`).
 
+mod route;
+
 use crate::braking::{braking_into, can_stop};
 use crate::controls::GridControls;
 use crate::extend::{cheapest, ranked, CostWeights};
@@ -24,6 +26,7 @@ use crate::robot::State;
 use crate::validity::Validity;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use route::{around, shortest_route};
 use std::time::{Duration, Instant};
 
 /// Attempts cycle through (pursue the taut path?, lookahead in steps of v_max·dt):
@@ -51,8 +54,8 @@ pub struct SmoothOptions {
     pub attempts: usize,
     /// Wall-time cap in seconds.
     pub time_limit: f64,
-    /// Control grid of the pursuit: a coarse one makes more attempts fit a budget,
-    /// which shortened the bundled maps' paths more than a fine one did.
+    /// Control grid of the pursuit: a coarse one makes more attempts fit a budget, and
+    /// more attempts shorten a path more than finer steps within each.
     pub n_v: usize,
     pub n_omega: usize,
     pub seed: u64,
@@ -145,171 +148,8 @@ fn pulled<V: Validity>(
     Some(dense)
 }
 
-/// The bounding box of `path` and `also`, grown by a quarter of its larger side and at
-/// least `pad`: the region a route may take another way round in (a grid over the whole
-/// map would cost a fast plan's whole budget to set up).
-fn around(path: &[State], also: [f64; 2], pad: f64) -> [f64; 4] {
-    let mut r = [also[0], also[1], also[0], also[1]];
-    for s in path {
-        r = [r[0].min(s.x), r[1].min(s.y), r[2].max(s.x), r[3].max(s.y)];
-    }
-    let grow = (0.25 * (r[2] - r[0]).max(r[3] - r[1])).max(pad);
-    [r[0] - grow, r[1] - grow, r[2] + grow, r[3] + grow]
-}
-
 fn positions(path: &[State]) -> Vec<[f64; 2]> {
     path.iter().map(State::position).collect()
-}
-
-/// Cells the free-space grid of `shortest_route` may have, about (it coarsens beyond).
-const ROUTE_CELLS: f64 = 4096.0;
-
-/// Weighted A*: the route found is at most this factor longer than the grid's shortest,
-/// and far fewer cells are expanded where the way is not straight.
-const ROUTE_GREED: f64 = 1.5;
-
-/// An open A* node: its estimate f = cost so far + straight distance left.
-#[derive(PartialEq)]
-struct Open(f64, u32);
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    // Reversed: BinaryHeap pops the largest, A* wants the smallest estimate.
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
-/// A short route from `a` to `b` through free space within `region` [x0, y0, x1, y1]:
-/// weighted A* (within `ROUTE_GREED` of the shortest) over a grid of cells `cell` wide
-/// (coarser in a large region) whose centres keep `margin` from the walls, eight
-/// neighbours, no corner cutting; the cells of `a` and `b` count as free, and links that
-/// could cross a wall corner are checked. Unlike the taut path, it need not go round
-/// obstacles the way the tree branch did. None when there is no such route (or it is
-/// blocked) or `deadline` passes.
-fn shortest_route<V: Validity>(
-    valid: &V,
-    region: [f64; 4],
-    [a, b]: [[f64; 2]; 2],
-    cell: f64,
-    margin: f64,
-    deadline: Instant,
-) -> Option<Vec<[f64; 2]>> {
-    let [x0, y0, x1, y1] = region;
-    let cell = cell.max(((x1 - x0) * (y1 - y0) / ROUTE_CELLS).sqrt());
-    let cols = ((x1 - x0) / cell).ceil().max(1.0) as usize;
-    let rows = ((y1 - y0) / cell).ceil().max(1.0) as usize;
-    let index = |p: [f64; 2]| {
-        let i = (((p[0] - x0) / cell).max(0.0) as usize).min(cols - 1);
-        let j = (((p[1] - y0) / cell).max(0.0) as usize).min(rows - 1);
-        j * cols + i
-    };
-    let centre = |c: usize| {
-        [
-            x0 + ((c % cols) as f64 + 0.5) * cell,
-            y0 + ((c / cols) as f64 + 0.5) * cell,
-        ]
-    };
-    let (start, end) = (index(a), index(b));
-    // 0 = not looked at, 1 = free, 2 = blocked: a lookup only for cells A* reaches.
-    let mut state = vec![0u8; cols * rows];
-    state[start] = 1;
-    state[end] = 1;
-    let mut free = |c: usize| {
-        if state[c] == 0 {
-            state[c] = if valid.clearance_bound(centre(c)) >= margin {
-                1
-            } else {
-                2
-            };
-        }
-        state[c] == 1
-    };
-    // The octile distance to b's cell: exact on an empty grid, so that A* runs straight
-    // across open space instead of flooding it.
-    let (bi, bj) = (end % cols, end / cols);
-    let left = |c: usize| {
-        let (di, dj) = (
-            (c % cols).abs_diff(bi) as f64,
-            (c / cols).abs_diff(bj) as f64,
-        );
-        cell * (di.max(dj) + (std::f64::consts::SQRT_2 - 1.0) * di.min(dj))
-    };
-    let mut cost = vec![f64::INFINITY; cols * rows];
-    let mut came = vec![u32::MAX; cols * rows];
-    let mut open = std::collections::BinaryHeap::new();
-    cost[start] = 0.0;
-    open.push(Open(ROUTE_GREED * left(start), start as u32));
-    let mut popped = 0u32;
-    while let Some(Open(f, c)) = open.pop() {
-        let c = c as usize;
-        if c == end {
-            let mut route = vec![b];
-            let mut k = came[end];
-            while k != u32::MAX && k as usize != start {
-                route.push(centre(k as usize));
-                k = came[k as usize];
-            }
-            route.push(a);
-            route.reverse();
-            // Two free centres a step apart can still have a wall corner between them
-            // (the margin is less than half a diagonal): check the links that could.
-            let sure = 0.5 * cell * std::f64::consts::SQRT_2;
-            let blocked = route.windows(2).any(|w| {
-                (valid.clearance_bound(w[0]) < sure || valid.clearance_bound(w[1]) < sure)
-                    && !valid.segment_free(w[0], w[1])
-            });
-            return (!blocked).then_some(route);
-        }
-        if f > cost[c] + ROUTE_GREED * left(c) + 1e-9 {
-            continue; // a stale entry
-        }
-        popped += 1;
-        if popped.is_multiple_of(64) && Instant::now() >= deadline {
-            return None;
-        }
-        let (i, j) = ((c % cols) as isize, (c / cols) as isize);
-        for (di, dj) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ] {
-            let (ni, nj) = (i + di, j + dj);
-            if ni < 0 || nj < 0 || ni >= cols as isize || nj >= rows as isize {
-                continue;
-            }
-            let n = nj as usize * cols + ni as usize;
-            let diagonal = di != 0 && dj != 0;
-            if !free(n)
-                || (diagonal
-                    && !(free(j as usize * cols + ni as usize)
-                        && free(nj as usize * cols + i as usize)))
-            {
-                continue;
-            }
-            let g = cost[c]
-                + if diagonal {
-                    cell * std::f64::consts::SQRT_2
-                } else {
-                    cell
-                };
-            if g < cost[n] {
-                cost[n] = g;
-                came[n] = c as u32;
-                open.push(Open(g + ROUTE_GREED * left(n), n as u32));
-            }
-        }
-    }
-    None
 }
 
 /// The grid, weights and scratch space one smoothing run shares between attempts.
@@ -332,7 +172,47 @@ struct Pursuit<'a, P, V> {
     deadline: Instant,
 }
 
-impl<P: Propagator, V: Validity> Pursuit<'_, P, V> {
+impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
+    /// A pursuit with `options`' control grid from paths starting at `start`, its cost
+    /// scaled to the distance from there to the goal, until `options`' time limit after
+    /// `started`.
+    fn new(
+        model: &'a P,
+        valid: &'a V,
+        goal: &'a GoalRegion,
+        start: State,
+        options: &SmoothOptions,
+        started: Instant,
+    ) -> Self {
+        let reach = model.max_speed() * model.dt();
+        let scale = {
+            let (a, b) = (start, goal.centre);
+            1.0 / (a.x - b[0]).hypot(a.y - b[1]).max(reach)
+        };
+        Pursuit {
+            model,
+            valid,
+            goal,
+            grid: GridControls::new(options.n_v, options.n_omega, true),
+            spin_grid: GridControls::new(options.n_v, options.n_omega, false),
+            spins_left: 0,
+            weights: CostWeights {
+                w1: 1.0,
+                w2: 0.3,
+                inv_scale: scale,
+            },
+            candidates: Vec::new(),
+            braking: Vec::new(),
+            checks: 0,
+            stoppable: model.can_stop(&State {
+                v: 0.0,
+                omega: 0.0,
+                ..start
+            }),
+            deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
+        }
+    }
+
     /// The cheapest admissible candidate after the cheapest (which was not); a turn in
     /// place, which adds no length, only when nothing that moves is admissible.
     fn fallback<R: Rng>(&mut self, rng: &mut R, at: &State, target: [f64; 2]) -> Option<State> {
@@ -492,46 +372,35 @@ pub fn shortcut<P: Propagator, V: Validity>(
     if best.len() < 3 || !goal.contains(best.last().expect("non-empty")) {
         return best;
     }
-    let dt = model.dt();
-    let reach = model.max_speed() * dt;
+    let reach = model.max_speed() * model.dt();
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let scale = {
-        let (a, b) = (best[0], goal.centre);
-        1.0 / (a.x - b[0]).hypot(a.y - b[1]).max(reach)
-    };
-    let mut pursuit = Pursuit {
-        model,
-        valid,
-        goal,
-        grid: GridControls::new(options.n_v, options.n_omega, true),
-        spin_grid: GridControls::new(options.n_v, options.n_omega, false),
-        spins_left: 0,
-        weights: CostWeights {
-            w1: 1.0,
-            w2: 0.3,
-            inv_scale: scale,
-        },
-        candidates: Vec::new(),
-        braking: Vec::new(),
-        checks: 0,
-        stoppable: model.can_stop(&State {
-            v: 0.0,
-            omega: 0.0,
-            ..best[0]
-        }),
-        deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
-    };
-    // First the route through free space (it does not count as an attempt). Tried after
-    // one taut-path attempt instead, it found a fast plan's budget spent (MT-RRT on
-    // clutter: 18 % of ~1 ms), and those paths shortened by 6 % only.
+    let mut pursuit = Pursuit::new(model, valid, goal, best[0], options, started);
+    // First the route through free space (it does not count as an attempt): it is the
+    // one attempt that can go round an obstacle the other way, and a fast plan's budget
+    // may be spent before it if shortcuts come first.
     if options.attempts > 0 && Instant::now() < pursuit.deadline {
         if let Some(tail) = route_attempt(&mut pursuit, &mut rng, &best, reach) {
             best.truncate(1);
             best.extend(tail);
         }
     }
+    shortcuts(&mut pursuit, &mut rng, &mut best, options.attempts, reach);
+    best
+}
+
+/// `attempts` shortcuts of `best` in turn, the first few from its start, later ones from
+/// a random state of it, pursuing the references of `SCHEDULE`: one that reaches the goal
+/// shorter replaces the tail after the state it started from.
+fn shortcuts<P: Propagator, V: Validity, R: Rng>(
+    pursuit: &mut Pursuit<'_, P, V>,
+    rng: &mut R,
+    best: &mut Vec<State>,
+    attempts: usize,
+    reach: f64,
+) {
+    let dt = pursuit.model.dt();
     let mut taut: Option<Vec<[f64; 2]>> = None; // pulled from best[0], until best changes
-    for attempt in 0..options.attempts {
+    for attempt in 0..attempts {
         if Instant::now() >= pursuit.deadline {
             break;
         }
@@ -546,31 +415,41 @@ pub fn shortcut<P: Propagator, V: Validity>(
         };
         let (use_taut, steps) = SCHEDULE[attempt % SCHEDULE.len()];
         let lookahead = reach * steps;
-        let deadline = pursuit.deadline;
-        let reference: Vec<[f64; 2]> = if !use_taut {
-            best[i..].iter().map(State::position).collect()
-        } else if i == 0 {
-            if taut.is_none() {
-                taut = pulled(valid, &positions(&best), 0.5 * reach, reach, deadline);
-            }
-            let Some(t) = &taut else { break };
-            t.clone()
-        } else {
-            let Some(r) = pulled(valid, &positions(&best[i..]), 0.5 * reach, reach, deadline)
-            else {
-                break;
-            };
-            r
+        let Some(reference) = reference(pursuit, best, i, use_taut, reach, &mut taut) else {
+            break;
         };
         let old = length(&best[i..], dt);
         let max_steps = 2 * (best.len() - i) + 10;
-        if let Some(tail) = pursuit.run(&mut rng, best[i], &reference, lookahead, old, max_steps) {
+        if let Some(tail) = pursuit.run(rng, best[i], &reference, lookahead, old, max_steps) {
             best.truncate(i + 1);
             best.extend(tail);
             taut = None;
         }
     }
-    best
+}
+
+/// What a shortcut from `best[i]` pursues: the path's own positions from there, or with
+/// `use_taut` the path pulled taut from there (from the start, the one in `taut`, pulled
+/// when there is none). None when the deadline passes while pulling.
+fn reference<P, V: Validity>(
+    pursuit: &Pursuit<'_, P, V>,
+    best: &[State],
+    i: usize,
+    use_taut: bool,
+    reach: f64,
+    taut: &mut Option<Vec<[f64; 2]>>,
+) -> Option<Vec<[f64; 2]>> {
+    let (valid, deadline) = (pursuit.valid, pursuit.deadline);
+    if !use_taut {
+        Some(best[i..].iter().map(State::position).collect())
+    } else if i == 0 {
+        if taut.is_none() {
+            *taut = pulled(valid, &positions(best), 0.5 * reach, reach, deadline);
+        }
+        taut.clone()
+    } else {
+        pulled(valid, &positions(&best[i..]), 0.5 * reach, reach, deadline)
+    }
 }
 
 #[cfg(test)]
@@ -660,7 +539,7 @@ mod tests {
     }
 
     /// A 300 x 300 map with these walls, and the bundled disk robot.
-    fn walled(rectangles: &[[f64; 4]]) -> (World, Robot) {
+    pub(super) fn walled(rectangles: &[[f64; 4]]) -> (World, Robot) {
         let shapes = Shapes {
             rectangles: rectangles.to_vec(),
             ..Shapes::default()
@@ -717,58 +596,5 @@ mod tests {
         }
         // A deadline already passed gives no taut path.
         assert!(pulled(&valid, &positions(&path), 5.0, margin, Instant::now()).is_none());
-    }
-
-    #[test]
-    fn the_route_takes_the_short_way_round_and_keeps_its_margin() {
-        // A wall from below at x = 100..120 with a gap above y = 150, and a second wall
-        // from above at x = 180..200 down to y = 100: the one way through is the gap,
-        // then under the second wall. A* finds it from any start.
-        let (world, robot) = walled(&[[100.0, 0.0, 120.0, 150.0], [180.0, 100.0, 200.0, 300.0]]);
-        let valid = WorldValidity {
-            world: &world,
-            robot: &robot,
-        };
-        let (a, b, cell, margin) = ([50.0, 50.0], [250.0, 250.0], 10.0, 5.0);
-        let far = Instant::now() + Duration::from_secs(60);
-        let region = [0.0, 0.0, 300.0, 300.0];
-        let route = shortest_route(&valid, region, [a, b], cell, margin, far).unwrap();
-        assert_eq!((route[0], *route.last().unwrap()), (a, b));
-        // Through the gap (y > 150 at x = 110) and under the second wall (y < 100 at x = 190).
-        let y_at = |x: f64| {
-            route
-                .windows(2)
-                .find(|w| (w[0][0] - x) * (w[1][0] - x) <= 0.0)
-                .map(|w| 0.5 * (w[0][1] + w[1][1]))
-                .unwrap()
-        };
-        assert!(y_at(110.0) > 150.0 && y_at(190.0) < 100.0);
-        for (k, w) in route.windows(2).enumerate() {
-            // Neighbouring cells (the ends stand in for their cells' centres).
-            let step = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
-            assert!(step <= 1.5 * cell * 2f64.sqrt(), "{step} at {k}");
-            if k + 2 < route.len() {
-                assert!(valid.clearance_bound(w[1]) >= margin, "{:?}", w[1]);
-            }
-        }
-        // Weighted A*: within 1.5x the length of the grid's shortest; the geodesic here is
-        // about 60 + 220 + 200 = 480 long.
-        let long: f64 = route
-            .windows(2)
-            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-            .sum();
-        assert!(long < 1.5 * 480.0, "{long}");
-        // Walled off: no route; and a passed deadline gives none.
-        let (world, robot) = walled(&[[100.0, 0.0, 120.0, 300.0]]);
-        let closed = WorldValidity {
-            world: &world,
-            robot: &robot,
-        };
-        assert!(shortest_route(&closed, region, [a, b], cell, margin, far).is_none());
-        let passed = Instant::now();
-        assert!(shortest_route(&valid, region, [a, b], cell, margin, passed).is_none());
-        // Outside the region nothing is free: a region below the gap has no route.
-        let low = [0.0, 0.0, 300.0, 140.0];
-        assert!(shortest_route(&valid, low, [a, [250.0, 50.0]], cell, margin, far).is_none());
     }
 }
