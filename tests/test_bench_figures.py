@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import sqlite3
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pytest
 
-from mtrrt.bench import cli
-from mtrrt.bench.figures import figure2, figure3
+from mtrrt.bench import cli, figures
+from mtrrt.bench.figures import figure2, figure3, panel_label
 from mtrrt.bench.runner import Backend
 from mtrrt.bench.stats import compute_table
 
@@ -87,6 +89,64 @@ def test_figure2_png(tmp_path: Path) -> None:
     rgb = img[..., :3]
     red = (rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.2) & (rgb[..., 2] < 0.2)
     assert red.sum() > 50
+
+
+def test_panel_labels_run_past_z_like_spreadsheet_columns() -> None:
+    got = [panel_label(k) for k in (0, 1, 25, 26, 27, 51, 52, 701, 702)]
+    assert got == ["a", "b", "z", "aa", "ab", "az", "ba", "zz", "aaa"]
+    assert len({panel_label(k) for k in range(2000)}) == 2000
+    with pytest.raises(ValueError):
+        panel_label(-1)
+
+
+def _titles(monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
+    """The panel titles of every figure saved from now on, in the grid's row-major order."""
+    seen: list[list[str]] = []
+    save = figures._save
+
+    def capture(fig: Any, path: Path, dpi: int) -> Path:
+        seen.append([ax.get_title() for ax in fig.axes])
+        return save(fig, path, dpi)
+
+    monkeypatch.setattr(figures, "_save", capture)
+    return seen
+
+
+def test_figure2_labels_more_than_26_panels(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    problem = bench_fake.load_problem(bench_fake.make_suite(tmp_path).parent.parent / "maps" / "wall.png")
+    maps = [f"wall{j}" for j in range(7)]
+    planners = ["rrt", "b2u-rrt", "mt-rrt", "sst"]  # 4 x 7 = 28 panels, no illustrations
+    titles = _titles(monkeypatch)
+    _png(figure2({m: problem for m in maps}, {}, tmp_path / "f2.png", maps=maps, planners=planners, dpi=20), (50, 50))
+    (panels,) = titles
+    assert len(panels) == 28
+    assert panels[25] == "(z) Wall4, SST."
+    assert panels[26] == "(aa) Wall5, SST."
+    assert panels[27] == "(ab) Wall6, SST."
+
+
+def test_figure3_labels_more_than_26_panels(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    maps = [f"m{j}" for j in range(14)]  # 2 rows x 14 maps = 28 panels
+    runs = [
+        {
+            "map": m,
+            "planner": p,
+            "solved": 1,
+            "time": t * (1 + i),
+            "solution_length": 10.0 + i,
+            "invalid_connections": t,
+        }
+        for m in maps
+        for i, p in enumerate(("rrt", "mt-rrt"))
+        for t in (1.0, 2.0, 4.0)
+    ]
+    titles = _titles(monkeypatch)
+    _png(figure3(compute_table(runs, reference="rrt"), tmp_path / "f3.png", dpi=20), (50, 50))
+    (panels,) = titles
+    assert len(panels) == 28
+    assert panels[13] == "(n) M13, Mean."
+    assert panels[26] == "(aa) M12, Variance."
+    assert panels[27] == "(ab) M13, Variance."
 
 
 def test_bench_cli_writes_database_tables_logs_and_figures(tmp_path: Path, capsys) -> None:

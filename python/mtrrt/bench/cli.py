@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .executors import Executor
-    from .runner import Backend
+    from .runner import Backend, BenchOutcome
+    from .stats import Table
     from .suite import Suite
 
 __all__ = ["add_parser", "main", "run"]
@@ -147,21 +148,36 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: Backend) -> int:
-    from .database import BenchDatabase, read_runs
-    from .executors import ExecutorError
-    from .figures import boxplots, figure2, figure3, planner_colors, solved_fraction
-    from .ompl_log import write_logs
-    from .runner import illustrate, load_problems, run_suite
-    from .stats import compute_table, peers_markdown, to_csv, to_markdown
-
+    """Run ``suite`` on ``executor``, then write the tables, logs and figures; the exit code."""
     err = sys.stderr
     for warning in getattr(executor, "warnings", ()):
         print(f"mtrrt bench: warning: {warning}", file=err)
 
     out = args.out or Path("out") / "bench" / suite.name
     db_path = args.db or out / f"{suite.name}.db"
-    figures_dir = args.figures or out
+    outcome = _run_jobs(args, suite, executor, backend, db_path)
+    if isinstance(outcome, int):
+        return outcome
+    suite = _report_outcome(suite, outcome)
+    runs, table, written = _write_tables(args, suite, outcome, db_path, out)
+    if not args.no_figures:
+        failed = _draw_figures(args.figures or out, suite, runs, table, executor, backend, written)
+        if failed is not None:
+            return failed
+    for w in written:
+        print(f"wrote {w}", file=err)
+    return 1 if outcome.errors else 0
 
+
+def _run_jobs(
+    args: argparse.Namespace, suite: Suite, executor: Executor, backend: Backend, db_path: Path
+) -> BenchOutcome | int:
+    """Announce and run the suite's jobs: the outcome, or the exit code when the bench
+    stopped early (every finished run is already committed, so --resume picks it up)."""
+    from .executors import ExecutorError
+    from .runner import run_suite
+
+    err = sys.stderr
     peers_note = f" + {len(suite.peers)} OMPL peers x {max(p.runs for p in suite.peers)} runs" if suite.peers else ""
     print(
         f"bench {suite.name}: {len(suite.maps)} maps x {len(suite.ours)} planners x "
@@ -169,7 +185,7 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
         file=err,
     )
     try:
-        outcome = run_suite(
+        return run_suite(
             suite, db_path, executor=executor, resume=args.resume, backend=backend, progress=not args.quiet
         )
     except KeyboardInterrupt:
@@ -184,6 +200,12 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
             file=err,
         )
         return 1
+
+
+def _report_outcome(suite: Suite, outcome: BenchOutcome) -> Suite:
+    """Print what the runs came to (and the first errors); the suite the tables and
+    figures cover, without the peers when they could not run."""
+    err = sys.stderr
     if outcome.peers_skipped:
         print(outcome.peers_skipped, file=err)
         suite = suite.without_peers()
@@ -194,12 +216,22 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     )
     for e in outcome.errors[:10]:
         print(f"  error: {e}", file=err)
+    return suite
 
+
+def _write_tables(
+    args: argparse.Namespace, suite: Suite, outcome: BenchOutcome, db_path: Path, out: Path
+) -> tuple[list[dict[str, Any]], Table, list[Path]]:
+    """Write table.md, table.csv (ours, normalized to the reference; the peers in a table
+    of their own) and the OMPL logs, and print the Markdown: the suite's runs, the table
+    of ours and the files written so far."""
+    from .database import BenchDatabase, read_runs
+    from .ompl_log import write_logs
+    from .stats import compute_table, peers_markdown, to_csv, to_markdown
+
+    ours, peers, maps = _labels(suite)
     with BenchDatabase(db_path) as db:
         runs = read_runs(db.conn, outcome.ids)
-        ours = [p.label for p in suite.ours]
-        peers = [p.label for p in suite.peers]
-        maps = [m.name for m in suite.maps]
         table = compute_table(runs, reference=suite.reference, maps=maps, planners=ours)
         out.mkdir(parents=True, exist_ok=True)
         md = to_markdown(table)
@@ -220,26 +252,46 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
                 [outcome.ids.planners[p] for p in ours + peers],
             )
     print(md)
+    return runs, table, written
 
-    if not args.no_figures:
-        colors = planner_colors(ours + peers)
-        everyone = ours + peers
-        written.append(solved_fraction(runs, figures_dir / "solved.png", maps=maps, planners=everyone, colors=colors))
-        written.append(boxplots(runs, figures_dir / "boxplots.png", maps=maps, planners=everyone, colors=colors))
-        written.append(figure3(table, figures_dir / "fig3.png", planners=ours, colors=colors))
-        try:
-            problems = load_problems(suite, backend)
-            ills = illustrate(suite.without_peers(), backend=backend, executor=executor)
-            written.append(figure2(problems, ills, figures_dir / "fig2.png", maps=maps, planners=ours))
-        except KeyboardInterrupt:
-            print("mtrrt bench: Fig. 2 interrupted", file=err)
-            return 130
-        except ExecutorError as exc:
-            print(f"mtrrt bench: Fig. 2 not drawn: {exc}", file=err)
-            return 1
-    for w in written:
-        print(f"wrote {w}", file=err)
-    return 1 if outcome.errors else 0
+
+def _draw_figures(
+    figures_dir: Path,
+    suite: Suite,
+    runs: list[dict[str, Any]],
+    table: Table,
+    executor: Executor,
+    backend: Backend,
+    written: list[Path],
+) -> int | None:
+    """Draw the figures into ``figures_dir``, adding each to ``written``; None, or the exit
+    code when Fig. 2 (which re-runs one job per map and planner) could not be drawn."""
+    from .executors import ExecutorError
+    from .figures import boxplots, figure2, figure3, planner_colors, solved_fraction
+    from .runner import illustrate, load_problems
+
+    ours, peers, maps = _labels(suite)
+    colors = planner_colors(ours + peers)
+    everyone = ours + peers
+    written.append(solved_fraction(runs, figures_dir / "solved.png", maps=maps, planners=everyone, colors=colors))
+    written.append(boxplots(runs, figures_dir / "boxplots.png", maps=maps, planners=everyone, colors=colors))
+    written.append(figure3(table, figures_dir / "fig3.png", planners=ours, colors=colors))
+    try:
+        problems = load_problems(suite, backend)
+        ills = illustrate(suite.without_peers(), backend=backend, executor=executor)
+        written.append(figure2(problems, ills, figures_dir / "fig2.png", maps=maps, planners=ours))
+    except KeyboardInterrupt:
+        print("mtrrt bench: Fig. 2 interrupted", file=sys.stderr)
+        return 130
+    except ExecutorError as exc:
+        print(f"mtrrt bench: Fig. 2 not drawn: {exc}", file=sys.stderr)
+        return 1
+    return None
+
+
+def _labels(suite: Suite) -> tuple[list[str], list[str], list[str]]:
+    """The suite's planner labels (ours, then the peers) and map names, in its order."""
+    return [p.label for p in suite.ours], [p.label for p in suite.peers], [m.name for m in suite.maps]
 
 
 def main(argv: list[str] | None = None) -> int:

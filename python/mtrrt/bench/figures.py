@@ -31,7 +31,7 @@ from mtrrt.plotting import draw_map, draw_path, draw_query, draw_trees
 
 from .stats import METRICS, Table, solve_times
 
-__all__ = ["boxplots", "display_name", "figure2", "figure3", "planner_colors", "solved_fraction"]
+__all__ = ["boxplots", "display_name", "figure2", "figure3", "panel_label", "planner_colors", "solved_fraction"]
 
 # matplotlib's tab10, then the light halves of tab20: 20 distinct colours, then repeats.
 PALETTE = (
@@ -253,6 +253,103 @@ def boxplots(
     return _save(fig, path, dpi)
 
 
+# Fig. 3's rows: the Table attribute each plots and the word its titles use.
+FIG3_ROWS: tuple[tuple[str, str], ...] = (("mean_norm", "Mean"), ("var_norm", "Variance"))
+
+
+def panel_label(k: int) -> str:
+    """The letter of the ``k``-th panel (from 0), as a paper labels sub-figures: ``a`` to
+    ``z``, then ``aa``, ``ab``, ... ``zz``, ``aaa`` (spreadsheet columns), so any number
+    of panels gets a distinct, short label."""
+    if k < 0:
+        raise ValueError(f"panel index must be >= 0, got {k}")
+    label = ""
+    k += 1
+    while k:
+        k, rest = divmod(k - 1, 26)
+        label = chr(ord("a") + rest) + label
+    return label
+
+
+def _fig3_scale(
+    table: Table, maps: Sequence[str], planners: Sequence[str], metrics: Sequence[tuple[str, str]], log: bool | None
+) -> tuple[bool, float]:
+    """Fig. 3's scale: whether it is logarithmic (``log=None`` decides from the spread of
+    the ratios) and the floor that a zero or negative ratio is drawn at on a log scale."""
+    ratios = [
+        getattr(table.cell(m, p, c), attr) for m in maps for p in planners for c, _ in metrics for attr, _ in FIG3_ROWS
+    ]
+    positive = [v for v in ratios if math.isfinite(v) and v > 0]
+    if log is None:
+        log = bool(positive) and max(positive) / min(positive) > 10.0
+    floor = min(positive) / 2 if positive else 1.0
+    return log, floor
+
+
+def _fig3_bars(
+    ax: Any,
+    table: Table,
+    map_: str,
+    attr: str,
+    planners: Sequence[str],
+    metrics: Sequence[tuple[str, str]],
+    palette: Mapping[str, str],
+    scale: tuple[bool, float],
+) -> None:
+    """One Fig. 3 panel's bars: a group per metric, a bar per planner; on a log scale a
+    bar starts at 1 (the reference) so that it points down where the planner beats it."""
+    log, floor = scale
+    width = 0.8 / max(1, len(planners))
+    x = np.arange(len(metrics))
+    for k, p in enumerate(planners):
+        vals = [getattr(table.cell(map_, p, c), attr) for c, _ in metrics]
+        if log:
+            tops = [max(v, floor) if math.isfinite(v) else 1.0 for v in vals]
+            heights, bottom = [t - 1.0 for t in tops], 1.0
+        else:
+            heights, bottom = [v if math.isfinite(v) else 0.0 for v in vals], 0.0
+        bars = ax.bar(
+            x + (k - (len(planners) - 1) / 2) * width,
+            heights,
+            width,
+            bottom=bottom,
+            label=display_name(p),
+            color=palette[p],
+        )
+        _mark_missing(ax, bars, vals, bottom)
+
+
+def _mark_missing(ax: Any, bars: Any, vals: Sequence[float], bottom: float) -> None:
+    """Write "n/a" on the bars whose ratio is undefined, which would otherwise look like
+    a ratio of 0 (or 1 on a log scale)."""
+    for bar, v in zip(bars, vals, strict=False):
+        if not math.isfinite(v):
+            ax.annotate(
+                "n/a",
+                (bar.get_x() + bar.get_width() / 2, bottom),
+                ha="center",
+                va="bottom",
+                fontsize=6,
+                rotation=90,
+            )
+
+
+def _fig3_axes(ax: Any, metrics: Sequence[tuple[str, str]], title: str, ylabel: str | None, log: bool) -> None:
+    """A Fig. 3 panel's reference line at 1, scale, metric ticks, title, y label (the first
+    column only: ``ylabel=None`` elsewhere) and grid."""
+    x = np.arange(len(metrics))
+    ax.axhline(1.0, color="0.3", lw=0.8, ls="--")
+    if log:
+        ax.set_yscale("log")
+    ax.set_xticks(x)
+    ax.set_xticklabels([label for _, label in metrics], fontsize=8)
+    ax.set_title(title, fontsize=10)
+    if ylabel is not None:
+        ax.set_ylabel(ylabel)
+    ax.set_axisbelow(True)
+    ax.grid(axis="y", alpha=0.3, which="both" if log else "major")
+
+
 def figure3(
     table: Table,
     path: str | Path,
@@ -273,67 +370,20 @@ def figure3(
     planners = list(planners or table.planners)
     palette = _colors(planners, colors)
     maps = list(table.maps)
-    ratios = [
-        getattr(table.cell(m, p, c), attr)
-        for m in maps
-        for p in planners
-        for c, _ in metrics
-        for attr in ("mean_norm", "var_norm")
-    ]
-    positive = [v for v in ratios if math.isfinite(v) and v > 0]
-    if log is None:
-        log = bool(positive) and max(positive) / min(positive) > 10.0
-    floor = min(positive) / 2 if positive else 1.0
+    scale = _fig3_scale(table, maps, planners, metrics, log)
+    log = scale[0]
     fig, axes = plt.subplots(2, len(maps), figsize=(4.2 * len(maps), 6.4), squeeze=False)
-    letters = "abcdefghijklmnopqrstuvwxyz"
-    width = 0.8 / max(1, len(planners))
-    x = np.arange(len(metrics))
-    for row, (attr, what) in enumerate((("mean_norm", "Mean"), ("var_norm", "Variance"))):
+    for row, (attr, what) in enumerate(FIG3_ROWS):
+        ylabel = f"{what} / {display_name(table.reference)}" + (" (log)" if log else "")
         for col, m in enumerate(maps):
             ax = axes[row][col]
-            for k, p in enumerate(planners):
-                vals = [getattr(table.cell(m, p, c), attr) for c, _ in metrics]
-                if log:
-                    tops = [max(v, floor) if math.isfinite(v) else 1.0 for v in vals]
-                    heights, bottom = [t - 1.0 for t in tops], 1.0
-                else:
-                    heights, bottom = [v if math.isfinite(v) else 0.0 for v in vals], 0.0
-                bars = ax.bar(
-                    x + (k - (len(planners) - 1) / 2) * width,
-                    heights,
-                    width,
-                    bottom=bottom,
-                    label=display_name(p),
-                    color=palette[p],
-                )
-                for bar, v in zip(bars, vals, strict=False):
-                    if not math.isfinite(v):
-                        ax.annotate(
-                            "n/a",
-                            (bar.get_x() + bar.get_width() / 2, bottom),
-                            ha="center",
-                            va="bottom",
-                            fontsize=6,
-                            rotation=90,
-                        )
-            ax.axhline(1.0, color="0.3", lw=0.8, ls="--")
-            if log:
-                ax.set_yscale("log")
-            ax.set_xticks(x)
-            ax.set_xticklabels([label for _, label in metrics], fontsize=8)
-            ax.set_title(f"({letters[row * len(maps) + col]}) {m.capitalize()}, {what}.", fontsize=10)
-            if col == 0:
-                ax.set_ylabel(f"{what} / {display_name(table.reference)}" + (" (log)" if log else ""))
-            ax.set_axisbelow(True)
-            ax.grid(axis="y", alpha=0.3, which="both" if log else "major")
+            _fig3_bars(ax, table, m, attr, planners, metrics, palette, scale)
+            title = f"({panel_label(row * len(maps) + col)}) {m.capitalize()}, {what}."
+            _fig3_axes(ax, metrics, title, ylabel if col == 0 else None, log)
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=len(planners), frameon=False)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    return _save(fig, path, dpi)
 
 
 def figure2(
@@ -349,7 +399,6 @@ def figure2(
     plt = _pyplot()
     maps = list(maps or problems)
     planners = list(planners or dict.fromkeys(p for _, p in illustrations))
-    letters = "abcdefghijklmnopqrstuvwxyz"
     aspect = 1.0
     if maps:
         m0 = problems[maps[0]].map
@@ -370,10 +419,6 @@ def figure2(
                     draw_path(ax, ill["path"], ill.get("controls", np.zeros((0, 3))))
             draw_query(ax, prob)
             status = "" if ill is None or ill.get("solved") else " (not solved)"
-            ax.set_title(f"({letters[i * len(maps) + j]}) {m.capitalize()}, {display_name(p)}.{status}", fontsize=9)
+            ax.set_title(f"({panel_label(i * len(maps) + j)}) {m.capitalize()}, {display_name(p)}.{status}", fontsize=9)
     fig.tight_layout()
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    return _save(fig, path, dpi)

@@ -94,13 +94,47 @@ def solve_peer(
     """Like :func:`run_peer`, and also the solution as our Result has it: ``path`` (N, 5)
     [x, y, theta, v, omega] and ``controls`` (N-1, 3) [v, omega, duration] (empty when
     not solved)."""
-    global _SEEDED, _QUIET_EXIT
     from ompl import base as ob
     from ompl import control as oc
     from ompl import util as ou
 
     if planner not in PEER_PLANNERS:
         raise ValueError(f"planner {planner!r} is not an OMPL peer; known: {list(PEER_PLANNERS)}")
+    _prepare_process(ou, seed)
+    params = dict(params)
+    time_limit = float(params.pop("time_limit", problem.params.get("time_limit", 10.0)))
+    goal_bias = params.pop("goal_bias", None)
+
+    space = _state_space(ob, problem)
+    cspace = _control_space(ob, oc, space, problem.robot)
+    ss = oc.SimpleSetup(cspace)
+    si = ss.getSpaceInformation()
+    counts, valid, propagate = _checkers(si, problem.robot, world, robot)
+    ss.setStateValidityChecker(valid)
+    ss.setStatePropagator(propagate)
+    si.setPropagationStepSize(float(problem.robot.dt))
+    si.setMinMaxControlDuration(1, 1)
+
+    goal = _goal_region(ob, ou, si, problem, seed)
+    start = _start_state(space, problem)
+    ss.addStartState(start)
+    ss.setGoal(goal)
+    pl = getattr(oc, PEER_PLANNERS[planner])(si)
+    if goal_bias is not None and hasattr(pl, "setGoalBias"):
+        pl.setGoalBias(float(goal_bias))
+    if params:
+        raise ValueError(f"unknown parameter(s) for OMPL peer {planner}: {sorted(params)}")
+    ss.setPlanner(pl)
+    ss.setup()
+
+    status = ss.solve(time_limit)
+    return _outcome(ob, ss, si, int(status), counts)
+
+
+def _prepare_process(ou: Any, seed: int) -> None:
+    """Process-wide OMPL setup: its log quieted to errors, and once per process its leak
+    report at exit hidden and its global seed set."""
+    global _SEEDED, _QUIET_EXIT
     ou.setLogLevel(ou.LOG_ERROR)
     if not _QUIET_EXIT:
         import atexit
@@ -110,45 +144,49 @@ def solve_peer(
     if not _SEEDED:  # OMPL takes one global seed per process, before any sampling
         ou.RNG.setSeed(int(seed) or 1)
         _SEEDED = True
-    params = dict(params)
-    time_limit = float(params.pop("time_limit", problem.params.get("time_limit", 10.0)))
-    goal_bias = params.pop("goal_bias", None)
 
+
+def _bounds(ob: Any, lows: tuple[float, float], highs: tuple[float, float]) -> Any:
+    """Two-dimensional OMPL bounds, [lows[i], highs[i]] on axis i."""
+    b = ob.RealVectorBounds(2)
+    for i in range(2):
+        b.setLow(i, lows[i])
+        b.setHigh(i, highs[i])
+    return b
+
+
+def _state_space(ob: Any, problem: Any) -> Any:
+    """SE(2) bounded by the map, times R^2 of (v, omega) bounded by the robot's limits;
+    projected on (x, y) for the planners that need a projection (KPIECE1)."""
     r = problem.robot
     m = problem.map
-    dt = float(r.dt)
-    v_min, v_max, w_max = float(r.v_min), float(r.v_max), float(r.omega_max)
-    a_v, a_w = float(r.a_v), float(r.a_omega)
     ox, oy = float(m.origin[0]), float(m.origin[1])
-
+    w_max = float(r.omega_max)
     se2 = ob.SE2StateSpace()
-    b = ob.RealVectorBounds(2)
-    b.setLow(0, ox)
-    b.setHigh(0, ox + float(m.width))
-    b.setLow(1, oy)
-    b.setHigh(1, oy + float(m.height))
-    se2.setBounds(b)
+    se2.setBounds(_bounds(ob, (ox, oy), (ox + float(m.width), oy + float(m.height))))
     vw = ob.RealVectorStateSpace(2)
-    vb = ob.RealVectorBounds(2)
-    vb.setLow(0, v_min)
-    vb.setHigh(0, v_max)
-    vb.setLow(1, -w_max)
-    vb.setHigh(1, w_max)
-    vw.setBounds(vb)
+    vw.setBounds(_bounds(ob, (float(r.v_min), -w_max), (float(r.v_max), w_max)))
     space = ob.CompoundStateSpace()
     space.addSubspace(se2, 1.0)
     space.addSubspace(vw, 0.1)
     space.registerDefaultProjection(ob.SubspaceProjectionEvaluator(space, 0))  # (x, y), for KPIECE1
-    cspace = oc.RealVectorControlSpace(space, 2)
-    cb = ob.RealVectorBounds(2)
-    cb.setLow(0, -a_v)
-    cb.setHigh(0, a_v)
-    cb.setLow(1, -a_w)
-    cb.setHigh(1, a_w)
-    cspace.setBounds(cb)
-    ss = oc.SimpleSetup(cspace)
-    si = ss.getSpaceInformation()
+    return space
 
+
+def _control_space(ob: Any, oc: Any, space: Any, r: Any) -> Any:
+    """R^2 of accelerations (a_v, a_omega), bounded by the robot's +/-a_v and +/-a_omega."""
+    a_v, a_w = float(r.a_v), float(r.a_omega)
+    cspace = oc.RealVectorControlSpace(space, 2)
+    cspace.setBounds(_bounds(ob, (-a_v, -a_w), (a_v, a_w)))
+    return cspace
+
+
+def _checkers(si: Any, r: Any, world: Any, robot: Any) -> tuple[dict[str, int], Any, Any]:
+    """The validity checker and state propagator, and the counts of checks and invalid
+    arcs they keep (the run's ``collision_checks`` and ``invalid_connections``).
+
+    ``r`` is the problem's robot (limits), ``robot`` the world's (footprint)."""
+    v_min, v_max, w_max = float(r.v_min), float(r.v_max), float(r.omega_max)
     counts = {"checks": 0, "invalid": 0}
     state_valid = world.state_valid
     motion_valid = world.motion_valid
@@ -177,11 +215,15 @@ def solve_peer(
             counts["invalid"] += 1
             result[1][0] = math.nan  # rejected by `valid`: the arc hits an obstacle
 
-    ss.setStateValidityChecker(valid)
-    ss.setStatePropagator(propagate)
-    si.setPropagationStepSize(dt)
-    si.setMinMaxControlDuration(1, 1)
+    return counts, valid, propagate
 
+
+def _goal_region(ob: Any, ou: Any, si: Any, problem: Any, seed: int) -> Any:
+    """The problem's goal as a sampleable region: position within ``goal_radius`` (and
+    heading within the tolerance, when the problem has one), sampled uniformly in the disk
+    with an RNG of the run's seed."""
+    r = problem.robot
+    v_min, v_max, w_max = float(r.v_min), float(r.v_max), float(r.omega_max)
     gx, gy = float(problem.goal[0]), float(problem.goal[1])
     radius = float(problem.goal_radius)
     heading = problem.goal_heading
@@ -216,28 +258,28 @@ def solve_peer(
         def maxSampleCount(self) -> int:
             return 2**31 - 1
 
+    return Goal(si)
+
+
+def _start_state(space: Any, problem: Any) -> Any:
+    """The problem's start pose, at rest (v clipped into [v_min, v_max], omega 0)."""
+    r = problem.robot
     start = space.allocState()
     start[0].setXY(float(problem.start[0]), float(problem.start[1]))
     start[0].setYaw(float(problem.start[2]))
-    start[1][0] = min(v_max, max(v_min, 0.0))
+    start[1][0] = min(float(r.v_max), max(float(r.v_min), 0.0))
     start[1][1] = 0.0
-    goal = Goal(si)
-    ss.addStartState(start)
-    ss.setGoal(goal)
-    pl = getattr(oc, PEER_PLANNERS[planner])(si)
-    if goal_bias is not None and hasattr(pl, "setGoalBias"):
-        pl.setGoalBias(float(goal_bias))
-    if params:
-        raise ValueError(f"unknown parameter(s) for OMPL peer {planner}: {sorted(params)}")
-    ss.setPlanner(pl)
-    ss.setup()
+    return start
 
-    status = ss.solve(time_limit)
-    elapsed = float(ss.getLastPlanComputationTime())
-    code = int(status)
+
+def _outcome(
+    ob: Any, ss: Any, si: Any, code: int, counts: Mapping[str, int]
+) -> tuple[dict[str, Any], np.ndarray, np.ndarray]:
+    """The solved run's database columns, and its path and controls (empty unless an
+    exact solution was found)."""
     exact = bool(ss.haveExactSolutionPath())
     values: dict[str, Any] = {
-        "time": elapsed,
+        "time": float(ss.getLastPlanComputationTime()),
         "solved": exact,
         "approximate_solution": code == Status.APPROXIMATE,
         "status": code,
@@ -252,14 +294,21 @@ def solve_peer(
     controls = np.zeros((0, 3))
     if exact:
         path = ss.getSolutionPath()
-        n = path.getStateCount()
-        durations = path.getControlDurations()
-        rows = []
-        for i in range(n):
-            st = path.getState(i)
-            rows.append((st[0].getX(), st[0].getY(), st[0].getYaw(), st[1][0], st[1][1]))
-        states = np.asarray(rows, float).reshape(-1, 5)
-        controls = np.c_[states[1:, 3], states[1:, 4], np.asarray(durations, float)[: n - 1]]
+        states, controls = _solution_arrays(path)
         values["solution_length"] = float(np.sum(np.abs(controls[:, 0]) * controls[:, 2]))
         values["solution_segments"] = int(path.getControlCount())
     return values, states, controls
+
+
+def _solution_arrays(path: Any) -> tuple[np.ndarray, np.ndarray]:
+    """An OMPL control path as our Result's ``path`` (N, 5) and ``controls`` (N-1, 3):
+    each segment's (v, omega) is the state it ends in, held for the segment's duration."""
+    n = path.getStateCount()
+    durations = path.getControlDurations()
+    rows = []
+    for i in range(n):
+        st = path.getState(i)
+        rows.append((st[0].getX(), st[0].getY(), st[0].getYaw(), st[1][0], st[1][1]))
+    states = np.asarray(rows, float).reshape(-1, 5)
+    controls = np.c_[states[1:, 3], states[1:, 4], np.asarray(durations, float)[: n - 1]]
+    return states, controls

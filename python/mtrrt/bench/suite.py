@@ -216,15 +216,9 @@ def _check_name(where: str, name: Any) -> str:
     return name
 
 
-def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = True) -> Suite:
-    """Parse suite YAML ``text``; ``source`` is the file it came from (for paths)."""
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise SuiteError(f"{source or 'suite'}: invalid YAML: {exc}") from exc
-    if not isinstance(doc, Mapping):
-        raise SuiteError(f"{source or 'suite'}: a suite must be a YAML mapping")
-    known = {
+# The top-level fields a suite may have; any other is a typo, reported rather than ignored.
+SUITE_FIELDS = frozenset(
+    {
         "name",
         "description",
         "seed",
@@ -236,10 +230,12 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
         "planner_params",
         "peers",
     }
-    unknown = sorted(set(doc) - known)
-    if unknown:
-        raise SuiteError(f"unknown suite field(s) {unknown}; known: {sorted(known)}")
+)
 
+
+def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = True) -> Suite:
+    """Parse suite YAML ``text``; ``source`` is the file it came from (for paths)."""
+    doc = _load_document(text, source)
     name = _check_name("name", doc.get("name", source.stem if source else "suite"))
     seed = _check_int("seed", doc.get("seed", 0), 0)
     runs = _check_int("runs", doc.get("runs", 50), 1)
@@ -247,32 +243,75 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
     per_planner = doc.get("planner_params") or {}
     if not isinstance(per_planner, Mapping):
         raise SuiteError("planner_params must map planner labels to parameter mappings")
+    maps = _parse_maps(doc.get("maps"), source, check_maps)
+    planners = _parse_planners(doc.get("planners", list(PAPER_PLANNERS)), common, per_planner, runs)
+    peers = doc.get("peers")
+    if peers is not None:
+        planners += _parse_peers(peers, common, runs)
+    if len({p.label for p in planners}) != len(planners):
+        raise SuiteError(f"planner labels must be unique: {[p.label for p in planners]}")
+    return Suite(
+        name=name,
+        description=str(doc.get("description", "")),
+        source=source,
+        seed=seed,
+        runs=runs,
+        reference=_reference(doc, planners),
+        maps=tuple(maps),
+        planners=tuple(planners),
+        text=text,
+    )
 
-    raw_maps = doc.get("maps")
+
+def _load_document(text: str, source: Path | None) -> Mapping[str, Any]:
+    """The suite's YAML as a mapping with only known fields (else a SuiteError)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise SuiteError(f"{source or 'suite'}: invalid YAML: {exc}") from exc
+    if not isinstance(doc, Mapping):
+        raise SuiteError(f"{source or 'suite'}: a suite must be a YAML mapping")
+    unknown = sorted(set(doc) - SUITE_FIELDS)
+    if unknown:
+        raise SuiteError(f"unknown suite field(s) {unknown}; known: {sorted(SUITE_FIELDS)}")
+    return doc
+
+
+def _parse_maps(raw_maps: Any, source: Path | None, check_maps: bool) -> list[MapSpec]:
+    """The ``maps`` list: one spec per entry, names unique (they key the database)."""
     if not isinstance(raw_maps, list) or not raw_maps:
         raise SuiteError("maps must be a non-empty list of map or problem files")
-    maps: list[MapSpec] = []
-    for i, entry in enumerate(raw_maps):
-        if isinstance(entry, Mapping):
-            key = entry.get("path")
-            mname = entry.get("name")
-        else:
-            key, mname = entry, None
-        if not isinstance(key, str) or not key:
-            raise SuiteError(f"maps[{i}] must be a path or {{path: ..., name: ...}}, got {entry!r}")
-        path = _resolve_map(key, source)
-        if check_maps and not _exists(path):
-            raise SuiteError(f"maps[{i}]: {key!r} not found (resolved to {path})")
-        if mname is None:
-            mname = Path(key).name.split(".")[0]
-        maps.append(MapSpec(_check_name(f"maps[{i}].name", mname), key, path))
+    maps = [_parse_map(i, entry, source, check_maps) for i, entry in enumerate(raw_maps)]
     if len({m.name for m in maps}) != len(maps):
         raise SuiteError(f"map names must be unique: {[m.name for m in maps]}")
+    return maps
 
-    planners: list[PlannerSpec] = []
-    raw_planners = doc.get("planners", list(PAPER_PLANNERS))
+
+def _parse_map(i: int, entry: Any, source: Path | None, check_maps: bool) -> MapSpec:
+    """Map entry ``i``: a path or ``{path, name}``; the name defaults to the file's stem."""
+    if isinstance(entry, Mapping):
+        key = entry.get("path")
+        mname = entry.get("name")
+    else:
+        key, mname = entry, None
+    if not isinstance(key, str) or not key:
+        raise SuiteError(f"maps[{i}] must be a path or {{path: ..., name: ...}}, got {entry!r}")
+    path = _resolve_map(key, source)
+    if check_maps and not _exists(path):
+        raise SuiteError(f"maps[{i}]: {key!r} not found (resolved to {path})")
+    if mname is None:
+        mname = Path(key).name.split(".")[0]
+    return MapSpec(_check_name(f"maps[{i}].name", mname), key, path)
+
+
+def _parse_planners(
+    raw_planners: Any, common: Mapping[str, Any], per_planner: Mapping[str, Any], runs: int
+) -> list[PlannerSpec]:
+    """Our planners: each entry's parameters are the suite's ``params``, overridden by its
+    label's ``planner_params``, overridden by the entry's own ``params``."""
     if not isinstance(raw_planners, list) or not raw_planners:
         raise SuiteError("planners must be a non-empty list")
+    planners: list[PlannerSpec] = []
     for i, entry in enumerate(raw_planners):
         if isinstance(entry, Mapping):
             planner = entry.get("planner")
@@ -285,38 +324,33 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
         label = _check_name(f"planners[{i}].label", label)
         params = {**common, **_check_params(f"planner_params.{label}", per_planner.get(label)), **extra}
         planners.append(PlannerSpec(label, planner, params, peer=False, runs=runs))
+    return planners
 
-    peers = doc.get("peers")
-    if peers is not None:
-        if not isinstance(peers, Mapping):
-            raise SuiteError("peers must be a mapping with planners, runs and params")
-        peer_runs = _check_int("peers.runs", peers.get("runs", runs), 1)
-        peer_params = {**common, **_check_params("peers.params", peers.get("params"))}
-        peer_params.pop("max_iterations", None)  # OMPL planners have no iteration budget
-        from .peers import PEER_PLANNERS
 
-        raw = peers.get("planners", list(PEER_PLANNERS))
-        if not isinstance(raw, list):
-            raise SuiteError("peers.planners must be a list")
-        for i, p in enumerate(raw):
-            if p not in PEER_PLANNERS:
-                raise SuiteError(f"peers.planners[{i}]: {p!r} is not one of {list(PEER_PLANNERS)}")
-            planners.append(PlannerSpec(p, p, dict(peer_params), peer=True, runs=peer_runs))
-    if len({p.label for p in planners}) != len(planners):
-        raise SuiteError(f"planner labels must be unique: {[p.label for p in planners]}")
+def _parse_peers(peers: Any, common: Mapping[str, Any], runs: int) -> list[PlannerSpec]:
+    """The ``peers`` section: OMPL planners, all with the same runs and parameters."""
+    if not isinstance(peers, Mapping):
+        raise SuiteError("peers must be a mapping with planners, runs and params")
+    peer_runs = _check_int("peers.runs", peers.get("runs", runs), 1)
+    peer_params = {**common, **_check_params("peers.params", peers.get("params"))}
+    peer_params.pop("max_iterations", None)  # OMPL planners have no iteration budget
+    from .peers import PEER_PLANNERS
 
+    raw = peers.get("planners", list(PEER_PLANNERS))
+    if not isinstance(raw, list):
+        raise SuiteError("peers.planners must be a list")
+    out: list[PlannerSpec] = []
+    for i, p in enumerate(raw):
+        if p not in PEER_PLANNERS:
+            raise SuiteError(f"peers.planners[{i}]: {p!r} is not one of {list(PEER_PLANNERS)}")
+        out.append(PlannerSpec(p, p, dict(peer_params), peer=True, runs=peer_runs))
+    return out
+
+
+def _reference(doc: Mapping[str, Any], planners: list[PlannerSpec]) -> str:
+    """The planner the statistics are normalized to: the suite's ``reference``, else rrt
+    when benched, else the first planner; it must be one of ours (peers may not run)."""
     reference = doc.get("reference", "rrt" if any(p.label == "rrt" for p in planners) else planners[0].label)
     if reference not in {p.label for p in planners if not p.peer}:
         raise SuiteError(f"reference {reference!r} is not one of the suite's planners")
-
-    return Suite(
-        name=name,
-        description=str(doc.get("description", "")),
-        source=source,
-        seed=seed,
-        runs=runs,
-        reference=reference,
-        maps=tuple(maps),
-        planners=tuple(planners),
-        text=text,
-    )
+    return reference
