@@ -19,22 +19,7 @@ use crate::validity::Validity;
 pub const TURN_TARGETS: [f64; 3] = [0.0, f64::INFINITY, f64::NEG_INFINITY];
 
 /// Longest braking manoeuvre simulated (a model that never comes to rest fails it).
-const MAX_STEPS: usize = 4096;
-
-/// The path length of braking from speed `v` when the speed drops by `dv` a step of
-/// `dt`: Σ max(|v| − k·dv, 0)·dt over k ≥ 1 (each step moves at its new speed).
-#[inline]
-pub fn stopping_distance(v: f64, dv: f64, dt: f64) -> f64 {
-    let v = v.abs();
-    if v == 0.0 {
-        return 0.0;
-    }
-    if dv <= 0.0 {
-        return f64::INFINITY;
-    }
-    let n = (v / dv).ceil() - 1.0; // steps that still move
-    (n * v - dv * n * (n + 1.0) / 2.0).max(0.0) * dt
-}
+const MAX_BRAKING_STEPS: usize = 4096;
 
 /// How a braking manoeuvre is checked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,7 +46,7 @@ pub fn brake<P: Propagator, V: Validity>(
     out.clear();
     let dt = model.dt();
     let mut at = *from;
-    for _ in 0..MAX_STEPS {
+    for _ in 0..MAX_BRAKING_STEPS {
         if at.v == 0.0 && at.omega == 0.0 {
             return true;
         }
@@ -88,7 +73,7 @@ pub fn brake<P: Propagator, V: Validity>(
 /// True when `s` can brake to rest without collision: at once when its clearance
 /// exceeds its stopping distance, else when one of the `TURN_TARGETS` brakings passes
 /// pose by pose (`scratch` holds the states; `checks` counts the checks).
-pub fn can_stop<P: Propagator, V: Validity>(
+pub fn brakes_safely<P: Propagator, V: Validity>(
     model: &P,
     valid: &V,
     s: &State,
@@ -130,7 +115,7 @@ pub fn braking_into<P: Propagator, V: Validity>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Unicycle;
+    use crate::model::{braking_distance, Unicycle};
     use crate::robot::Limits;
 
     struct Open;
@@ -159,7 +144,7 @@ mod tests {
     const TIGHT: Limits = crate::robot::TIGHT_LIMITS;
 
     #[test]
-    fn stopping_distance_matches_the_simulated_brake() {
+    fn braking_distance_matches_the_simulated_brake() {
         let m = Unicycle { limits: TIGHT };
         for v in [0.0, 0.01, 0.025, 0.3, 0.5, -0.4] {
             let s = State::new(0.0, 0.0, 0.0, v, 0.0);
@@ -167,7 +152,7 @@ mod tests {
             assert!(ok);
             let end = out.last().copied().unwrap_or(s);
             assert_eq!((end.v, end.omega), (0.0, 0.0));
-            let bound = stopping_distance(v, 0.025, 0.1);
+            let bound = braking_distance(v, 0.025, 0.1);
             assert!(end.x.abs() <= bound + 1e-12, "v {v}: {} > {bound}", end.x);
             assert!(
                 end.x.abs() >= bound - 1e-12,

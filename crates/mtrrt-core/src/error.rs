@@ -5,9 +5,17 @@ use thiserror::Error;
 /// Everything that can go wrong when setting up or running a plan.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum Error {
-    /// A numeric or textual parameter is out of range, non-finite, or unknown.
+    /// A planner parameter (or the preset) is unknown to the planner, or out of range.
     #[error("{field} {expected}, got {value}")]
-    InvalidParameter {
+    Parameter {
+        planner: String,
+        field: String,
+        value: String,
+        expected: String,
+    },
+    /// A value of the map, robot or goal is out of range or non-finite.
+    #[error("{field} {expected}, got {value}")]
+    InvalidValue {
         field: String,
         value: String,
         expected: String,
@@ -31,7 +39,7 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, expected: &str) -> Error {
-    Error::InvalidParameter {
+    Error::InvalidValue {
         field: field.to_string(),
         value: value.to_string(),
         expected: expected.to_string(),

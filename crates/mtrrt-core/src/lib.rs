@@ -24,9 +24,9 @@ pub mod validity;
 pub mod world;
 
 pub use error::{Error, Result};
-pub use outcome::{Outcome, Stats, Status, TreeDump, TreeKind};
-pub use params::{ParamSpec, ParamValue, Params};
-pub use planners::{names, params_for, planner, solve, Options, PlannerInfo, PLANNERS};
+pub use outcome::{Outcome, StatValue, Stats, Status, TreeDump, TreeKind};
+pub use params::{ParamSpec, ParamValue, Params, Preset};
+pub use planners::{names, params_for, planner, solve, solve_with, Options, PlannerInfo, PLANNERS};
 pub use problem::{GoalRegion, Problem};
 pub use robot::{Footprint, Limits, Robot, State, BUNDLED_LIMITS};
 pub use world::{Raster, Shapes, World};

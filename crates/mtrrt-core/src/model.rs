@@ -6,7 +6,7 @@
 //! (a bicycle at constant steering angle turns at a constant rate too). A model
 //! chooses which (v, omega) are reachable and how they are reached.
 
-use crate::robot::{propagate, Limits, State, Turn};
+use crate::robot::{propagate, Limits, Robot, State, Turn};
 
 /// The (v, omega) reachable in one step: `v` in [v[0], v[1]], `omega` in [omega[0], omega[1]].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,9 +62,39 @@ pub trait Propagator {
     }
 
     /// True when `s` may stand still (v = omega = 0 is in its window).
-    fn can_stop(&self, s: &State) -> bool {
+    fn may_stand_still(&self, s: &State) -> bool {
         let w = self.window(s);
         w.v[0] <= 0.0 && w.v[1] >= 0.0 && w.omega[0] <= 0.0 && w.omega[1] >= 0.0
+    }
+}
+
+/// The path length of braking from speed `v` when the speed drops by `dv` a step of
+/// `dt`: Σ max(|v| − k·dv, 0)·dt over k ≥ 1 (each step moves at its new speed).
+#[inline]
+pub fn braking_distance(v: f64, dv: f64, dt: f64) -> f64 {
+    let v = v.abs();
+    if v == 0.0 {
+        return 0.0;
+    }
+    if dv <= 0.0 {
+        return f64::INFINITY;
+    }
+    let n = (v / dv).ceil() - 1.0; // steps that still move
+    (n * v - dv * n * (n + 1.0) / 2.0).max(0.0) * dt
+}
+
+/// The robot model a problem's robot moves by: the one place a model is chosen (the
+/// planners and the smoother run monomorphised for each).
+#[derive(Debug, Clone, Copy)]
+pub enum Model {
+    Unicycle(Unicycle),
+}
+
+impl Model {
+    pub fn of(robot: &Robot) -> Model {
+        Model::Unicycle(Unicycle {
+            limits: robot.limits,
+        })
     }
 }
 
@@ -138,7 +168,7 @@ impl Propagator for Unicycle {
         if l.v_min > 0.0 || l.v_max < 0.0 {
             return f64::INFINITY; // never at rest
         }
-        crate::braking::stopping_distance(s.v, l.a_v * l.dt, l.dt)
+        braking_distance(s.v, l.a_v * l.dt, l.dt)
     }
 }
 

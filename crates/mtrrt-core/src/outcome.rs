@@ -90,36 +90,83 @@ impl TreeDump {
     }
 }
 
-/// The paper's metrics and the counts behind them.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Stats {
+/// One scalar statistic, as the bindings hand it on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StatValue {
+    Count(u64),
+    Real(f64),
+    /// A measure with no value in this run (no solution, no time to one).
+    Missing,
+}
+
+impl From<u64> for StatValue {
+    fn from(n: u64) -> Self {
+        StatValue::Count(n)
+    }
+}
+
+impl From<f64> for StatValue {
+    fn from(x: f64) -> Self {
+        StatValue::Real(x)
+    }
+}
+
+impl From<Option<f64>> for StatValue {
+    fn from(x: Option<f64>) -> Self {
+        x.map_or(StatValue::Missing, StatValue::Real)
+    }
+}
+
+/// Declares `Stats` and `Stats::FIELDS` from one list, so the names the bindings and
+/// Python see are the struct's own.
+macro_rules! stats {
+    ($($(#[doc = $doc:literal])* $name:ident: $ty:ty,)*) => {
+        /// The paper's metrics and the counts behind them.
+        #[derive(Debug, Clone, Default, PartialEq)]
+        pub struct Stats {
+            $($(#[doc = $doc])* pub $name: $ty,)*
+            /// (time, cost) each time an anytime planner's best solution improved.
+            pub cost_history: Vec<[f64; 2]>,
+            /// Planner-specific counts, in a stable order.
+            pub extras: Vec<(&'static str, f64)>,
+        }
+
+        impl Stats {
+            /// The scalar fields' names, in declaration order.
+            pub const FIELDS: &'static [&'static str] = &[$(stringify!($name)),*];
+
+            /// The scalar fields with their values, in declaration order.
+            pub fn scalars(&self) -> Vec<(&'static str, StatValue)> {
+                vec![$((stringify!($name), StatValue::from(self.$name))),*]
+            }
+        }
+    };
+}
+
+stats! {
     /// Wall time of the whole run, set-up included.
-    pub elapsed_s: f64,
+    elapsed_s: f64,
     /// Wall time until the first solution; None when unsolved.
-    pub solution_time_s: Option<f64>,
+    solution_time_s: Option<f64>,
     /// Arc length Σ|v|·dt of the returned path; None when unsolved (an approximate
     /// path's length is in `approximate_length`).
-    pub trajectory_length: Option<f64>,
+    trajectory_length: Option<f64>,
     /// Length of the approximate path returned by an unsolved run.
-    pub approximate_length: Option<f64>,
+    approximate_length: Option<f64>,
     /// How far the returned path's end is from the goal disk (0 when solved).
-    pub goal_distance: f64,
-    /// (time, cost) each time an anytime planner's best solution improved.
-    pub cost_history: Vec<[f64; 2]>,
+    goal_distance: f64,
     /// Connections whose collision check failed (every tree).
-    pub invalid_connections: u64,
+    invalid_connections: u64,
     /// Invalid connections of the rooted tree alone (the paper's measure).
-    pub rooted_invalid: u64,
+    rooted_invalid: u64,
     /// Extend calls of the rooted tree (Monte-Carlo propagations for SST and KPIECE1).
-    pub extend_calls: u64,
+    extend_calls: u64,
     /// Samples drawn, uniform and heuristic.
-    pub iterations: u64,
+    iterations: u64,
     /// Nodes created over all trees.
-    pub nodes: u64,
+    nodes: u64,
     /// Motion and pose checks asked of the validity checker.
-    pub collision_checks: u64,
-    /// Planner-specific counts, in a stable order.
-    pub extras: Vec<(&'static str, f64)>,
+    collision_checks: u64,
 }
 
 /// Why a planner stopped.

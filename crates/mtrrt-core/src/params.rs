@@ -1,7 +1,9 @@
-//! Planner parameters: each is declared once (name, doc, default, range) beside the
-//! code that reads it; a planner's `Params` holds exactly the ones it reads.
+//! Planner parameters as a table: each is declared once (name, doc, default, the paper's
+//! value, range) beside the code that reads it, in a group or as a planner's own. A
+//! planner's `Params` holds exactly the ones it declares, starting from a preset; typed
+//! readers (`Group`) turn the table into plain structs once, before the search.
 
-use crate::error::{invalid, Error, Result};
+use crate::error::{Error, Result};
 
 /// A parameter value as it arrives from Python, the CLI or a problem file.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,12 +35,56 @@ pub enum Range {
     Choice(&'static [&'static str]),
 }
 
-/// A default, in a form a `const` table can hold.
+/// A value in a form a `const` table can hold.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum DefaultValue {
+pub enum Fixed {
     Real(f64),
     Whole(u64),
     Text(&'static str),
+}
+
+impl Fixed {
+    pub fn value(self) -> ParamValue {
+        match self {
+            Fixed::Real(x) => ParamValue::Number(x),
+            Fixed::Whole(n) => ParamValue::Whole(n),
+            Fixed::Text(t) => ParamValue::Text(t.to_string()),
+        }
+    }
+}
+
+/// A named set of starting values for every parameter of a planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// The library's defaults.
+    Default,
+    /// The literal reading of the planner's reference (for RRT, B2U-RRT and MT-RRT, the
+    /// MT-RRT paper; for SST and KPIECE1, their own papers as OMPL implements them).
+    Paper,
+}
+
+impl Preset {
+    pub const ALL: [Preset; 2] = [Preset::Default, Preset::Paper];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Default => "default",
+            Preset::Paper => "paper",
+        }
+    }
+
+    /// The preset called `name`, or an error naming the field, the value and `planner`.
+    pub fn parse(name: &str, planner: &str) -> Result<Preset> {
+        Preset::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| Error::Parameter {
+                planner: planner.to_string(),
+                field: "preset".to_string(),
+                value: format!("{name:?}"),
+                expected: "must be default or paper".to_string(),
+            })
+    }
 }
 
 /// One parameter's declaration.
@@ -46,7 +92,9 @@ pub enum DefaultValue {
 pub struct ParamSpec {
     pub name: &'static str,
     pub doc: &'static str,
-    pub default: DefaultValue,
+    pub default: Fixed,
+    /// Its value in the `paper` preset.
+    pub paper: Fixed,
     pub range: Range,
 }
 
@@ -60,30 +108,27 @@ impl ParamSpec {
         lo: f64,
         hi: f64,
     ) -> Self {
-        ParamSpec {
-            name,
-            doc,
-            default: DefaultValue::Real(default),
-            range: Range::Real {
-                lo,
-                hi,
-                open_low: false,
-            },
-        }
+        let range = Range::Real {
+            lo,
+            hi,
+            open_low: false,
+        };
+        ParamSpec::new(name, doc, Fixed::Real(default), range)
     }
 
-    /// A number > lo (and ≤ a large bound).
-    pub const fn positive(name: &'static str, doc: &'static str, default: f64) -> Self {
-        ParamSpec {
-            name,
-            doc,
-            default: DefaultValue::Real(default),
-            range: Range::Real {
-                lo: 0.0,
-                hi: BIG,
-                open_low: true,
-            },
-        }
+    /// A number > 0 (and at most `hi`).
+    pub const fn positive(name: &'static str, doc: &'static str, default: f64, hi: f64) -> Self {
+        let range = Range::Real {
+            lo: 0.0,
+            hi,
+            open_low: true,
+        };
+        ParamSpec::new(name, doc, Fixed::Real(default), range)
+    }
+
+    /// A length in map units, 0 meaning "derived from the robot" (the doc says how).
+    pub const fn length(name: &'static str, doc: &'static str) -> Self {
+        ParamSpec::real(name, doc, 0.0, 0.0, BIG)
     }
 
     pub const fn whole(
@@ -93,12 +138,7 @@ impl ParamSpec {
         lo: u64,
         hi: u64,
     ) -> Self {
-        ParamSpec {
-            name,
-            doc,
-            default: DefaultValue::Whole(default),
-            range: Range::Whole { lo, hi },
-        }
+        ParamSpec::new(name, doc, Fixed::Whole(default), Range::Whole { lo, hi })
     }
 
     pub const fn choice(
@@ -107,20 +147,34 @@ impl ParamSpec {
         default: &'static str,
         words: &'static [&'static str],
     ) -> Self {
+        ParamSpec::new(name, doc, Fixed::Text(default), Range::Choice(words))
+    }
+
+    /// An on/off switch.
+    pub const fn switch(name: &'static str, doc: &'static str, on: bool) -> Self {
+        ParamSpec::choice(name, doc, if on { "on" } else { "off" }, SWITCH)
+    }
+
+    const fn new(name: &'static str, doc: &'static str, default: Fixed, range: Range) -> Self {
         ParamSpec {
             name,
             doc,
-            default: DefaultValue::Text(default),
-            range: Range::Choice(words),
+            default,
+            paper: default,
+            range,
         }
     }
 
-    /// The default as a value.
-    pub fn default_value(&self) -> ParamValue {
-        match self.default {
-            DefaultValue::Real(x) => ParamValue::Number(x),
-            DefaultValue::Whole(n) => ParamValue::Whole(n),
-            DefaultValue::Text(t) => ParamValue::Text(t.to_string()),
+    /// The same declaration with another value in the `paper` preset.
+    pub const fn paper(self, paper: Fixed) -> Self {
+        ParamSpec { paper, ..self }
+    }
+
+    /// Its value in `preset`.
+    pub fn preset_value(&self, preset: Preset) -> ParamValue {
+        match preset {
+            Preset::Default => self.default.value(),
+            Preset::Paper => self.paper.value(),
         }
     }
 
@@ -136,9 +190,9 @@ impl ParamSpec {
         }
     }
 
-    /// Checks `v` against the range; returns it in its canonical form.
-    pub fn check(&self, v: &ParamValue) -> Result<ParamValue> {
-        let bad = || invalid(self.name, v, &format!("must be {}", self.range_text()));
+    /// Checks `v` against the range; returns it in its canonical form, or what it must be.
+    pub fn check(&self, v: &ParamValue) -> std::result::Result<ParamValue, String> {
+        let bad = || format!("must be {}", self.range_text());
         let number = match v {
             ParamValue::Number(x) if x.is_finite() => Some(*x),
             ParamValue::Whole(n) => Some(*n as f64),
@@ -170,23 +224,64 @@ impl ParamSpec {
     }
 }
 
+/// Parameters that several planners read together, under one name.
+#[derive(Debug)]
+pub struct GroupSpec {
+    pub name: &'static str,
+    pub specs: &'static [ParamSpec],
+}
+
+/// A planner's own default and paper value of a parameter of one of its groups.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Override {
+    pub name: &'static str,
+    pub default: Fixed,
+    pub paper: Fixed,
+}
+
+/// A group's parameters as a typed struct, read once from a table.
+pub trait Group: Sized {
+    /// The `GroupSpec::name` it reads.
+    const NAME: &'static str;
+    /// Reads it from a table that declares the group.
+    fn read(p: &Params) -> Self;
+    /// What a planner that does not declare the group runs with.
+    fn absent() -> Self;
+}
+
 /// The parameters one planner reads, with their values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     planner: &'static str,
+    groups: Vec<&'static str>,
     values: Vec<(&'static ParamSpec, ParamValue)>,
 }
 
 impl Params {
-    /// Defaults of every declared parameter (`specs` in order, names unique).
-    pub fn defaults(
+    /// Every parameter of `groups` and `own` at its `preset` value (names unique), then
+    /// the planner's `overrides` of its groups' values.
+    pub fn preset(
         planner: &'static str,
-        specs: impl IntoIterator<Item = &'static ParamSpec>,
+        groups: &[&'static GroupSpec],
+        own: &'static [ParamSpec],
+        overrides: &[Override],
+        preset: Preset,
     ) -> Self {
-        Params {
+        let specs = groups.iter().flat_map(|g| g.specs.iter()).chain(own);
+        let mut p = Params {
             planner,
-            values: specs.into_iter().map(|s| (s, s.default_value())).collect(),
+            groups: groups.iter().map(|g| g.name).collect(),
+            values: specs.map(|s| (s, s.preset_value(preset))).collect(),
+        };
+        for o in overrides {
+            let slot = p.values.iter_mut().find(|(s, _)| s.name == o.name);
+            let value = match preset {
+                Preset::Default => o.default,
+                Preset::Paper => o.paper,
+            };
+            slot.expect("an override names a declared parameter").1 = value.value();
         }
+        p
     }
 
     pub fn planner(&self) -> &'static str {
@@ -196,19 +291,21 @@ impl Params {
     /// Sets one parameter by name, checking that this planner reads it and its range.
     pub fn set(&mut self, name: &str, value: &ParamValue) -> Result<()> {
         let planner = self.planner;
+        let known = self.names().join(", ");
+        let error = |expected: String| Error::Parameter {
+            planner: planner.to_string(),
+            field: name.to_string(),
+            value: value.to_string(),
+            expected,
+        };
         match self.values.iter_mut().find(|(s, _)| s.name == name) {
             Some((spec, slot)) => {
-                *slot = spec.check(value)?;
+                *slot = spec.check(value).map_err(error)?;
                 Ok(())
             }
-            None => Err(Error::InvalidParameter {
-                field: name.to_string(),
-                value: value.to_string(),
-                expected: format!(
-                    "is not a parameter of planner {planner} (it reads: {})",
-                    self.names().join(", ")
-                ),
-            }),
+            None => Err(error(format!(
+                "is not a parameter of planner {planner} (it reads: {known})"
+            ))),
         }
     }
 
@@ -220,16 +317,46 @@ impl Params {
         self.values.iter().map(|(s, _)| *s)
     }
 
+    /// Every parameter's current value, by name, in declaration order.
+    pub fn values(&self) -> Vec<(&'static str, ParamValue)> {
+        self.values
+            .iter()
+            .map(|(s, v)| (s.name, v.clone()))
+            .collect()
+    }
+
+    /// The value of the parameter called `name`, if the planner reads one.
+    pub fn value(&self, name: &str) -> Option<&ParamValue> {
+        self.values
+            .iter()
+            .find(|(s, _)| s.name == name)
+            .map(|(_, v)| v)
+    }
+
+    /// True when the planner declares the group called `name`.
+    pub fn declares(&self, name: &str) -> bool {
+        self.groups.contains(&name)
+    }
+
+    /// Group `G` as typed values, or `G::absent()` when the planner does not declare it.
+    pub fn group<G: Group>(&self) -> G {
+        if self.declares(G::NAME) {
+            G::read(self)
+        } else {
+            G::absent()
+        }
+    }
+
     fn get(&self, name: &str) -> &ParamValue {
         match self.values.iter().find(|(s, _)| s.name == name) {
             Some((_, v)) => v,
-            // A planner reading a parameter it did not declare is a bug in the planner,
-            // caught by the registry's tests, never by user input.
+            // A reader reading a parameter nobody declared is a bug in the planner, caught
+            // by the registry's tests, never by user input.
             None => panic!("planner {} reads undeclared parameter {name}", self.planner),
         }
     }
 
-    pub fn real(&self, name: &str) -> f64 {
+    pub(crate) fn real(&self, name: &str) -> f64 {
         match self.get(name) {
             ParamValue::Number(x) => *x,
             ParamValue::Whole(n) => *n as f64,
@@ -237,35 +364,27 @@ impl Params {
         }
     }
 
-    pub fn whole(&self, name: &str) -> u64 {
+    pub(crate) fn whole(&self, name: &str) -> u64 {
         match self.get(name) {
             ParamValue::Whole(n) => *n,
             other => panic!("parameter {name} is not whole: {other}"),
         }
     }
 
-    pub fn count(&self, name: &str) -> usize {
+    pub(crate) fn count(&self, name: &str) -> usize {
         usize::try_from(self.whole(name)).unwrap_or(usize::MAX)
     }
 
-    pub fn text(&self, name: &str) -> &str {
+    pub(crate) fn text(&self, name: &str) -> &str {
         match self.get(name) {
             ParamValue::Text(t) => t,
             other => panic!("parameter {name} is not text: {other}"),
         }
     }
 
-    /// True when a choice parameter is set to "on".
-    pub fn on(&self, name: &str) -> bool {
+    /// True when a switch is "on".
+    pub(crate) fn on(&self, name: &str) -> bool {
         self.text(name) == "on"
-    }
-
-    /// Every parameter's current value, by name, in declaration order.
-    pub fn values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.values
-            .iter()
-            .map(|(s, v)| (s.name, v.clone()))
-            .collect()
     }
 }
 
@@ -277,14 +396,27 @@ mod tests {
     use super::*;
 
     static SPECS: [ParamSpec; 3] = [
-        ParamSpec::whole("n_v", "grid", 5, 1, 1000),
+        ParamSpec::whole("n_v", "grid", 5, 1, 1000).paper(Fixed::Whole(3)),
         ParamSpec::real("goal_bias", "bias", 0.0, 0.0, 1.0),
-        ParamSpec::choice("mode", "mode", "on", SWITCH),
+        ParamSpec::switch("mode", "mode", true),
     ];
+    static GROUP: GroupSpec = GroupSpec {
+        name: "test",
+        specs: &SPECS,
+    };
+
+    fn params(preset: Preset) -> Params {
+        let half = Override {
+            name: "goal_bias",
+            default: Fixed::Real(0.5),
+            paper: Fixed::Real(0.25),
+        };
+        Params::preset("rrt", &[&GROUP], &[], &[half], preset)
+    }
 
     #[test]
     fn errors_name_field_value_and_planner() {
-        let mut p = Params::defaults("rrt", SPECS.iter());
+        let mut p = params(Preset::Default);
         let e = p
             .set("n_v", &ParamValue::Number(2.5))
             .unwrap_err()
@@ -313,14 +445,27 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("mode") && e.contains("maybe"), "{e}");
+        let e = Preset::parse("fast", "rrt").unwrap_err();
+        assert!(matches!(&e, Error::Parameter { planner, .. } if planner == "rrt"));
+        let e = e.to_string();
+        assert!(e.contains("preset") && e.contains("fast"), "{e}");
+    }
+
+    #[test]
+    fn presets_and_overrides_set_the_starting_values() {
+        let d = params(Preset::Default);
+        assert_eq!((d.whole("n_v"), d.real("goal_bias")), (5, 0.5));
+        let p = params(Preset::Paper);
+        assert_eq!((p.whole("n_v"), p.real("goal_bias")), (3, 0.25));
+        assert!(d.declares("test") && !d.declares("other"));
     }
 
     #[test]
     fn values_round_trip_and_whole_numbers_normalise() {
-        let mut p = Params::defaults("rrt", SPECS.iter());
+        let mut p = params(Preset::Default);
         p.set("n_v", &ParamValue::Number(7.0)).unwrap();
         assert_eq!(p.whole("n_v"), 7);
-        let mut q = Params::defaults("rrt", SPECS.iter());
+        let mut q = params(Preset::Default);
         for (k, v) in p.values() {
             q.set(k, &v).unwrap();
         }

@@ -1,6 +1,6 @@
 //! A planning problem: world, robot, start state and goal region.
 
-use crate::error::{check_positive, Error, Result};
+use crate::error::{check_positive, check_range, invalid, Error, Result};
 use crate::robot::{wrap_angle, Robot, State};
 use crate::world::World;
 
@@ -72,94 +72,160 @@ fn state_error(field: &str, value: String, reason: &str) -> Error {
     }
 }
 
-impl<'a> Problem<'a> {
-    /// Checks that start and goal are finite, inside the map and free of obstacles.
-    /// The start's (v, omega) must lie within the robot's limits.
-    pub fn new(world: &'a World, robot: &'a Robot, start: State, goal: GoalRegion) -> Result<Self> {
-        let s = start;
-        let sv = format!("[{}, {}, {}, {}, {}]", s.x, s.y, s.theta, s.v, s.omega);
-        if ![s.x, s.y, s.theta, s.v, s.omega]
-            .iter()
-            .all(|v| v.is_finite())
-        {
-            return Err(state_error("start", sv, "must be finite"));
-        }
-        if !world.contains(s.x, s.y) {
-            return Err(state_error(
-                "start",
-                sv,
-                &format!("lies outside the map bounds {:?}", world.bounds()),
-            ));
-        }
-        if !robot.within_limits(s.v, s.omega) {
-            return Err(state_error(
-                "start",
-                sv,
-                "has (v, omega) outside the robot's limits",
-            ));
-        }
-        if !world.pose_free(robot, &s) {
-            return Err(state_error(
-                "start",
-                sv,
-                "puts the robot's footprint in collision",
-            ));
-        }
-        let g = goal.centre;
-        let gv = format!("[{}, {}]", g[0], g[1]);
+impl GoalRegion {
+    /// A goal region from the fields of a problem file, each checked (`check`). A heading
+    /// needs its tolerance, and a tolerance its heading.
+    pub fn new(
+        centre: [f64; 2],
+        radius: f64,
+        heading: Option<f64>,
+        heading_tolerance: Option<f64>,
+        speed: Option<f64>,
+        turn_rate: Option<f64>,
+    ) -> Result<GoalRegion> {
+        let heading = match (heading, heading_tolerance) {
+            (Some(h), Some(t)) => Some((h, t)),
+            (None, None) => None,
+            (Some(h), None) => {
+                return Err(invalid(
+                    "goal_heading_tolerance",
+                    "None",
+                    &format!("must be given with goal_heading ({h})"),
+                ))
+            }
+            (None, Some(t)) => {
+                return Err(invalid(
+                    "goal_heading",
+                    "None",
+                    &format!("must be given with goal_heading_tolerance ({t})"),
+                ))
+            }
+        };
+        let goal = GoalRegion {
+            centre,
+            radius,
+            heading,
+            speed,
+            turn_rate,
+        };
+        goal.check()?;
+        Ok(goal)
+    }
+
+    /// Checks the fields on their own: a finite centre, a radius > 0, a finite heading with
+    /// a tolerance in [0, pi], speed and turn-rate tolerances >= 0.
+    pub fn check(&self) -> Result<()> {
+        let g = self.centre;
         if !g[0].is_finite() || !g[1].is_finite() {
-            return Err(state_error("goal", gv, "must be finite"));
-        }
-        if !world.contains(g[0], g[1]) {
             return Err(state_error(
                 "goal",
-                gv,
-                &format!("lies outside the map bounds {:?}", world.bounds()),
+                format!("[{}, {}]", g[0], g[1]),
+                "must be finite",
             ));
         }
-        check_positive("goal_radius", goal.radius)?;
-        if let Some((h, tol)) = goal.heading {
+        check_positive("goal_radius", self.radius)?;
+        if let Some((h, tol)) = self.heading {
             if !h.is_finite() {
-                return Err(crate::error::invalid("goal_heading", h, "must be finite"));
+                return Err(invalid("goal_heading", h, "must be finite"));
             }
-            crate::error::check_range("goal_heading_tolerance", tol, 0.0, std::f64::consts::PI)?;
+            check_range("goal_heading_tolerance", tol, 0.0, std::f64::consts::PI)?;
         }
-        let l = &robot.limits;
-        if let Some(tol) = goal.speed {
-            crate::error::check_range("goal_speed_tolerance", tol, 0.0, 1e12)?;
-            let slowest = if l.v_min > 0.0 {
-                l.v_min
-            } else if l.v_max < 0.0 {
-                -l.v_max
-            } else {
-                0.0
-            };
-            if slowest > tol {
-                return Err(crate::error::invalid(
-                    "goal_speed_tolerance",
-                    tol,
-                    &format!("cannot be met: the robot never goes slower than |v| = {slowest}"),
-                ));
-            }
+        if let Some(tol) = self.speed {
+            check_range("goal_speed_tolerance", tol, 0.0, 1e12)?;
         }
-        if let Some(tol) = goal.turn_rate {
-            crate::error::check_range("goal_turn_rate_tolerance", tol, 0.0, 1e12)?;
+        if let Some(tol) = self.turn_rate {
+            check_range("goal_turn_rate_tolerance", tol, 0.0, 1e12)?;
         }
-        // The goal is reachable only if the footprint fits there at some heading.
-        let headings = goal.heading.map_or(16, |_| 1);
-        let fits = (0..headings).any(|k| {
-            let th = goal
-                .heading
-                .map_or(k as f64 * std::f64::consts::TAU / 16.0, |(h, _)| h);
-            world.pose_free(robot, &State::new(g[0], g[1], th, 0.0, 0.0))
-        });
-        if !fits {
-            return Err(state_error(
-                "goal",
-                gv,
-                "puts the robot's footprint in collision",
+        Ok(())
+    }
+}
+
+/// The start: finite, inside the map, within the robot's limits and free.
+fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
+    let sv = format!("[{}, {}, {}, {}, {}]", s.x, s.y, s.theta, s.v, s.omega);
+    if ![s.x, s.y, s.theta, s.v, s.omega]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Err(state_error("start", sv, "must be finite"));
+    }
+    if !world.contains(s.x, s.y) {
+        return Err(state_error(
+            "start",
+            sv,
+            &format!("lies outside the map bounds {:?}", world.bounds()),
+        ));
+    }
+    if !robot.within_limits(s.v, s.omega) {
+        return Err(state_error(
+            "start",
+            sv,
+            "has (v, omega) outside the robot's limits",
+        ));
+    }
+    if !world.pose_free(robot, s) {
+        return Err(state_error(
+            "start",
+            sv,
+            "puts the robot's footprint in collision",
+        ));
+    }
+    Ok(())
+}
+
+/// The goal against the map and the robot: inside the map, a speed tolerance the robot can
+/// meet, and a heading at which the footprint fits on the centre.
+fn check_goal(world: &World, robot: &Robot, goal: &GoalRegion) -> Result<()> {
+    goal.check()?;
+    let g = goal.centre;
+    let gv = format!("[{}, {}]", g[0], g[1]);
+    if !world.contains(g[0], g[1]) {
+        return Err(state_error(
+            "goal",
+            gv,
+            &format!("lies outside the map bounds {:?}", world.bounds()),
+        ));
+    }
+    let l = &robot.limits;
+    if let Some(tol) = goal.speed {
+        let slowest = if l.v_min > 0.0 {
+            l.v_min
+        } else if l.v_max < 0.0 {
+            -l.v_max
+        } else {
+            0.0
+        };
+        if slowest > tol {
+            return Err(invalid(
+                "goal_speed_tolerance",
+                tol,
+                &format!("cannot be met: the robot never goes slower than |v| = {slowest}"),
             ));
         }
+    }
+    let headings = goal.heading.map_or(16, |_| 1);
+    let fits = (0..headings).any(|k| {
+        let th = goal
+            .heading
+            .map_or(k as f64 * std::f64::consts::TAU / 16.0, |(h, _)| h);
+        world.pose_free(robot, &State::new(g[0], g[1], th, 0.0, 0.0))
+    });
+    if !fits {
+        return Err(state_error(
+            "goal",
+            gv,
+            "puts the robot's footprint in collision",
+        ));
+    }
+    Ok(())
+}
+
+impl<'a> Problem<'a> {
+    /// Checks that start and goal are finite, inside the map and free of obstacles, that
+    /// the start's (v, omega) lie within the robot's limits and that the goal can be met.
+    pub fn new(world: &'a World, robot: &'a Robot, start: State, goal: GoalRegion) -> Result<Self> {
+        check_start(world, robot, &start)?;
+        check_goal(world, robot, &goal)?;
         Ok(Problem {
             world,
             robot,

@@ -302,23 +302,6 @@ impl Robot {
         let l = &self.limits;
         v >= l.v_min && v <= l.v_max && omega.abs() <= l.omega_max
     }
-
-    /// The reachable (v, omega) window after one time step from (v, omega): the
-    /// acceleration bounds clipped to the velocity limits.
-    pub fn control_window(&self, v: f64, omega: f64) -> ([f64; 2], [f64; 2]) {
-        let l = &self.limits;
-        let dv = l.a_v * l.dt;
-        let dw = l.a_omega * l.dt;
-        let v_lo = (v - dv).max(l.v_min);
-        let v_hi = (v + dv).min(l.v_max);
-        let w_lo = (omega - dw).max(-l.omega_max);
-        let w_hi = (omega + dw).min(l.omega_max);
-        // A state outside the limits still gets a non-empty window, nearest the limits.
-        (
-            [v_lo.min(v_hi), v_hi.max(v_lo)],
-            [w_lo.min(w_hi), w_hi.max(w_lo)],
-        )
-    }
 }
 
 #[cfg(test)]
@@ -393,15 +376,6 @@ mod tests {
         assert_eq!(wrap_angle(-PI), PI);
         assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
         assert!((wrap_angle(0.5 - 4.0 * PI) - 0.5).abs() < 1e-12);
-    }
-
-    #[test]
-    fn window_clips_to_limits() {
-        let lim = BUNDLED_LIMITS;
-        let r = Robot::new(Footprint::Disk { radius: 4.0 }, lim).unwrap();
-        let (v, w) = r.control_window(5.0, 1.0);
-        assert_eq!(v, [0.0, 15.0]);
-        assert_eq!(w, [-0.5, 1.5]);
     }
 
     #[test]

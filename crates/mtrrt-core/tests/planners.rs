@@ -2,8 +2,8 @@
 
 use mtrrt_core::robot::propagate;
 use mtrrt_core::{
-    params_for, solve, Footprint, GoalRegion, Options, Outcome, ParamValue, Problem, Robot, Shapes,
-    State, World, BUNDLED_LIMITS, PLANNERS,
+    params_for, solve, Footprint, GoalRegion, Options, Outcome, ParamValue, Preset, Problem, Robot,
+    Shapes, State, World, BUNDLED_LIMITS, PLANNERS,
 };
 
 fn world() -> World {
@@ -44,7 +44,7 @@ fn solved_runs(
 ) -> Vec<Outcome> {
     let mut all = pairs.to_vec();
     all.push(("time_limit", ParamValue::Number(600.0)));
-    let params = params_for(planner, all).unwrap();
+    let params = params_for(planner, Preset::Default, all).unwrap();
     (0..seeds)
         .map(|seed| {
             let out = solve(p, &params, Options::seed(seed), &mut || false).unwrap();
@@ -66,6 +66,28 @@ fn sums<T: Copy + Default + std::ops::Add<Output = T>>(
         })
 }
 
+/// `planner`'s default of `name`, as text.
+fn default_of(planner: &str, name: &str) -> String {
+    match params_for(planner, Preset::Default, [])
+        .unwrap()
+        .value(name)
+    {
+        Some(ParamValue::Text(t)) => t.clone(),
+        other => panic!("{planner} {name}: {other:?}"),
+    }
+}
+
+/// `planner`'s default of `name`, as a number.
+fn default_number(planner: &str, name: &str) -> f64 {
+    match params_for(planner, Preset::Default, [])
+        .unwrap()
+        .value(name)
+    {
+        Some(ParamValue::Number(x)) => *x,
+        other => panic!("{planner} {name}: {other:?}"),
+    }
+}
+
 /// A stats extra by name.
 fn extra(out: &Outcome, name: &str) -> f64 {
     out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
@@ -79,7 +101,7 @@ fn each_planner_solves_and_its_path_is_consistent() {
     let p = Problem::new(&w, &r, START, goal).unwrap();
     for info in PLANNERS {
         let name = info.name;
-        let params = params_for(name, []).unwrap();
+        let params = params_for(name, Preset::Default, []).unwrap();
         let out = solve(&p, &params, Options::seed(3), &mut || false).unwrap();
         assert!(out.solved(), "{name}: {:?}", out.status);
         assert_eq!(out.path.len(), out.controls.len() + 1);
@@ -113,7 +135,12 @@ fn budgets_and_cancel_stop_the_search() {
     let p = Problem::new(&w, &r, START, goal).unwrap();
     for info in PLANNERS {
         let name = info.name;
-        let params = params_for(name, [("max_iterations", ParamValue::Whole(3))]).unwrap();
+        let params = params_for(
+            name,
+            Preset::Default,
+            [("max_iterations", ParamValue::Whole(3))],
+        )
+        .unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert!(!out.solved());
         assert!(out.stats.iterations <= 3);
@@ -124,10 +151,15 @@ fn budgets_and_cancel_stop_the_search() {
         let d = ((end.x - 180.0).hypot(end.y - 20.0) - 10.0).max(0.0);
         assert!((out.stats.goal_distance - d).abs() < 1e-9, "{name}");
         assert!(out.stats.trajectory_length.is_none() && out.stats.solution_time_s.is_none());
-        let params = params_for(name, []).unwrap();
+        let params = params_for(name, Preset::Default, []).unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || true).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::Cancelled, "{name}");
-        let params = params_for(name, [("max_nodes", ParamValue::Whole(12))]).unwrap();
+        let params = params_for(
+            name,
+            Preset::Default,
+            [("max_nodes", ParamValue::Whole(12))],
+        )
+        .unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::NodeLimit, "{name}");
         assert!(out.stats.nodes <= 12, "{name}: {}", out.stats.nodes);
@@ -159,14 +191,20 @@ fn bad_problems_are_rejected_with_the_field_named() {
     };
     let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
     assert!(e.contains("goal_radius") && e.contains("-1"), "{e}");
-    let e = params_for("prm", []).unwrap_err().to_string();
+    let e = params_for("prm", Preset::Default, [])
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("prm") && e.contains("mt-rrt") && e.contains("sst"),
         "{e}"
     );
-    let e = params_for("rrt", [("gmm_nodes", ParamValue::Whole(5))])
-        .unwrap_err()
-        .to_string();
+    let e = params_for(
+        "rrt",
+        Preset::Default,
+        [("gmm_nodes", ParamValue::Whole(5))],
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("gmm_nodes") && e.contains("rrt"), "{e}");
 }
 
@@ -188,7 +226,7 @@ fn registry_is_consistent() {
             );
             seen.push(spec.name);
             // Every default is inside its own range.
-            spec.check(&spec.default_value())
+            spec.check(&spec.default.value())
                 .unwrap_or_else(|e| panic!("{}: {e}", info.name));
             if let Range::Choice(words) = spec.range {
                 assert!(!words.is_empty());
@@ -215,8 +253,12 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
     for name in ["mt-rrt", "b2u-rrt"] {
         let mut edges = 0;
         for budget in [30u64, 100, 300] {
-            let mut params =
-                params_for(name, [("max_iterations", ParamValue::Whole(budget))]).unwrap();
+            let mut params = params_for(
+                name,
+                Preset::Default,
+                [("max_iterations", ParamValue::Whole(budget))],
+            )
+            .unwrap();
             if name == "mt-rrt" {
                 // Samples join the rooted tree within lambda only, so heuristic trees grow
                 // (the default join radius lets long Extends take most samples here).
@@ -260,6 +302,7 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
     let extends = |goal_tree: &str, seed: u64| {
         let params = params_for(
             "mt-rrt",
+            Preset::Default,
             [("goal_tree", ParamValue::Text(goal_tree.into()))],
         )
         .unwrap();
@@ -338,10 +381,7 @@ fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
             )
         })
     };
-    assert_eq!(
-        params_for("mt-rrt", []).unwrap().text("route_shortcut"),
-        "on"
-    );
+    assert_eq!(default_of("mt-rrt", "route_shortcut"), "on");
     let (on, off) = (totals("on"), totals("off"));
     // Measured: 0.92 of the length and 0.84 of the rooted nodes.
     assert!(
@@ -395,6 +435,7 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
             .filter(|&seed| {
                 let params = params_for(
                     "sst",
+                    Preset::Default,
                     [
                         ("explore_share", ParamValue::Number(share)),
                         ("max_iterations", ParamValue::Whole(40_000)),
@@ -406,7 +447,7 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
             })
             .count()
     };
-    let default = params_for("sst", []).unwrap().real("explore_share");
+    let default = default_number("sst", "explore_share");
     assert!(default > 0.0, "explore_share is on by default");
     let (with, without) = (solved(default), solved(0.0));
     assert!(
@@ -427,7 +468,7 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
             (out.stats.extend_calls, out.stats.rooted_invalid)
         })
     };
-    assert_eq!(params_for("rrt", []).unwrap().text("sight_filter"), "on");
+    assert_eq!(default_of("rrt", "sight_filter"), "on");
     let (on, off) = (totals("on"), totals("off"));
     assert!(
         2 * on.0 < off.0 && 4 * on.1 < off.1,
@@ -448,7 +489,7 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
                 (out.stats.extend_calls, out.stats.nodes)
             })
         };
-        assert_eq!(params_for(planner, []).unwrap().real("sample_gap"), 0.25);
+        assert_eq!(default_number(planner, "sample_gap"), 0.25);
         let (on, off) = (totals(0.25), totals(0.0));
         assert!(
             4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
@@ -520,10 +561,7 @@ fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
             )
         })
     };
-    assert_eq!(
-        params_for("mt-rrt", []).unwrap().text("adaptive_merge"),
-        "off"
-    );
+    assert_eq!(default_of("mt-rrt", "adaptive_merge"), "off");
     let (on, off) = (totals("on"), totals("off"));
     // Measured: 547 of 1267 trees merged with it, 362 of 1267 without.
     assert!(
@@ -547,7 +585,7 @@ fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
             (extra(out, "rooted_nodes"), extra(out, "goal_steers"))
         })
     };
-    assert_eq!(params_for("mt-rrt", []).unwrap().text("goal_steer"), "on");
+    assert_eq!(default_of("mt-rrt", "goal_steer"), "on");
     let (on, off) = (totals("on"), totals("off"));
     assert_eq!(off.1, 0.0, "no goal steers while it is off");
     // Measured: 4299 rooted nodes with it (440 goal steers), 6397 without.

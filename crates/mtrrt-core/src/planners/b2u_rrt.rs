@@ -1,21 +1,21 @@
 //! B2U-RRT, the paper's stronger baseline: bidirectional, then unidirectional.
 //!
 //! While the trees are apart, every sample grows both: the start tree with the
-//! control-grid Extend (with `sight_filter`, when its nearest node sees the sample; with
-//! `sample_gap`, mostly not when the sample crowds that node), the goal tree geometrically (straight steps of
-//! `goal_tree_step`, footprint-checked). Once a node of one comes within lambda
-//! of the other, the goal tree stops and its nodes become an equal-weight GMM: with
-//! probability `heuristic_probability` a sample is drawn from it. With `guide =
-//! branch` (the default) only the branch from the meeting node to the goal does; the
-//! paper uses the whole tree. No two-point
-//! boundary value problem is solved: the start tree must drive the whole way.
+//! control-grid Extend, the goal tree geometrically (straight steps of `goal_tree_step`,
+//! footprint-checked). Once a node of one comes within lambda of the other, the goal tree
+//! stops and its nodes become an equal-weight GMM: with probability
+//! `heuristic_probability` a sample is drawn from it. With `guide = branch` (the default)
+//! only the branch from the meeting node to the goal does, and the trees must meet in
+//! sight; the paper uses the whole tree. No two-point boundary value problem is solved:
+//! the start tree must drive the whole way.
 
-use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
+use super::groups::{Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
+use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::ParamSpec;
+use crate::params::{Fixed, ParamSpec};
 use crate::sampling::Gmm;
-use crate::tree::{Forest, NO_PARENT};
+use crate::tree::{Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use rand::Rng;
 
@@ -23,21 +23,19 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "b2u-rrt",
     reference: "MT-RRT paper, Section V baseline (bidirectional-to-unidirectional RRT)",
     summary: "start and goal trees until they meet, then the goal tree guides the start tree",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE, STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING],
     params: &[
-        ParamSpec::real(
+        ParamSpec::length(
             "goal_tree_step",
             "step of the geometric goal tree (0 = v_max dt)",
-            0.0,
-            0.0,
-            1e12,
         ),
         ParamSpec::choice(
             "guide",
-            "which goal-tree nodes become the GMM: branch, those from the meeting node to the goal; tree, all (paper)",
+            "which goal-tree nodes become the GMM: branch, those from the meeting node to the goal (the trees must meet in sight); tree, all",
             "branch",
             &["branch", "tree"],
-        ),
+        )
+        .paper(Fixed::Text("tree")),
         ParamSpec::real(
             "heuristic_probability",
             "share of heuristic samples once the trees have met",
@@ -46,116 +44,54 @@ pub static INFO: PlannerInfo = PlannerInfo {
             1.0,
         ),
     ],
+    overrides: &[],
     anytime: false,
-    solve: |s| solve(s),
 };
+
+/// The two trees and what the search has found so far.
+struct Trees {
+    start: KinoTree,
+    goal_tree: Forest,
+    /// The goal tree's id in `goal_tree`.
+    gt: u32,
+    lambda: f64,
+    step: f64,
+    branch: bool,
+}
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
-    let lambda = connect_radius(p.real("connect_radius"), &search.model);
-    let step = if p.real("goal_tree_step") > 0.0 {
-        p.real("goal_tree_step")
-    } else {
-        search.model.max_speed() * search.model.dt()
-    };
-    let sigma = gmm_sigma(p, &search.model);
+    let reach = search.model.max_speed() * search.model.dt();
+    let guidance = p.group::<Guidance>();
     let share = p.real("heuristic_probability");
-    // Guiding along one branch needs the trees to meet in sight, not through a wall.
-    let branch = p.text("guide") == "branch";
-    let mut start = search.rooted_tree(search.problem.start);
+    let step = p.real("goal_tree_step");
     let mut goal_tree = Forest::new();
     let (gt, root) = goal_tree.new_tree(search.problem.goal.centre, 0);
     // The root's pose: one at which the footprint fits on the goal centre.
     let heading = search.goal_pose_heading().or(search.problem.goal.heading.map(|(h, _)| h));
     goal_tree.set_root_heading(root, heading.unwrap_or(0.0));
     search.stats.nodes += 1; // the goal tree's root
+    let mut t = Trees {
+        start: search.rooted_tree(search.problem.start),
+        goal_tree,
+        gt,
+        lambda: guidance.lambda(reach),
+        step: if step > 0.0 { step } else { reach },
+        branch: p.text("guide") == "branch",
+    };
     let mut goal = search.in_goal(&search.problem.start).then_some(0);
-    let mut meeting: Option<u32> = None;
-
-    // Bidirectional phase.
-    while goal.is_none() && meeting.is_none() && search.next_iteration() {
-        if search.approach_turn() {
-            goal = search.approach_goal(&mut start);
-            continue;
-        }
-        let x = search.sample();
-        if let Some(n) = search.extend(&mut start, x) {
-            if search.in_goal(&start.state(n)) {
-                goal = Some(n);
-                break;
-            }
-            let q = start.state(n).position();
-            if let Some((m, d)) = goal_tree.nearest(q) {
-                if d < lambda && (!branch || search.segment_free(q, goal_tree.position(m))) {
-                    meeting = Some(m);
-                    break;
-                }
-            }
-        }
-        let (near, d) = goal_tree.nearest(x).expect("the goal tree has its root");
-        let from = goal_tree.position(near);
-        let k = if d > step { step / d } else { 1.0 };
-        let to = [
-            from[0] + (x[0] - from[0]) * k,
-            from[1] + (x[1] - from[1]) * k,
-        ];
-        // A multi-step Extend above may have used the node budget up.
-        if !search.has_node_room() {
-            continue;
-        }
-        if d > 0.0 && search.segment_free(from, to) {
-            let m = goal_tree.add_node(gt, near, to, search.stats.iterations);
-            search.stats.nodes += 1;
-            let (s_near, s_d) = start.nearest(to);
-            if s_d < lambda
-                && (!branch || search.segment_free(to, start.state(s_near).position()))
-            {
-                meeting = Some(m);
-            }
-        } else if d > 0.0 {
-            search.invalid(from, to);
-        }
+    let mut meeting = None;
+    if goal.is_none() {
+        (goal, meeting) = t.bidirectional(&mut search);
     }
-
-    // Unidirectional phase: the goal tree's nodes become an equal-weight GMM: all of
-    // them (the paper), or the branch from the meeting node to the goal — the way the
-    // goal tree found, without its dead ends.
     let switched_at = search.stats.iterations;
     let mut guide_nodes = 0;
     if let (None, Some(met)) = (goal, meeting) {
-        let means: Vec<[f64; 2]> = if branch {
-            std::iter::successors(Some(met), |&n| {
-                Some(goal_tree.parent[n as usize]).filter(|&up| up != NO_PARENT)
-            })
-            .map(|n| goal_tree.position(n))
-            .collect()
-        } else {
-            goal_tree
-                .nodes(gt)
-                .iter()
-                .map(|&n| goal_tree.position(n))
-                .collect()
-        };
+        let means = t.guide_means(met);
         guide_nodes = means.len();
-        let gmm = Gmm::new(means, sigma);
-        while goal.is_none() && search.next_iteration() {
-            if search.approach_turn() {
-                goal = search.approach_goal(&mut start);
-                continue;
-            }
-            let x = if search.rng.random::<f64>() < share {
-                gmm.sample(&mut search.rng)
-            } else {
-                search.sample()
-            };
-            if let Some(n) = search.extend(&mut start, x) {
-                if search.in_goal(&start.state(n)) {
-                    goal = Some(n);
-                }
-            }
-        }
+        let gmm = Gmm::new(means, guidance.sigma(reach));
+        goal = t.unidirectional(&mut search, &gmm, share);
     }
-
     let met = meeting.is_some();
     search.stats.extras = vec![
         ("trees_met", f64::from(u8::from(met))),
@@ -163,13 +99,134 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             "switch_iteration",
             if met { switched_at as f64 } else { -1.0 },
         ),
-        ("goal_tree_nodes", goal_tree.nodes(gt).len() as f64),
+        ("goal_tree_nodes", t.goal_tree.nodes(gt).len() as f64),
         ("guide_nodes", guide_nodes as f64),
-        ("rooted_nodes", start.len() as f64),
+        ("rooted_nodes", t.start.len() as f64),
     ];
-    search.finish(&start, goal, || {
-        let mut trees = vec![TreeDump::from_kino(TreeKind::Rooted, &start)];
-        trees.extend(TreeDump::from_forest(TreeKind::Goal, &goal_tree));
+    search.finish(&t.start, goal, || {
+        let mut trees = vec![TreeDump::from_kino(TreeKind::Rooted, &t.start)];
+        trees.extend(TreeDump::from_forest(TreeKind::Goal, &t.goal_tree));
         trees
     })
+}
+
+impl Trees {
+    /// Grows both trees until they meet (the goal-tree node where they did) or the start
+    /// tree reaches the goal (its node).
+    fn bidirectional<P: Propagator, V: Validity>(
+        &mut self,
+        search: &mut Search<'_, P, V>,
+    ) -> (Option<u32>, Option<u32>) {
+        while search.next_iteration() {
+            if search.approach_turn() {
+                if let Some(g) = search.approach_goal(&mut self.start) {
+                    return (Some(g), None);
+                }
+                continue;
+            }
+            let x = search.sample();
+            if let Some(n) = search.extend(&mut self.start, x) {
+                if search.in_goal(&self.start.state(n)) {
+                    return (Some(n), None);
+                }
+                let q = self.start.state(n).position();
+                if let Some((m, d)) = self.goal_tree.nearest(q) {
+                    if d < self.lambda && self.meet_in_sight(search, q, self.goal_tree.position(m)) {
+                        return (None, Some(m));
+                    }
+                }
+            }
+            // A multi-step Extend above may have used the node budget up.
+            if !search.has_node_room() {
+                continue;
+            }
+            if let Some(m) = self.grow_goal_tree(search, x) {
+                return (None, Some(m));
+            }
+        }
+        (None, None)
+    }
+
+    /// One straight step of the goal tree toward `x`; the new node if the start tree is
+    /// then within lambda of it.
+    fn grow_goal_tree<P: Propagator, V: Validity>(
+        &mut self,
+        search: &mut Search<'_, P, V>,
+        x: [f64; 2],
+    ) -> Option<u32> {
+        let (near, d) = self.goal_tree.nearest(x).expect("the goal tree has its root");
+        let from = self.goal_tree.position(near);
+        let k = if d > self.step { self.step / d } else { 1.0 };
+        let to = [
+            from[0] + (x[0] - from[0]) * k,
+            from[1] + (x[1] - from[1]) * k,
+        ];
+        if d <= 0.0 {
+            return None;
+        }
+        if !search.segment_free(from, to) {
+            search.invalid(from, to);
+            return None;
+        }
+        let m = self
+            .goal_tree
+            .add_node(self.gt, near, to, search.stats.iterations);
+        search.stats.nodes += 1;
+        let (s_near, s_d) = self.start.nearest(to);
+        (s_d < self.lambda && self.meet_in_sight(search, to, self.start.state(s_near).position()))
+            .then_some(m)
+    }
+
+    /// With `guide = branch` the trees must meet in sight, not through a wall.
+    fn meet_in_sight<P: Propagator, V: Validity>(
+        &self,
+        search: &mut Search<'_, P, V>,
+        a: [f64; 2],
+        b: [f64; 2],
+    ) -> bool {
+        !self.branch || search.segment_free(a, b)
+    }
+
+    /// The GMM's means: the goal tree's nodes (the paper), or the branch from the meeting
+    /// node to the goal, the way the goal tree found without its dead ends.
+    fn guide_means(&self, met: u32) -> Vec<[f64; 2]> {
+        let g = &self.goal_tree;
+        if self.branch {
+            std::iter::successors(Some(met), |&n| {
+                Some(g.parent[n as usize]).filter(|&up| up != NO_PARENT)
+            })
+            .map(|n| g.position(n))
+            .collect()
+        } else {
+            g.nodes(self.gt).iter().map(|&n| g.position(n)).collect()
+        }
+    }
+
+    /// The start tree alone, toward GMM samples with probability `share`.
+    fn unidirectional<P: Propagator, V: Validity>(
+        &mut self,
+        search: &mut Search<'_, P, V>,
+        gmm: &Gmm,
+        share: f64,
+    ) -> Option<u32> {
+        while search.next_iteration() {
+            if search.approach_turn() {
+                if let Some(g) = search.approach_goal(&mut self.start) {
+                    return Some(g);
+                }
+                continue;
+            }
+            let x = if search.rng.random::<f64>() < share {
+                gmm.sample(&mut search.rng)
+            } else {
+                search.sample()
+            };
+            if let Some(n) = search.extend(&mut self.start, x) {
+                if search.in_goal(&self.start.state(n)) {
+                    return Some(n);
+                }
+            }
+        }
+        None
+    }
 }

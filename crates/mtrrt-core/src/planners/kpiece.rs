@@ -10,16 +10,17 @@
 //! for 1..=`max_steps` steps while the motion stays valid. A new cell starts with score
 //! (1 + ln iteration) / (1 + distance to goal); the selected cell's score is multiplied
 //! by `good_score` when the expansion added motions, else by `bad_score`. With
-//! probability `goal_bias` one of the 30 motions closest to the goal is expanded instead:
-//! the closest, whose distance then grows by 10 % so the others get their turn (OMPL's
-//! CloseSamples).
+//! probability `approach_bias` (OMPL's goal bias) one of the 30 motions closest to the
+//! goal is expanded instead: the closest, whose distance then grows by 10 % so the
+//! others get their turn (OMPL's CloseSamples).
 
+use super::groups::{APPROACH, BUDGETS, MOTION, STOPPING};
+use super::{groups::Motion, PlannerInfo, Search};
 use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
-use super::{stoppable, PlannerInfo, Search, BUDGETS, GOAL_BRAKING, MAX_STEPS};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::ParamSpec;
+use crate::params::{Fixed, Override, ParamSpec};
 use crate::robot::State;
 use crate::tree::KinoTree;
 use crate::validity::Validity;
@@ -29,26 +30,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
     reference: "Sucan & Kavraki, WAFR 2008 (KPIECE1, as in OMPL's control::KPIECE1)",
     summary: "grid-guided exploration: expands from the least covered border cells of a projection",
-    groups: &[BUDGETS, GOAL_BRAKING],
+    groups: &[&BUDGETS, &APPROACH, &STOPPING, &MOTION],
     params: &[
-        // Off by default: cell scores already steer KPIECE1 away from dead ends, and the
-        // filter's cost outweighed its gain on the dynamics suite (docs/PLANNERS.md).
-        stoppable("off"),
-        ParamSpec::real(
-            "goal_bias",
-            "probability of expanding one of the 30 motions closest to the goal (OMPL's default 0.05)",
-            0.05,
-            0.0,
-            1.0,
-        ),
-        ParamSpec::real(
+        ParamSpec::length(
             "cell_size",
             "side of a projection cell in map units (0 = v_max dt, one step's reach)",
-            0.0,
-            0.0,
-            1e12,
         ),
-        MAX_STEPS,
         ParamSpec::real(
             "border_fraction",
             "probability of expanding an exterior (border) cell",
@@ -71,8 +58,22 @@ pub static INFO: PlannerInfo = PlannerInfo {
             1.0,
         ),
     ],
+    overrides: &[
+        // OMPL's goal bias.
+        Override {
+            name: "approach_bias",
+            default: Fixed::Real(0.05),
+            paper: Fixed::Real(0.05),
+        },
+        // Cell scores already steer KPIECE1 away from dead ends, and the braking filter's
+        // cost outweighs its gain on the dynamics suite.
+        Override {
+            name: "stoppable",
+            default: Fixed::Text("off"),
+            paper: Fixed::Text("off"),
+        },
+    ],
     anytime: false,
-    solve: |s| solve(s),
 };
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
@@ -82,13 +83,12 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         c if c > 0.0 => c,
         _ => reach,
     };
-    let max_steps = p.count("max_steps");
+    let max_steps = p.group::<Motion>().max_steps;
     let (border, good, bad) = (
         p.real("border_fraction"),
         p.real("good_score"),
         p.real("bad_score"),
     );
-    let goal_bias = p.real("goal_bias");
     let dt = search.model.dt();
     let goal = search.problem.goal;
     let score_of = |it: u64, s: &State| new_cell_score(it, goal.excess(s).0 / reach);
@@ -100,7 +100,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut solved = search.in_goal(&search.problem.start).then_some(0);
     let mut motion: Vec<State> = Vec::new();
     while solved.is_none() && search.next_iteration() {
-        let biased = goal_bias > 0.0 && search.rng.random::<f64>() < goal_bias;
+        let biased = search.approach_turn();
         let (cell, from) = if let Some(n) = biased.then(|| search.close_samples().pick()).flatten() {
             (None, n)
         } else {

@@ -45,7 +45,10 @@
 //!   Extends in a row is skipped with the branch beyond it, and the tree is deleted
 //!   once the walk ends.
 
-use super::{connect_radius, gmm_sigma, PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
+use super::groups::{
+    ExtendSettings, Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING,
+};
+use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::params::ParamSpec;
@@ -61,7 +64,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "mt-rrt",
     reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
     summary: "a rooted tree guided by many geometric heuristic trees met on the way",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND, GUIDANCE, STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING],
     params: &[
         ParamSpec::choice(
             "contact",
@@ -161,8 +164,8 @@ pub static INFO: PlannerInfo = PlannerInfo {
             1 << 20,
         ),
     ],
+    overrides: &[],
     anytime: false,
-    solve: |s| solve(s),
 };
 
 /// How guided Extends toward one heuristic node ended.
@@ -348,8 +351,10 @@ const STALL_TURNS: u64 = 160;
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
-    let lambda = connect_radius(p.real("connect_radius"), &search.model);
     let reach = search.model.max_speed() * search.model.dt();
+    let guidance = p.group::<Guidance>();
+    let lambda = guidance.lambda(reach);
+    let extend_steps = p.group::<ExtendSettings>().steps;
     let sight = p.text("contact") == "sight";
     // In sight, a sample at any distance is one the rooted tree can head for (RRT's move
     // where the map is open); heuristic trees take the samples beyond lambda that the
@@ -357,14 +362,14 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let join = match p.real("join_radius") {
         r if r > 0.0 => r,
         _ if sight => f64::INFINITY,
-        _ => lambda.max(p.count("extend_steps") as f64 * reach),
+        _ => lambda.max(extend_steps as f64 * reach),
     };
     let spacing = match p.real("heuristic_spacing") {
         d if d > 0.0 => d,
         _ => 0.5 * search.model.max_speed() * search.model.dt(),
     };
     let follow = p.text("guidance") == "follow";
-    let sigma = gmm_sigma(p, &search.model);
+    let sigma = guidance.sigma(reach);
     let local = if sight { lambda } else { lambda.max(join) };
     let near_root = CoarseGrid::new(search.problem.world.bounds(), local);
     let agility = search.model.agility();
@@ -407,7 +412,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         stall_turns: 0,
         stall_bias: p.real("stall_bias"),
         shortcut_reach: if p.text("route_shortcut") == "on" {
-            p.count("extend_steps") as f64 * reach * agility
+            extend_steps as f64 * reach * agility
         } else {
             0.0
         },

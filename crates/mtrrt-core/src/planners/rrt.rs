@@ -1,6 +1,7 @@
 //! RRT with the control-grid Extend (paper Alg. 1).
 
-use super::{PlannerInfo, Search, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
+use super::groups::{APPROACH, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
+use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
 use crate::validity::Validity;
@@ -9,10 +10,10 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "rrt",
     reference: "MT-RRT paper, Alg. 1 (RRT with the control-grid Extend and Cost, Alg. 2-3)",
     summary: "one tree from the start, extended toward uniform samples",
-    groups: &[BUDGETS, GOAL_BIAS, EXTEND, STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING],
     params: &[],
+    overrides: &[],
     anytime: false,
-    solve: |s| solve(s),
 };
 
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {

@@ -2,262 +2,332 @@
 //! kinodynamic planning", IJRR 2016): Stable Sparse RRT, asymptotically
 //! near-optimal and anytime.
 //!
-//! Each iteration: BestNear (the cheapest active node within `selection_radius`
-//! of a sample, else the nearest), a Monte-Carlo propagation (a random control held
-//! for 1..=`max_steps` steps), then the witness test: the new node is kept only if
-//! it is the cheapest within `pruning_radius` of its witness, and the node it beats
-//! turns inactive; inactive leaves are pruned. Cost is arc length Σ|v|·dt. It keeps
-//! improving until a budget ends; the first solution's time and every improvement
-//! are recorded. BestNear uses (x, y); witnesses live in a state metric that also
-//! weighs heading and speed (one step's reach per radian, and per the speed range), so
-//! a slow node is not pruned by a fast one on the same spot: goals at rest need it.
-//! Beyond the paper, `approach_bias` of the iterations (once the tree is within 20
-//! steps of the goal) propagate from one of the states closest to the goal instead of
-//! BestNear's; 0 is the paper's SST. And `explore_share` of the other iterations
-//! propagate from a motion of KPIECE1's exploration grid (`cells`: the most important
-//! border cell, as KPIECE1 selects it) instead of BestNear's: in corridor mazes the
-//! samples' Voronoi regions send BestNear to the tree's dead ends, and the tree stalls
-//! (0/20 on maze-long in 2 s). 0 is the paper's SST; BestNear keeps the rest, so the
-//! tree still grows as the paper's does.
+//! Each iteration: BestNear (`best_near`: the cheapest active node within
+//! `selection_radius` of a sample, else the nearest), a Monte-Carlo propagation (a random
+//! control held for 1..=`max_steps` steps), then the witness test (`witness_test`): the
+//! new node is kept only if it is the cheapest within `pruning_radius` of its witness, and
+//! the node it beats turns inactive; inactive leaves are pruned (`prune`). Cost is arc
+//! length Σ|v|·dt. It keeps improving until a budget ends; the first solution's time and
+//! every improvement are recorded. BestNear uses (x, y); witnesses live in a state metric
+//! that also weighs heading and speed (one step's reach per radian, and per the speed
+//! range), so a slow node is not pruned by a fast one on the same spot: goals at rest
+//! need it.
+//!
+//! Beyond the paper, `approach_bias` of the iterations (once the tree is within 20 steps
+//! of the goal) propagate from one of the states closest to the goal instead of
+//! BestNear's. And `explore_share` of the other iterations propagate from a motion of
+//! KPIECE1's exploration grid (`cells`: the most important border cell, as KPIECE1
+//! selects it) instead: in corridor mazes the samples' Voronoi regions send BestNear to
+//! the tree's dead ends, and the tree stalls. BestNear keeps the rest, so the tree still
+//! grows as the paper's does.
 
-use super::{PlannerInfo, Search, BUDGETS, MAX_STEPS, STOPPING};
+use super::groups::{Motion, APPROACH, BUDGETS, GOAL_BIAS, MOTION, STOPPING};
+use super::{PlannerInfo, Search};
 // The grid SST explores with keeps KPIECE1's defaults; a kept motion counts as a good
 // expansion, one the witness test drops as a bad one.
 use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::ParamSpec;
+use crate::params::{Fixed, Override, ParamSpec};
 use crate::robot::State;
 use crate::tree::{KinoTree, NO_PARENT};
+use crate::validity::Validity;
 use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
-use crate::validity::Validity;
 use rand::Rng;
 
 pub static INFO: PlannerInfo = PlannerInfo {
     name: "sst",
     reference: "Li, Littlefield & Bekris, IJRR 2016 (Stable Sparse RRT)",
     summary: "anytime, asymptotically near-optimal: sparse tree of locally cheapest nodes",
-    groups: &[BUDGETS, STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &APPROACH, &STOPPING, &MOTION],
     params: &[
-        ParamSpec::real(
-            "goal_bias",
-            "probability of sampling inside the goal disk (OMPL's default 0.05)",
-            0.05,
-            0.0,
-            1.0,
-        ),
-        ParamSpec::real(
+        ParamSpec::length(
             "selection_radius",
             "delta_BN: BestNear picks the cheapest active node this close to the sample (0 = 2 v_max dt)",
-            0.0,
-            0.0,
-            1e12,
         ),
-        ParamSpec::real(
+        ParamSpec::length(
             "pruning_radius",
             "delta_s: one witness per this radius keeps the cheapest node near it (0 = v_max dt / 2)",
-            0.0,
-            0.0,
-            1e12,
-        ),
-        MAX_STEPS,
-        ParamSpec::real(
-            "approach_bias",
-            "probability that an iteration makes its random motion from one of the 30 states closest to the goal, once one is within 20 steps of it (OMPL's CloseSamples; SST paper: 0)",
-            0.4,
-            0.0,
-            1.0,
         ),
         ParamSpec::real(
             "explore_share",
-            "probability that an iteration other than a goal approach propagates from a motion of the most important cell of KPIECE1's grid (a border cell 4 times in 5; cells of v_max dt) instead of from BestNear's node (SST paper: 0; 1 never uses BestNear)",
-            EXPLORE_SHARE,
+            "probability that an iteration other than a goal approach propagates from a motion of the most important cell of KPIECE1's grid (a border cell 4 times in 5; cells of v_max dt) instead of from BestNear's node (1 never uses BestNear)",
+            0.9,
             0.0,
             1.0,
-        ),
+        )
+        .paper(Fixed::Real(0.0)),
+    ],
+    overrides: &[
+        // OMPL's SST samples the goal 5 % of the time.
+        Override {
+            name: "goal_bias",
+            default: Fixed::Real(0.05),
+            paper: Fixed::Real(0.05),
+        },
+        Override {
+            name: "approach_bias",
+            default: Fixed::Real(0.4),
+            paper: Fixed::Real(0.0),
+        },
     ],
     anytime: true,
-    solve: |s| solve(s),
 };
 
-/// The default `explore_share` (docs/PLANNERS.md has the sweep).
-const EXPLORE_SHARE: f64 = 0.9;
 /// Tries at finding an active motion in a selected cell (most of its motions may
 /// have been pruned or be inactive links of a chain).
 const ACTIVE_TRIES: usize = 8;
 
+/// The sparse tree: nodes with their cost-to-come, child counts and activity, and the
+/// witnesses each keeping its representative (the cheapest node near it).
+struct Sparse {
+    tree: KinoTree,
+    cost: Vec<f64>,
+    children: Vec<u32>,
+    active: Vec<bool>,
+    witnesses: KdTree<f64, u64, 5, 32, u32>,
+    representative: Vec<u32>,
+    pruned: u64,
+    /// Map units per radian (heading) and per unit of speed in the witness metric.
+    reach: f64,
+    speed_scale: f64,
+}
+
+/// A motion that passed the witness test: its end, cost, witness and the node it beats.
+struct Kept {
+    end: State,
+    cost: f64,
+    witness: u32,
+    beaten: u32,
+}
+
+impl Sparse {
+    fn new(start: State, reach: f64, speed_scale: f64) -> Self {
+        let mut s = Sparse {
+            tree: KinoTree::new(start),
+            cost: vec![0.0],
+            children: vec![0],
+            active: vec![true],
+            witnesses: KdTree::new(),
+            representative: vec![0],
+            pruned: 0,
+            reach,
+            speed_scale,
+        };
+        let key = s.key(&start);
+        s.witnesses.add(&key, 0);
+        s
+    }
+
+    /// A state in the witness metric.
+    fn key(&self, s: &State) -> [f64; 5] {
+        let (sn, cs) = s.theta.sin_cos();
+        [s.x, s.y, self.reach * cs, self.reach * sn, self.speed_scale * s.v]
+    }
+
+    /// BestNear: the cheapest active node within `radius` of `x`, else the nearest.
+    fn best_near(&self, x: [f64; 2], radius: f64) -> u32 {
+        let mut near = None;
+        self.tree.index().for_each_within(x, radius, |n, _| {
+            if near.is_none_or(|m: u32| self.cost[n as usize] < self.cost[m as usize]) {
+                near = Some(n);
+            }
+        });
+        near.unwrap_or_else(|| self.tree.nearest(x).0)
+    }
+
+    /// The witness test of a motion ending at `end` with cost `cost`: its witness (a new
+    /// one when none is within `pruning`) and that witness's representative, unless the
+    /// representative is at least as cheap.
+    fn witness_test(&mut self, end: State, cost: f64, pruning: f64) -> Option<Kept> {
+        let q = self.key(&end);
+        let nn = self.witnesses.nearest_one::<SquaredEuclidean>(&q);
+        let witness = if nn.distance.sqrt() <= pruning {
+            nn.item as u32
+        } else {
+            let w = self.representative.len() as u32;
+            self.witnesses.add(&q, u64::from(w));
+            self.representative.push(NO_PARENT);
+            w
+        };
+        let beaten = self.representative[witness as usize];
+        if beaten != NO_PARENT && self.cost[beaten as usize] <= cost {
+            return None;
+        }
+        Some(Kept {
+            end,
+            cost,
+            witness,
+            beaten,
+        })
+    }
+
+    /// The node `beaten` turns inactive; inactive leaves go, up the branch.
+    fn prune(&mut self, beaten: u32) {
+        self.active[beaten as usize] = false;
+        self.tree.retire(beaten);
+        let mut n = beaten;
+        while !self.active[n as usize] && self.children[n as usize] == 0 && n != 0 {
+            let up = self.tree.parent[n as usize];
+            self.children[up as usize] -= 1;
+            self.children[n as usize] = u32::MAX; // pruned: never a leaf again
+            self.pruned += 1;
+            if up == NO_PARENT {
+                break;
+            }
+            n = up;
+        }
+    }
+}
+
+/// The grid SST explores from, kept only when it is used (the paper's SST pays nothing).
+struct Explorer {
+    grid: CellGrid,
+    share: f64,
+}
+
 pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcome {
     let p = search.params;
     let reach = search.model.max_speed() * search.model.dt();
-    let selection = match p.real("selection_radius") {
-        r if r > 0.0 => r,
-        _ => 2.0 * reach,
-    };
-    let pruning = match p.real("pruning_radius") {
-        r if r > 0.0 => r,
-        _ => 0.5 * reach,
-    };
-    let max_steps = p.count("max_steps");
-    let explore_share = p.real("explore_share");
-    let mut controls = RandomControls { count: 1 };
-    let mut tree = KinoTree::new(search.problem.start);
-    let mut cost = vec![0.0f64];
-    let mut children = vec![0u32];
-    let mut active = vec![true];
+    let or = |r: f64, auto: f64| if r > 0.0 { r } else { auto };
+    let selection = or(p.real("selection_radius"), 2.0 * reach);
+    let pruning = or(p.real("pruning_radius"), 0.5 * reach);
+    let max_steps = p.group::<Motion>().max_steps;
     let limits = search.problem.robot.limits;
     let speed_scale = reach / (limits.v_max - limits.v_min).max(f64::MIN_POSITIVE);
-    let key = |s: &State| {
-        let (sn, cs) = s.theta.sin_cos();
-        [s.x, s.y, reach * cs, reach * sn, speed_scale * s.v]
-    };
-    let mut witnesses: KdTree<f64, u64, 5, 32, u32> = KdTree::new();
-    let mut representative: Vec<u32> = vec![0];
-    witnesses.add(&key(&search.problem.start), 0);
+    let mut sparse = Sparse::new(search.problem.start, reach, speed_scale);
     let mut best: Option<(u32, f64)> = search.in_goal(&search.problem.start).then_some((0, 0.0));
     if best.is_some() {
         search.stats.solution_time_s = Some(search.elapsed());
     }
-    let dt = search.model.dt();
-    let goal = search.problem.goal;
-    let cell_score = |it: u64, s: &State| new_cell_score(it, goal.excess(s).0 / reach);
-    // Kept only when it is used: the paper's SST (`explore_share` 0) pays nothing for it.
-    let exploring = explore_share > 0.0;
-    let mut grid = CellGrid::new(reach);
-    if exploring {
-        grid.add(0, &search.problem.start, dt, cell_score(1, &search.problem.start));
+    let mut explorer = Explorer {
+        grid: CellGrid::new(reach),
+        share: p.real("explore_share"),
+    };
+    if explorer.share > 0.0 {
+        let score = cell_score(&search, 1, &search.problem.start);
+        explorer.grid.add(0, &search.problem.start, search.model.dt(), score);
     }
     let mut motion: Vec<State> = Vec::new();
-    let mut pruned = 0u64;
     while search.next_iteration() {
-        // With `approach_bias`, some iterations propagate from one of the states closest
-        // to the goal instead (as KPIECE1's goal bias does): position samples never pull
-        // the tree toward a goal heading at rest. Inactive states on the motion chains
-        // count too: with active ones alone parking fell from 20/20 to 17/20.
-        let approach = search
-            .approach_turn()
-            .then(|| search.close_samples().pick())
-            .flatten();
         let mut cell = None;
-        let explored = match approach {
-            None if exploring && search.rng.random::<f64>() < explore_share => {
-                let exterior = search.rng.random::<f64>() < BORDER_FRACTION;
-                let c = grid.select(exterior).expect("the start's cell");
-                cell = Some(c);
-                let found = (0..ACTIVE_TRIES)
-                    .map(|_| grid.motion(c, &mut search.rng))
-                    .find(|&n| active[n as usize]);
-                if found.is_none() {
-                    grid.grade(c, BAD_SCORE);
-                    continue;
-                }
-                found
-            }
-            _ => approach,
-        };
-        let near = explored.unwrap_or_else(|| {
-            let x = search.sample();
-            // BestNear.
-            let mut near = None;
-            tree.index().for_each_within(x, selection, |n, _| {
-                if near.is_none_or(|m: u32| cost[n as usize] < cost[m as usize]) {
-                    near = Some(n);
-                }
-            });
-            near.unwrap_or_else(|| tree.nearest(x).0)
-        });
-        let from = tree.state(near);
-        // The valid prefix of a motion that collides is kept, as OMPL's SST does
-        // (its control sampler propagates while valid).
-        let kept = 'expand: {
-            search.random_motion(&mut controls, &from, max_steps, &mut motion);
-            let Some(&end) = motion.last() else {
-                break 'expand None;
-            };
-            let new_cost =
-                cost[near as usize] + motion.iter().map(|s| s.v.abs()).sum::<f64>() * dt;
-            if best.is_some_and(|(_, c)| new_cost >= c) {
-                break 'expand None; // cannot improve on the solution in hand
-            }
-            // Witness test.
-            let q = key(&end);
-            let nn = witnesses.nearest_one::<SquaredEuclidean>(&q);
-            let witness = if nn.distance.sqrt() <= pruning {
-                nn.item as u32
-            } else {
-                let w = representative.len() as u32;
-                witnesses.add(&q, u64::from(w));
-                representative.push(NO_PARENT);
-                w
-            };
-            let rep = representative[witness as usize];
-            if rep != NO_PARENT && cost[rep as usize] <= new_cost {
-                break 'expand None;
-            }
-            Some((end, new_cost, witness, rep))
-        };
-        if let Some(c) = cell {
-            grid.grade(c, if kept.is_some() { GOOD_SCORE } else { BAD_SCORE });
-        }
-        let Some((end, new_cost, witness, rep)) = kept else {
+        let Some(near) = expansion_node(&mut search, &sparse, &mut explorer, &mut cell, selection)
+        else {
             continue;
         };
-        // Keep the motion: intermediate states are inactive nodes on the chain.
-        let mut parent = near;
-        let last = motion.len() - 1;
-        for (k, s) in motion.iter().enumerate() {
-            let n = search.add_node(&mut tree, *s, parent);
-            if exploring {
-                grid.add(n, s, dt, cell_score(search.stats.iterations, s));
+        let from = sparse.tree.state(near);
+        // The valid prefix of a motion that collides is kept, as OMPL's SST does
+        // (its control sampler propagates while valid).
+        search.random_motion(&mut RandomControls { count: 1 }, &from, max_steps, &mut motion);
+        let kept = motion.last().copied().and_then(|end| {
+            let dt = search.model.dt();
+            let cost = sparse.cost[near as usize] + motion.iter().map(|s| s.v.abs()).sum::<f64>() * dt;
+            // A motion that cannot improve on the solution in hand is dropped.
+            if best.is_some_and(|(_, c)| cost >= c) {
+                return None;
             }
-            children[parent as usize] += 1;
-            let c = cost[parent as usize] + s.v.abs() * dt;
-            cost.push(c);
-            children.push(0);
-            active.push(k == last);
-            if k != last {
-                tree.retire(n);
-            }
-            parent = n;
+            sparse.witness_test(end, cost, pruning)
+        });
+        if let Some(c) = cell {
+            explorer.grid.grade(c, if kept.is_some() { GOOD_SCORE } else { BAD_SCORE });
         }
-        let new = parent;
-        representative[witness as usize] = new;
-        if rep != NO_PARENT {
-            // The beaten node turns inactive; inactive leaves go, up the branch.
-            active[rep as usize] = false;
-            tree.retire(rep);
-            let mut n = rep;
-            while !active[n as usize] && children[n as usize] == 0 && n != 0 {
-                let up = tree.parent[n as usize];
-                children[up as usize] -= 1;
-                children[n as usize] = u32::MAX; // pruned: never a leaf again
-                pruned += 1;
-                if up == NO_PARENT {
-                    break;
-                }
-                n = up;
-            }
+        let Some(kept) = kept else { continue };
+        let new = keep_motion(&mut search, &mut sparse, &mut explorer, near, &motion);
+        sparse.representative[kept.witness as usize] = new;
+        if kept.beaten != NO_PARENT {
+            sparse.prune(kept.beaten);
         }
-        if search.in_goal(&end) && best.is_none_or(|(_, c)| new_cost < c) {
+        if search.in_goal(&kept.end) && best.is_none_or(|(_, c)| kept.cost < c) {
             let t = search.elapsed();
             search.stats.solution_time_s.get_or_insert(t);
-            search.stats.cost_history.push([t, new_cost]);
-            best = Some((new, new_cost));
+            search.stats.cost_history.push([t, kept.cost]);
+            best = Some((new, kept.cost));
         }
     }
     search.stats.extras = vec![
-        ("witnesses", representative.len() as f64),
-        ("pruned_nodes", pruned as f64),
-        ("active_nodes", active.iter().filter(|&&a| a).count() as f64),
-        ("cells", grid.len() as f64),
-        (
-            "final_cost",
-            best.map_or(f64::NAN, |(_, c)| c),
-        ),
+        ("witnesses", sparse.representative.len() as f64),
+        ("pruned_nodes", sparse.pruned as f64),
+        ("active_nodes", sparse.active.iter().filter(|&&a| a).count() as f64),
+        ("cells", explorer.grid.len() as f64),
+        ("final_cost", best.map_or(f64::NAN, |(_, c)| c)),
     ];
     let goal = best.map(|(n, _)| n);
+    let tree = sparse.tree;
     search.finish(&tree, goal, || {
         vec![TreeDump::from_kino(TreeKind::Rooted, &tree)]
     })
+}
+
+/// A new cell's score for the exploration grid.
+fn cell_score<P: Propagator, V: Validity>(search: &Search<'_, P, V>, it: u64, s: &State) -> f64 {
+    let reach = search.model.max_speed() * search.model.dt();
+    new_cell_score(it, search.problem.goal.excess(s).0 / reach)
+}
+
+/// The node this iteration expands: with `approach_bias` one of the states closest to the
+/// goal (as KPIECE1's goal bias does: position samples never pull the tree toward a goal
+/// heading at rest; inactive states on the motion chains count too), with
+/// `explore_share` an active motion of the grid's most important cell (its id in `cell`),
+/// else BestNear's. None when the cell held no active motion.
+fn expansion_node<P: Propagator, V: Validity>(
+    search: &mut Search<'_, P, V>,
+    sparse: &Sparse,
+    explorer: &mut Explorer,
+    cell: &mut Option<u32>,
+    selection: f64,
+) -> Option<u32> {
+    let approach = search
+        .approach_turn()
+        .then(|| search.close_samples().pick())
+        .flatten();
+    if approach.is_some() {
+        return approach;
+    }
+    if explorer.share > 0.0 && search.rng.random::<f64>() < explorer.share {
+        let exterior = search.rng.random::<f64>() < BORDER_FRACTION;
+        let c = explorer.grid.select(exterior).expect("the start's cell");
+        *cell = Some(c);
+        let found = (0..ACTIVE_TRIES)
+            .map(|_| explorer.grid.motion(c, &mut search.rng))
+            .find(|&n| sparse.active[n as usize]);
+        if found.is_none() {
+            explorer.grid.grade(c, BAD_SCORE);
+        }
+        return found;
+    }
+    let x = search.sample();
+    Some(sparse.best_near(x, selection))
+}
+
+/// Adds `motion` from `near` to the tree: intermediate states are inactive nodes on the
+/// chain, the last one active. Returns the last.
+fn keep_motion<P: Propagator, V: Validity>(
+    search: &mut Search<'_, P, V>,
+    sparse: &mut Sparse,
+    explorer: &mut Explorer,
+    near: u32,
+    motion: &[State],
+) -> u32 {
+    let dt = search.model.dt();
+    let mut parent = near;
+    let last = motion.len() - 1;
+    for (k, s) in motion.iter().enumerate() {
+        let n = search.add_node(&mut sparse.tree, *s, parent);
+        if explorer.share > 0.0 {
+            let score = cell_score(search, search.stats.iterations, s);
+            explorer.grid.add(n, s, dt, score);
+        }
+        sparse.children[parent as usize] += 1;
+        let c = sparse.cost[parent as usize] + s.v.abs() * dt;
+        sparse.cost.push(c);
+        sparse.children.push(0);
+        sparse.active.push(k == last);
+        if k != last {
+            sparse.tree.retire(n);
+        }
+        parent = n;
+    }
+    parent
 }

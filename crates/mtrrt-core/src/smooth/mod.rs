@@ -17,7 +17,7 @@
 
 mod route;
 
-use crate::braking::{braking_into, can_stop};
+use crate::braking::{brakes_safely, braking_into};
 use crate::controls::GridControls;
 use crate::extend::{cheapest, ranked, CostWeights};
 use crate::model::Propagator;
@@ -204,7 +204,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             candidates: Vec::new(),
             braking: Vec::new(),
             checks: 0,
-            stoppable: model.can_stop(&State {
+            stoppable: model.may_stand_still(&State {
                 v: 0.0,
                 omega: 0.0,
                 ..start
@@ -249,7 +249,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
     fn admissible(&mut self, from: &State, to: &State) -> bool {
         self.valid.arc_free(from, to, self.model.dt())
             && (!self.stoppable
-                || can_stop(
+                || brakes_safely(
                     self.model,
                     self.valid,
                     to,

@@ -1,0 +1,192 @@
+//! The native world and robot: built once, shared by every call that plans on them.
+
+use crate::convert::rows;
+use crate::errors::{guarded, interruptible, value_error};
+use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
+use numpy::PyReadonlyArray2;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+
+/// Obstacles and map bounds, with the acceleration structures over them.
+#[pyclass(name = "World", module = "mtrrt._core", frozen)]
+pub struct PyWorld {
+    pub inner: Arc<World>,
+}
+
+#[pymethods]
+impl PyWorld {
+    #[new]
+    #[pyo3(signature = (bounds, occupancy=None, resolution=1.0, origin=(0.0, 0.0), rectangles=None, circles=None, polygons=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        bounds: (f64, f64, f64, f64),
+        occupancy: Option<PyReadonlyArray2<bool>>,
+        resolution: f64,
+        origin: (f64, f64),
+        rectangles: Option<PyReadonlyArray2<f64>>,
+        circles: Option<PyReadonlyArray2<f64>>,
+        polygons: Option<Vec<PyReadonlyArray2<f64>>>,
+    ) -> PyResult<Self> {
+        let mut shapes = Shapes {
+            rectangles: rows::<4>("rectangles", rectangles)?,
+            circles: rows::<3>("circles", circles)?,
+            polygons: Vec::new(),
+        };
+        for (k, p) in polygons.unwrap_or_default().into_iter().enumerate() {
+            shapes
+                .polygons
+                .push(rows::<2>(&format!("polygons[{k}]"), Some(p))?);
+        }
+        let cells: Option<(Vec<bool>, usize, usize)> = occupancy.map(|o| {
+            let a = o.as_array();
+            (a.iter().copied().collect(), a.nrows(), a.ncols())
+        });
+        let b = [bounds.0, bounds.1, bounds.2, bounds.3];
+        // Built without the GIL, polling Ctrl-C like planning does.
+        let world = interruptible(py, "World", |cancel| {
+            let raster = cells.as_ref().map(|(c, r, k)| Raster {
+                cells: c,
+                rows: *r,
+                cols: *k,
+                resolution,
+                origin: [origin.0, origin.1],
+            });
+            World::build(b, raster.as_ref(), &shapes, cancel)
+        })?;
+        Ok(PyWorld {
+            inner: Arc::new(world.map_err(value_error)?),
+        })
+    }
+
+    /// (xmin, ymin, xmax, ymax).
+    #[getter]
+    fn bounds(&self) -> (f64, f64, f64, f64) {
+        let b = self.inner.bounds();
+        (b[0], b[1], b[2], b[3])
+    }
+
+    /// Number of parry shapes the obstacles became.
+    #[getter]
+    fn obstacle_count(&self) -> usize {
+        self.inner.obstacle_count()
+    }
+
+    /// True when the footprint at (x, y, theta) is inside the map and touches no obstacle.
+    fn state_valid(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> PyResult<bool> {
+        guarded("World.state_valid", || {
+            self.inner
+                .pose_free(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+        })
+    }
+
+    /// True when holding (v, omega) for `duration` from (x, y, theta) keeps the footprint free.
+    #[allow(clippy::too_many_arguments)]
+    fn motion_valid(
+        &self,
+        robot: &PyRobot,
+        x: f64,
+        y: f64,
+        theta: f64,
+        v: f64,
+        omega: f64,
+        duration: f64,
+    ) -> PyResult<bool> {
+        let s = State::new(x, y, theta, 0.0, 0.0);
+        guarded("World.motion_valid", || {
+            self.inner.motion_free(&robot.inner, &s, v, omega, duration)
+        })
+    }
+
+    /// Exact distance from the footprint at (x, y, theta) to the nearest obstacle.
+    fn clearance(&self, robot: &PyRobot, x: f64, y: f64, theta: f64) -> PyResult<f64> {
+        guarded("World.clearance", || {
+            self.inner
+                .clearance(&robot.inner, &State::new(x, y, theta, 0.0, 0.0))
+        })
+    }
+}
+
+/// A footprint from `{type: disk, radius}`, `{type: rectangle, length, width}` or
+/// `{type: polygon, vertices}`.
+fn footprint_from(d: &Bound<'_, PyDict>) -> PyResult<Footprint> {
+    let get = |k: &str| -> PyResult<f64> {
+        match d.get_item(k)? {
+            Some(v) => v.extract::<f64>().map_err(|_| {
+                PyValueError::new_err(format!("robot.footprint.{k} must be a number, got {v}"))
+            }),
+            None => Err(PyValueError::new_err(format!(
+                "robot.footprint.{k} is missing"
+            ))),
+        }
+    };
+    let kind: String = match d.get_item("type")? {
+        Some(v) => v.extract()?,
+        None => return Err(PyValueError::new_err("robot.footprint.type is missing")),
+    };
+    match kind.as_str() {
+        "disk" => Ok(Footprint::Disk {
+            radius: get("radius")?,
+        }),
+        "rectangle" => Ok(Footprint::Rectangle {
+            length: get("length")?,
+            width: get("width")?,
+        }),
+        "polygon" => {
+            let v = d
+                .get_item("vertices")?
+                .ok_or_else(|| PyValueError::new_err("robot.footprint.vertices is missing"))?;
+            let vertices: Vec<[f64; 2]> = v.extract().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "robot.footprint.vertices must be a list of [x, y], got {v}"
+                ))
+            })?;
+            Ok(Footprint::Polygon { vertices })
+        }
+        other => Err(PyValueError::new_err(format!(
+            "robot.footprint.type must be disk, rectangle or polygon, got {other:?}"
+        ))),
+    }
+}
+
+/// A unicycle robot: footprint, velocity and acceleration limits, time step.
+#[pyclass(name = "Robot", module = "mtrrt._core", frozen)]
+pub struct PyRobot {
+    pub inner: Robot,
+}
+
+#[pymethods]
+impl PyRobot {
+    #[new]
+    #[pyo3(signature = (footprint, v_min, v_max, omega_max, a_v, a_omega, dt))]
+    fn new(
+        footprint: &Bound<'_, PyDict>,
+        v_min: f64,
+        v_max: f64,
+        omega_max: f64,
+        a_v: f64,
+        a_omega: f64,
+        dt: f64,
+    ) -> PyResult<Self> {
+        let limits = Limits {
+            v_min,
+            v_max,
+            omega_max,
+            a_v,
+            a_omega,
+            dt,
+        };
+        let footprint = footprint_from(footprint)?;
+        Ok(PyRobot {
+            inner: guarded("Robot", || Robot::new(footprint, limits))?.map_err(value_error)?,
+        })
+    }
+
+    /// Distance from the robot origin to the farthest footprint point.
+    #[getter]
+    fn bounding_radius(&self) -> f64 {
+        self.inner.bounding_radius()
+    }
+}
