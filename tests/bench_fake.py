@@ -78,7 +78,7 @@ def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) ->
     solved = iterations <= budget and rng.random() < 0.9
     iterations = min(iterations, budget)
     sx, sy, _ = problem.start
-    gx, gy = problem.goal
+    gx, gy = problem.goal.centre
     n = 6
     xs = np.linspace(sx, gx, n)
     ys = np.linspace(sy, gy, n)

@@ -13,7 +13,7 @@ is not a collision; overlapping it by any amount is.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -329,17 +329,14 @@ def check_path(
     path: np.ndarray,
     controls: np.ndarray,
     start: object,
-    goal: object,
-    goal_radius: float,
-    goal_heading: float | None = None,
-    goal_heading_tolerance: float | None = None,
-    goal_speed_tolerance: float | None = None,
-    goal_turn_rate_tolerance: float | None = None,
+    goal: Any,
 ) -> list[str]:
     """Every way `path` (N, 5) driven by `controls` (N-1, 3) breaks the problem; [] if valid.
 
     `start` may be (x, y, theta) or the full state (x, y, theta, v, omega); with v and omega
-    they must match path[0]'s too. The goal tolerances bound the final state's |v| and |omega|."""
+    they must match path[0]'s too. `goal` is read by its fields only (x, y, radius, heading,
+    heading_tolerance, speed_tolerance, turn_rate_tolerance): the tolerances bound the final
+    state's heading, |v| and |omega|."""
     path = np.asarray(path, dtype=np.float64)
     controls = np.asarray(controls, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 5 or len(path) < 1:
@@ -348,13 +345,7 @@ def check_path(
         return [f"controls must have shape ({len(path) - 1}, 3), got {controls.shape}"]
     if not (np.isfinite(path).all() and np.isfinite(controls).all()):
         return ["path or controls contain non-finite values"]
-    messages = []
-    s = np.asarray(start, dtype=np.float64)
-    if np.max(np.abs(path[0, :2] - s[:2])) > START_TOL or abs(wrap_angle(path[0, 2] - s[2])) > START_TOL:
-        messages.append(f"path[0] {_fmt(path[0, :3])} does not equal start {_fmt(s)}")
-    if len(s) == 5 and np.max(np.abs(path[0, 3:] - s[3:])) > START_TOL:
-        messages.append(f"path[0] (v, omega) = {_fmt(path[0, 3:])} does not equal the start's {_fmt(s[3:])}")
-    messages += _limit_messages(robot, path[:1, 3], path[:1, 4], ["path[0]"])
+    messages = _start_messages(robot, path, start)
     m = len(controls)
     if m:
         labels = [f"segment {i}" for i in range(m)]
@@ -375,22 +366,38 @@ def check_path(
         messages += _collision_messages(map, robot, poses, edge, frac, "segment")
     else:
         messages += _collision_messages(map, robot, path[:, :3], np.zeros(1, dtype=np.int64), np.zeros(1), "state")
-    g = np.asarray(goal, dtype=np.float64)
-    dist = float(np.hypot(path[-1, 0] - g[0], path[-1, 1] - g[1]))
-    if dist > goal_radius + SLACK:
+    return messages + _goal_messages(path[-1], goal)
+
+
+def _start_messages(robot: Robot, path: np.ndarray, start: object) -> list[str]:
+    """path[0] against the start (its pose, and (v, omega) for a full state) and the limits."""
+    messages = []
+    s = np.asarray(start, dtype=np.float64)
+    if np.max(np.abs(path[0, :2] - s[:2])) > START_TOL or abs(wrap_angle(path[0, 2] - s[2])) > START_TOL:
+        messages.append(f"path[0] {_fmt(path[0, :3])} does not equal start {_fmt(s)}")
+    if len(s) == 5 and np.max(np.abs(path[0, 3:] - s[3:])) > START_TOL:
+        messages.append(f"path[0] (v, omega) = {_fmt(path[0, 3:])} does not equal the start's {_fmt(s[3:])}")
+    return messages + _limit_messages(robot, path[:1, 3], path[:1, 4], ["path[0]"])
+
+
+def _goal_messages(end: np.ndarray, goal: Any) -> list[str]:
+    """The final state against the goal region, field by field."""
+    messages = []
+    dist = float(np.hypot(end[0] - goal.x, end[1] - goal.y))
+    if dist > goal.radius + SLACK:
         messages.append(
-            f"goal: the path ends {dist:.6g} from the goal {_fmt(g)}, more than goal_radius {goal_radius:g}"
+            f"goal: the path ends {dist:.6g} from the goal ({goal.x:g}, {goal.y:g}), more than its radius {goal.radius:g}"
         )
-    if goal_heading is not None:
-        err = abs(float(wrap_angle(path[-1, 2] - goal_heading)))
-        if err > (goal_heading_tolerance or 0.0) + SLACK:
+    if goal.heading is not None:
+        err = abs(float(wrap_angle(end[2] - goal.heading)))
+        if err > (goal.heading_tolerance or 0.0) + SLACK:
             messages.append(
-                f"goal: final heading {path[-1, 2]:.6g} is {err:.6g} from goal_heading "
-                f"{goal_heading:g}, more than the tolerance {goal_heading_tolerance}"
+                f"goal: final heading {end[2]:.6g} is {err:.6g} from the goal heading "
+                f"{goal.heading:g}, more than the tolerance {goal.heading_tolerance}"
             )
     for name, tol, value in (
-        ("speed |v|", goal_speed_tolerance, path[-1, 3]),
-        ("turn rate |omega|", goal_turn_rate_tolerance, path[-1, 4]),
+        ("speed |v|", goal.speed_tolerance, end[3]),
+        ("turn rate |omega|", goal.turn_rate_tolerance, end[4]),
     ):
         if tol is not None and abs(float(value)) > tol + SLACK:
             messages.append(f"goal: final {name} = {abs(float(value)):.6g} exceeds the tolerance {tol:g}")

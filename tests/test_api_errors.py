@@ -45,11 +45,11 @@ def test_start_and_goal(bundled: dict) -> None:
     with pytest.raises(ValueError, match=r"start.*collision"):
         mtrrt.plan(room.replace(start=(*wall, 0.0)), "rrt")
     with pytest.raises(ValueError, match=r"goal.*collision"):
-        mtrrt.plan(room.replace(goal=wall), "rrt")
+        mtrrt.plan(room.replace(goal=room.goal.replace(x=wall[0], y=wall[1])), "rrt")
     with pytest.raises(ValueError, match=r"start .*outside"):
         room.replace(start=(-5.0, 10.0, 0.0))
     with pytest.raises(ValueError, match="goal_radius"):
-        room.replace(goal_radius=-1.0)
+        room.replace(goal=room.goal.replace(radius=-1.0))
     with pytest.raises(ValueError, match="start"):
         room.replace(start=(math.nan, 10.0, 0.0))
 
@@ -109,7 +109,7 @@ def test_gil_is_released_while_planning(bundled: dict) -> None:
     t = threading.Thread(target=count)
     t.start()
     before = ticks
-    unreachable = bundled["maze"].replace(goal_radius=1e-6)
+    unreachable = bundled["maze"].replace(goal=bundled["maze"].goal.replace(radius=1e-6))
     r = mtrrt.plan(unreachable, "rrt", seed=0, max_iterations=10**9, time_limit=0.5)
     done.set()
     t.join()

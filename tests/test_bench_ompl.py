@@ -114,7 +114,7 @@ def test_ompl_peer_solves_the_identical_problem(tmp_path: Path, planner: str) ->
     assert values["graph_states"] >= len(path) > 1
     r = problem.robot
     assert np.allclose(path[0, :3], problem.start) and path[0, 3] == max(r.v_min, 0.0)
-    assert math.hypot(path[-1, 0] - problem.goal[0], path[-1, 1] - problem.goal[1]) <= problem.goal_radius
+    assert math.hypot(path[-1, 0] - problem.goal.x, path[-1, 1] - problem.goal.y) <= problem.goal.radius
     for i, (v, w, d) in enumerate(controls):
         assert d == pytest.approx(r.dt)
         assert r.v_min - 1e-9 <= v <= r.v_max + 1e-9 and abs(w) <= r.omega_max + 1e-9

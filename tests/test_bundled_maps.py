@@ -45,9 +45,9 @@ def test_bundled_map_loads_as_450_by_350(name: str) -> None:
 def test_problem_start_and_goal_are_free(name: str) -> None:
     p = load_problem(MAPS / f"{name}.problem.yaml")
     assert p.map.source == str(MAPS / f"{name}.png")
-    assert p.robot == DEFAULT_ROBOT and p.goal_radius == 10.0
+    assert p.robot == DEFAULT_ROBOT and p.goal.radius == 10.0
     assert p.start[0] < 225 and p.start[1] < 175, "start in the bottom-left region (y up)"
-    assert p.goal[0] > 225 and p.goal[1] > 175, "goal in the top-right region"
+    assert p.goal.x > 225 and p.goal.y > 175, "goal in the top-right region"
     hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal, 0.0)]))
     assert not hit.any() and not out.any()
     # The map alone finds the same problem file beside it.

@@ -9,12 +9,17 @@ import numpy as np
 import pytest
 
 from mtrrt.maps import MapData
-from mtrrt.problem import Footprint, Robot
+from mtrrt.problem import Footprint, Goal, Robot
 
 from checker import arc_end, check_path, check_tree, collision_mask, rk4_end
 
 ROBOT = Robot(Footprint.disk(2.0), v_min=0.0, v_max=10.0, omega_max=1.5, a_v=10.0, a_omega=3.0, dt=0.5)
 H, W = 60, 100
+
+
+def _goal(xy: object, radius: float, heading: float | None = None, tolerance: float | None = None) -> Goal:
+    x, y = (float(v) for v in xy)  # type: ignore[attr-defined]
+    return Goal(x, y, radius, heading=heading, heading_tolerance=tolerance)
 
 
 def grid(*cells: tuple[int, int]) -> np.ndarray:
@@ -59,12 +64,12 @@ VALID = [
 def test_accepts_a_valid_path() -> None:
     path, ctrl = drive((10.0, 10.0, 0.0), VALID)
     assert path[-1, 0] > 53, "the path passes under the wall"
-    assert check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), path[-1, :2] + (1.0, 0.0), 2.0) == []
+    assert check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(path[-1, :2] + (1.0, 0.0), 2.0)) == []
 
 
 def test_path_through_a_wall() -> None:
     path, ctrl = drive((10.0, 40.0, 0.0), [(5.0, 0.0)] + [(10.0, 0.0)] * 9)
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 40, 0), path[-1, :2], 1.0)
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 40, 0), _goal(path[-1, :2], 1.0))
     assert out and all("collides with an obstacle" in m for m in out)
     # the disk (radius 2) first overlaps x = 50 past centre x = 48, in segment 8 (x 47.5 -> 52.5)
     assert out[0].startswith("segment 8: footprint collides")
@@ -80,18 +85,18 @@ def test_corner_clip_between_coarse_samples() -> None:
     path, ctrl = drive(start, [(5.0, 0.0)] * 2 + [(10.0, 0.0)])
     coarse = np.concatenate([path[:, :3], (path[1:, :3] + path[:-1, :3]) / 2])
     assert not collision_mask(m, ROBOT, coarse)[0].any(), "nodes and midpoints alone look free"
-    out = check_path(m, ROBOT, path, ctrl, start, path[-1, :2], 1.0)
+    out = check_path(m, ROBOT, path, ctrl, start, _goal(path[-1, :2], 1.0))
     assert len(out) == 1 and out[0].startswith("segment 2: footprint collides")
 
 
 def test_acceleration_and_limit_violations() -> None:
     path, ctrl = drive((10.0, 10.0, 0.0), [(10.0, 0.0), (10.0, 1.5), (10.0, -1.5)])
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), path[-1, :2], 1.0)
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(path[-1, :2], 1.0))
     assert any(m.startswith("segment 0: |dv| = 10 exceeds a_v * dt = 5") for m in out), out
     assert any(m.startswith("segment 2: |d omega| = 3 exceeds a_omega * dt = 1.5") for m in out), out
     assert not any("segment 1" in m for m in out), out
     path, ctrl = drive((10.0, 10.0, 0.0), [(5.0, 0.0), (10.0, 1.0), (11.0, 1.6)])
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), path[-1, :2], 1.0)
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(path[-1, :2], 1.0))
     assert "segment 2: v = 11 outside [v_min, v_max] = [0, 10]" in out
     assert "segment 2: |omega| = 1.6 exceeds omega_max = 1.5" in out
     assert len(out) == 2
@@ -102,41 +107,41 @@ def test_broken_arc_and_mismatched_state() -> None:
     goal = path[-1, :2]
     bad = path.copy()
     bad[3, 1] += 1e-4
-    out = check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), goal, 2.0)
+    out = check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), _goal(goal, 2.0))
     assert any(m.startswith("segment 2: the arc ends at") and "not at path[3]" in m for m in out), out
     assert any(m.startswith("segment 3: the arc ends at") for m in out), out  # path[3] also starts segment 3
     bad = path.copy()
     bad[3, 2] += 2 * math.pi  # heading only modulo 2 pi
-    assert check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), goal, 2.0) == []
+    assert check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), _goal(goal, 2.0)) == []
     bad = path.copy()
     bad[4, 4] = 0.0
-    out = check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), goal, 2.0)
+    out = check_path(wall_map(), ROBOT, bad, ctrl, (10, 10, 0), _goal(goal, 2.0))
     assert any(m.startswith("segment 3: path[4] (v, omega)") for m in out), out
     bad_ctrl = ctrl.copy()
     bad_ctrl[1, 2] = 0.4
-    out = check_path(wall_map(), ROBOT, path, bad_ctrl, (10, 10, 0), goal, 2.0)
+    out = check_path(wall_map(), ROBOT, path, bad_ctrl, (10, 10, 0), _goal(goal, 2.0))
     assert "segment 1: duration 0.4 != dt 0.5" in out
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10.1, 0), goal, 2.0)
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10.1, 0), _goal(goal, 2.0))
     assert out[0].startswith("path[0]") and "does not equal start" in out[0]
-    assert check_path(wall_map(), ROBOT, path, ctrl[:-1], (10, 10, 0), goal, 2.0)[0].startswith("controls must")
+    assert check_path(wall_map(), ROBOT, path, ctrl[:-1], (10, 10, 0), _goal(goal, 2.0))[0].startswith("controls must")
 
 
 def test_goal_checks() -> None:
     path, ctrl = drive((10.0, 10.0, 0.0), VALID)
     end = path[-1]
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), end[:2] + (3.0, 0.0), 2.0)
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(end[:2] + (3.0, 0.0), 2.0))
     assert len(out) == 1 and out[0].startswith("goal: the path ends 3 from the goal")
-    assert check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), end[:2], 2.0, end[2] + 0.1, 0.15) == []
-    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), end[:2], 2.0, end[2] + 0.1, 0.05)
+    assert check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(end[:2], 2.0, end[2] + 0.1, 0.15)) == []
+    out = check_path(wall_map(), ROBOT, path, ctrl, (10, 10, 0), _goal(end[:2], 2.0, end[2] + 0.1, 0.05))
     assert len(out) == 1 and out[0].startswith("goal: final heading")
 
 
 def test_leaving_the_bounds() -> None:
     m = MapData.from_occupancy(np.zeros((H, W), dtype=bool))
     path, ctrl = drive((10.0, 3.0, -math.pi / 2), [(2.0, 0.0)])  # centre ends at y = 2: the disk touches y = 0
-    assert check_path(m, ROBOT, path, ctrl, path[0, :3], path[-1, :2], 1.0) == []
+    assert check_path(m, ROBOT, path, ctrl, path[0, :3], _goal(path[-1, :2], 1.0)) == []
     path, ctrl = drive((10.0, 3.0, -math.pi / 2), [(3.0, 0.0)])
-    out = check_path(m, ROBOT, path, ctrl, path[0, :3], path[-1, :2], 1.0)
+    out = check_path(m, ROBOT, path, ctrl, path[0, :3], _goal(path[-1, :2], 1.0))
     assert len(out) == 1 and "leaves the map bounds" in out[0]
 
 
@@ -266,7 +271,7 @@ def test_two_hundred_segments_check_fast() -> None:
     controls = [(5.0, 0.0)] + [(10.0, 0.5)] * 199  # circles of radius 20
     path, ctrl = drive((200.0, 180.0, 0.0), controls)
     t0 = time.perf_counter()
-    out = check_path(m, ROBOT, path, ctrl, path[0, :3], path[-1, :2], 1.0)
+    out = check_path(m, ROBOT, path, ctrl, path[0, :3], _goal(path[-1, :2], 1.0))
     elapsed = time.perf_counter() - t0
     assert out == []
     assert elapsed < 1.0, elapsed

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from mtrrt.maps import load_map
-from mtrrt.problem import Footprint, Robot
+from mtrrt.problem import Footprint, Goal, Robot
 
 from checker import check_path
 from conftest import MAPS
@@ -36,7 +36,7 @@ def test_plan_json_rechecks_without_the_planner(tmp_path: Path) -> None:
         "robot",
         "start",
         "goal",
-        "goal_radius",
+        "preset",
         "path",
         "controls",
         "stats",
@@ -57,8 +57,7 @@ def test_plan_json_rechecks_without_the_planner(tmp_path: Path) -> None:
         np.array(doc["path"]),
         np.array(doc["controls"]),
         doc["start"],
-        doc["goal"],
-        doc["goal_radius"],
+        Goal(**doc["goal"]),
     )
     assert not bad, bad[:3]
     assert plot.stat().st_size > 10_000
@@ -94,7 +93,8 @@ def test_overrides_and_errors(tmp_path: Path) -> None:
         check=True,
     )
     doc = json.loads(out.stdout)
-    assert doc["start"] == [30.0, 30.0, 0.0] and doc["goal"] == [60.0, 30.0] and doc["goal_radius"] == 5.0
+    assert doc["start"] == [30.0, 30.0, 0.0] and (doc["goal"]["x"], doc["goal"]["y"]) == (60.0, 30.0)
+    assert doc["goal"]["radius"] == 5.0
     assert doc["robot"]["footprint"]["radius"] == 3.0 and doc["robot"]["v_max"] == 10.0
     assert doc["params"]["connect_radius"] == 15
     assert max(abs(row[3]) for row in doc["path"]) <= 10.0

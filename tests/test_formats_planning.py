@@ -76,8 +76,7 @@ def test_every_planner_on_every_format(tmp_path: Path, kind: str) -> None:
     problem = mtrrt.Problem(
         map=m,
         start=start,
-        goal=goal,
-        goal_radius=2.0 * res,
+        goal=mtrrt.Goal(*goal, 2.0 * res),
         robot=robot,
         params={
             name: {"connect_radius": 4.0 * res, "gmm_sigma_x": res, "gmm_sigma_y": res}
@@ -87,7 +86,7 @@ def test_every_planner_on_every_format(tmp_path: Path, kind: str) -> None:
     for planner in mtrrt.PLANNERS:
         r = mtrrt.plan(problem, planner, seed=1, time_limit=20.0)
         assert r.solved, f"{planner} on {kind}: {r.status}"
-        bad = check_path(m, robot, r.path, r.controls, start, goal, problem.goal_radius)
+        bad = check_path(m, robot, r.path, r.controls, start, problem.goal)
         assert not bad, f"{planner} on {kind}: {bad[:3]}"
         # It had to go round the wall: through the gap near the top.
         assert r.path[:, 1].max() > oy + 28.0 * res
@@ -102,13 +101,12 @@ def test_movingai_scenario_plans(tmp_path: Path) -> None:
     problem = mtrrt.Problem(
         map=m,
         start=(sx, sy, 0.0),
-        goal=(gx, gy),
-        goal_radius=2.0,
+        goal=mtrrt.Goal(gx, gy, 2.0),
         robot=ROBOT,
         params={"mt-rrt": {"connect_radius": 4.0, "gmm_sigma_x": 1.0, "gmm_sigma_y": 1.0}},
     )
     r = mtrrt.plan(problem, "mt-rrt", seed=0)
     assert r.solved
-    assert not check_path(m, ROBOT, r.path, r.controls, problem.start, problem.goal, 2.0)
+    assert not check_path(m, ROBOT, r.path, r.controls, problem.start, problem.goal)
     # The listed optimal length is a lower bound for a unicycle path.
     assert r.trajectory_length >= 0.99 * (gx - sx)

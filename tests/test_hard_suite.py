@@ -22,7 +22,7 @@ import yaml
 import mtrrt
 from mtrrt.bench.suite import load_suite
 from mtrrt.maps import load_map
-from mtrrt.problem import Footprint, Problem, Robot, load_problem
+from mtrrt.problem import Footprint, Goal, Problem, Robot, load_problem
 
 from checker import collision_mask
 from conftest import ROOT
@@ -47,7 +47,7 @@ def _script(name: str) -> ModuleType:
 
 def _free(problem: Problem, heading: float = 0.0) -> None:
     assert problem.start is not None and problem.goal is not None
-    poses = np.array([problem.start[:3], (*problem.goal, heading)])
+    poses = np.array([problem.start[:3], (*problem.goal.centre, heading)])
     hit, out = collision_mask(problem.map, problem.robot, poses)
     assert not hit.any() and not out.any(), f"{problem.source}: start or goal in collision ({hit}, {out})"
 
@@ -79,7 +79,7 @@ def test_hard_problem_loads_with_free_start_and_goal(name: str) -> None:
     match = re.search(r"^# Geodesic start -> goal: ([0-9.]+) map units", text, re.M)
     assert match, f"{path} has no geodesic comment"
     geodesic = float(match.group(1))
-    assert geodesic >= math.dist(problem.start[:2], problem.goal) - 1e-6
+    assert geodesic >= math.dist(problem.start[:2], problem.goal.centre) - 1e-6
     assert geodesic >= 35 * robot.v_max * robot.dt, "at least 35 full-speed steps"
     # Planner lengths default to the robot's step, so no problem file restates them.
     assert "connect_radius" not in problem.params
@@ -100,10 +100,10 @@ def test_maze_short_is_proven_solvable_and_the_proof_can_fail() -> None:
     problem = load_problem(HARD / "maze-short.problem.yaml")
     assert problem.start is not None
     radius = problem.robot.footprint.radius
-    proof = gen.prove(problem.map, radius, problem.start[:2], problem.goal, 2, 20.0)
+    proof = gen.prove(problem.map, radius, problem.start[:2], problem.goal.centre, 2, 20.0)
     assert proof.solvable and proof.geodesic == pytest.approx(499.04, abs=0.01)
     # A disk wider than the corridors (10 px) gets nowhere.
-    assert not gen.prove(problem.map, 5.5, problem.start[:2], problem.goal, 2, 20.0).solvable
+    assert not gen.prove(problem.map, 5.5, problem.start[:2], problem.goal.centre, 2, 20.0).solvable
 
 
 def test_hard_generator_crops_movingai_maps() -> None:
@@ -138,10 +138,12 @@ def _stripped(path: Path) -> Problem:
     return Problem(
         map=load_map(path.parent / data["map"]),
         start=tuple(data["start"][:3]),
-        goal=tuple(data["goal"]),
-        goal_radius=data["goal_radius"],
-        goal_heading=data["goal_heading"],
-        goal_heading_tolerance=data["goal_heading_tolerance"],
+        goal=Goal(
+            *data["goal"],
+            data["goal_radius"],
+            heading=data["goal_heading"],
+            heading_tolerance=data["goal_heading_tolerance"],
+        ),
         robot=Robot.from_dict(data["robot"]),
         params=data.get("planner", {}),
         source=str(path),

@@ -16,7 +16,7 @@ ANYTIME = {p["name"] for p in mtrrt.planner_info() if p["anytime"]}
 
 
 def _violations(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
-    return check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius)
+    return check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal)
 
 
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
@@ -57,7 +57,7 @@ def test_tree_invariants(bundled: dict, planner: str) -> None:
         assert np.any(np.all(np.isclose(rooted, state, atol=0, rtol=0), axis=1))
     if planner != "mt-rrt":
         # Nothing is ever deleted: every node counted is in a returned tree.
-        assert total == r.stats["nodes"]
+        assert total == r.stats.nodes
     if planner == "mt-rrt":
         s = r.stats
         alive = len(r.trees) - 1
@@ -84,7 +84,8 @@ def test_same_seed_same_result_bit_for_bit(bundled: dict, planner: str) -> None:
 
 
 def test_goal_heading_is_honoured(bundled: dict) -> None:
-    problem = bundled["clutter"].replace(goal_heading=np.pi / 2, goal_heading_tolerance=0.3)
+    clutter = bundled["clutter"]
+    problem = clutter.replace(goal=clutter.goal.replace(heading=np.pi / 2, heading_tolerance=0.3))
     r = mtrrt.plan(problem, "rrt", seed=3)
     assert r.solved
     end = r.path[-1]
@@ -95,13 +96,13 @@ def test_iteration_budget_stops_the_search(bundled: dict) -> None:
     for planner in mtrrt.PLANNERS:
         r = mtrrt.plan(bundled["maze"], planner, seed=0, max_iterations=50)
         assert not r.solved and r.status == "iteration limit"
-        assert r.stats["iterations"] <= 50
+        assert r.stats.iterations <= 50
         # The approximate path leads from the start to the closest state reached.
         assert r.approximate and len(r.path) >= 1 and len(r.controls) == len(r.path) - 1
         assert np.allclose(r.path[0, :3], bundled["maze"].start)
-        assert r.stats["trajectory_length"] is None and r.stats["solution_time_s"] is None
-        gx, gy = bundled["maze"].goal
-        d = max(0.0, float(np.hypot(r.path[-1, 0] - gx, r.path[-1, 1] - gy)) - bundled["maze"].goal_radius)
+        assert r.stats.trajectory_length is None and r.stats.solution_time_s is None
+        goal = bundled["maze"].goal
+        d = max(0.0, float(np.hypot(r.path[-1, 0] - goal.x, r.path[-1, 1] - goal.y)) - goal.radius)
         assert r.goal_distance == pytest.approx(d)
 
 
@@ -178,13 +179,13 @@ def test_b2u_guides_along_the_branch_that_met_or_the_whole_tree(bundled: dict) -
         branch = mtrrt.plan(problem, "b2u-rrt", seed=seed)
         whole = mtrrt.plan(problem, "b2u-rrt", seed=seed, guide="tree")
         assert branch.solved and whole.solved
-        if whole.stats["trees_met"]:
+        if whole.stats.extras["trees_met"]:
             # The paper's reading: every goal-tree node is a GMM component.
-            assert whole.stats["guide_nodes"] == whole.stats["goal_tree_nodes"]
-        if branch.stats["trees_met"]:
+            assert whole.stats.extras["guide_nodes"] == whole.stats.extras["goal_tree_nodes"]
+        if branch.stats.extras["trees_met"]:
             met += 1
             goal_tree = next(t for t in branch.trees if t.kind == "goal")
             # One branch: as many components as some node's depth + 1, fewer than the tree.
-            assert branch.stats["guide_nodes"] - 1 in set(_depths(goal_tree.parents))
-            assert branch.stats["guide_nodes"] < branch.stats["goal_tree_nodes"]
+            assert branch.stats.extras["guide_nodes"] - 1 in set(_depths(goal_tree.parents))
+            assert branch.stats.extras["guide_nodes"] < branch.stats.extras["goal_tree_nodes"]
     assert met >= 3

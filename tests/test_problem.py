@@ -13,6 +13,7 @@ from mtrrt.problem import (
     DEFAULT_GOAL_RADIUS,
     DEFAULT_ROBOT,
     Footprint,
+    Goal,
     Problem,
     ProblemError,
     Robot,
@@ -58,8 +59,8 @@ def test_problem_file(tmp_path: Path, field: Path) -> None:
     path = write(tmp_path / "task.problem.yaml", PROBLEM)
     p = load_problem(path)
     assert p.map.source == str(field) and p.map.width == 50.0 and p.map.height == 40.0
-    assert p.start == (5.0, 6.0, 0.5) and p.goal == (40.0, 30.0)
-    assert (p.goal_radius, p.goal_heading, p.goal_heading_tolerance) == (3.0, 1.0, 0.2)
+    assert p.start == (5.0, 6.0, 0.5) and p.goal.centre == (40.0, 30.0)
+    assert (p.goal.radius, p.goal.heading, p.goal.heading_tolerance) == (3.0, 1.0, 0.2)
     assert p.robot == Robot(Footprint.rectangle(4, 2), -1.0, 8.0, 1.0, 4.0, 2.0, 0.25)
     assert p.params == {"time_limit": 3.5, "strategy": "anything"}
     assert p.source == str(path)
@@ -67,14 +68,14 @@ def test_problem_file(tmp_path: Path, field: Path) -> None:
 
 def test_yaml_with_map_and_start_is_a_problem(tmp_path: Path, field: Path) -> None:
     p = load_problem(write(tmp_path / "plain.yaml", "map: maps/field.png\nstart: [1, 1, 0]\ngoal: [2, 2]\n"))
-    assert p.start == (1.0, 1.0, 0.0) and p.robot == DEFAULT_ROBOT and p.goal_radius == DEFAULT_GOAL_RADIUS
-    assert p.params == {} and p.goal_heading is None
+    assert p.start == (1.0, 1.0, 0.0) and p.robot == DEFAULT_ROBOT and p.goal.radius == DEFAULT_GOAL_RADIUS
+    assert p.params == {} and p.goal.heading is None
 
 
 def test_json_problem(tmp_path: Path, field: Path) -> None:
     text = '{"map": "maps/field.png", "start": [1, 2, 3], "goal": [4, 5], "robot": {"v_max": 5}}'
     p = load_problem(write(tmp_path / "t.problem.json", text))
-    assert p.goal == (4.0, 5.0)
+    assert p.goal.centre == (4.0, 5.0)
     assert p.robot.v_max == 5.0 and p.robot.dt == DEFAULT_ROBOT.dt  # omitted robot keys default
 
 
@@ -90,7 +91,7 @@ def test_map_stem_lookup_uses_this_map(tmp_path: Path, field: Path) -> None:
 def test_map_without_problem_file_gets_defaults(field: Path) -> None:
     p = load_problem(field)
     assert p.start is None and p.goal is None and p.source == ""
-    assert p.robot == DEFAULT_ROBOT and p.goal_radius == 10.0 and p.params == {}
+    assert p.robot == DEFAULT_ROBOT and p.goal is None and p.params == {}
     assert DEFAULT_ROBOT.to_dict() == {
         "footprint": {"type": "disk", "radius": 4.0},
         "v_min": 0.0,
@@ -100,8 +101,10 @@ def test_map_without_problem_file_gets_defaults(field: Path) -> None:
         "a_omega": 3.0,
         "dt": 0.5,
     }
-    q = p.replace(start=(1, 2, 0), goal=[3, 4])
-    assert q.start == (1.0, 2.0, 0.0) and q.goal == (3.0, 4.0) and p.start is None
+    q = p.replace(start=(1, 2, 0), goal=Goal(3, 4))
+    assert q.start == (1.0, 2.0, 0.0) and q.goal.centre == (3.0, 4.0) and p.start is None
+    with pytest.raises(ProblemError, match=r"goal must be a mtrrt.Goal"):
+        p.replace(goal=(3, 4))
     with pytest.raises(ProblemError, match=r"start \(60, 2\) is outside the map bounds \[0, 50\] x \[0, 40\]"):
         p.replace(start=(60, 2, 0))
 
@@ -127,10 +130,11 @@ BAD = {
     "goal_len": ("goal: [1, 2, 3]\n", "goal must be [x, y] of finite numbers, got [1, 2, 3]"),
     "goal_outside": ("goal: [40, 41]\n", "goal (40, 41) is outside the map bounds"),
     "goal_radius": ("goal_radius: 0\n", "goal_radius must be a finite number > 0, got 0"),
-    "heading_alone": ("goal_heading: 1.0\n", "goal_heading and goal_heading_tolerance must be given together"),
+    "heading_alone": ("goal_heading: 1.0\n", "goal_heading_tolerance must be given with goal_heading (1)"),
+    "tolerance_alone": ("goal_heading_tolerance: 0.2\n", "goal_heading must be given with goal_heading_tolerance"),
     "tolerance": (
         "goal_heading: 1.0\ngoal_heading_tolerance: -1\n",
-        "goal_heading_tolerance must be a finite number > 0",
+        "goal_heading_tolerance must be a finite number in [0, 3.14",
     ),
     "unknown_key": ("strat: [1, 2, 0]\n", "unknown key 'strat'"),
     "robot_key": ("robot: {vmax: 3}\n", "unknown robot key 'vmax'"),

@@ -23,7 +23,7 @@ def test_problem_file_parameters_are_used(tmp_path: Path) -> None:
     problem = mtrrt.load_problem(_problem_file(tmp_path, "  max_iterations: 25\n  mt-rrt:\n    connect_radius: 12.5\n"))
     r = mtrrt.plan(problem, "mt-rrt", seed=0)
     assert r.params["connect_radius"] == 12.5
-    assert r.stats["iterations"] <= 25 and r.status == "iteration limit"
+    assert r.stats.iterations <= 25 and r.status == "iteration limit"
     # A keyword argument overrides the file.
     r = mtrrt.plan(problem, "rrt", seed=0, max_iterations=200_000)
     assert r.solved

@@ -203,9 +203,7 @@ def test_solved_paths_and_trees_pass_the_independent_checker(case: tuple) -> Non
     r = mtrrt.plan(problem, planner, seed=seed, **p)
     if r.solved:
         assert problem.start is not None and problem.goal is not None
-        bad = check_path(
-            problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius
-        )
+        bad = check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal)
         assert bad == [], bad[:5]
     for t in r.trees:
         bad = check_tree(problem.map, problem.robot, t.nodes, t.parents, t.kind)

@@ -30,11 +30,6 @@ def _check(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
         r.controls,
         problem.start,
         problem.goal,
-        problem.goal_radius,
-        problem.goal_heading,
-        problem.goal_heading_tolerance,
-        problem.goal_speed_tolerance,
-        problem.goal_turn_rate_tolerance,
     )
 
 
@@ -58,7 +53,9 @@ def test_a_robot_that_cannot_stop_is_planned(bundled: dict, planner: str) -> Non
 def test_full_state_start_and_a_goal_at_rest(bundled: dict, planner: str) -> None:
     problem = bundled["clutter"]
     x, y, th = problem.start
-    problem = problem.replace(start=(x, y, th, 8.0, 0.5), goal_speed_tolerance=2.0, goal_turn_rate_tolerance=0.5)
+    problem = problem.replace(
+        start=(x, y, th, 8.0, 0.5), goal=problem.goal.replace(speed_tolerance=2.0, turn_rate_tolerance=0.5)
+    )
     r = mtrrt.plan(problem, planner, seed=2, time_limit=20.0)
     assert r.solved, r.status
     assert np.array_equal(r.path[0], [x, y, th, 8.0, 0.5])
@@ -68,11 +65,11 @@ def test_full_state_start_and_a_goal_at_rest(bundled: dict, planner: str) -> Non
 
 def test_impossible_goal_speed_is_rejected(bundled: dict) -> None:
     problem = bundled["clutter"]
-    problem = problem.replace(robot=_robot(problem.robot, v_min=1.0), goal_speed_tolerance=0.5)
+    problem = problem.replace(robot=_robot(problem.robot, v_min=1.0), goal=problem.goal.replace(speed_tolerance=0.5))
     with pytest.raises(ValueError, match=r"goal_speed_tolerance.*0\.5"):
         mtrrt.plan(problem, "rrt")
     with pytest.raises(ValueError, match=r"goal_speed_tolerance must be a finite number >= 0"):
-        bundled["clutter"].replace(goal_speed_tolerance=-1.0)
+        bundled["clutter"].goal.replace(speed_tolerance=-1.0)
     with pytest.raises(ValueError, match=r"start must be \[x, y, theta\]"):
         bundled["clutter"].replace(start=(1.0, 2.0, 0.0, 1.0))
 
@@ -84,7 +81,7 @@ def _dead_end() -> mtrrt.Problem:
     walls = np.array([[40.0, 0.0, 160.0, 40.0], [40.0, 47.0, 160.0, 90.0], [150.0, 40.0, 160.0, 47.0]])
     m = MapData.from_shapes((0.0, 0.0, 160.0, 90.0), rectangles=walls)
     robot = mtrrt.Robot(mtrrt.Footprint.rectangle(10.0, 4.0), -5.0, 5.0, 0.6, 5.0, 1.2, 0.5)
-    return mtrrt.Problem(map=m, start=(120.0, 43.5, 0.0), goal=(15.0, 43.5), goal_radius=6.0, robot=robot)
+    return mtrrt.Problem(map=m, start=(120.0, 43.5, 0.0), goal=mtrrt.Goal(15.0, 43.5, 6.0), robot=robot)
 
 
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
@@ -98,7 +95,7 @@ def test_the_only_way_out_is_reversing(planner: str) -> None:
     forward_only = problem.replace(robot=_robot(problem.robot, v_min=0.0))
     r = mtrrt.plan(forward_only, planner, seed=3, max_iterations=3000)
     assert not r.solved and r.approximate and r.goal_distance > 0
-    assert r.stats["trajectory_length"] is None and r.stats["approximate_length"] is not None
+    assert r.stats.trajectory_length is None and r.stats.approximate_length is not None
 
 
 def test_unsolved_cli_says_approximate_and_exits_1(tmp_path: Path) -> None:
@@ -126,7 +123,7 @@ def test_smoothing_shortens_and_keeps_every_limit(bundled: dict, planner: str) -
         assert not _check(problem, s), seed
         assert s.trajectory_length is not None and r.trajectory_length is not None
         assert s.trajectory_length <= r.trajectory_length + 1e-9
-        assert s.stats["raw_length"] == r.trajectory_length
+        assert s.stats.extras["raw_length"] == r.trajectory_length
         shorter += s.trajectory_length < 0.95 * r.trajectory_length
     assert shorter >= 3
 
@@ -190,7 +187,7 @@ def test_animation_is_small_and_bounded(tmp_path: Path, bundled: dict) -> None:
 
     problem = bundled["maze"]
     r = mtrrt.plan(problem, "mt-rrt", seed=1, record_invalid=True)
-    assert len(r.invalid_log) == r.stats["invalid_connections"]
+    assert len(r.invalid_log) == r.stats.invalid_connections
     gif = animate(problem, r, tmp_path / "maze.gif", frames=12, dpi=50)
     with Image.open(gif) as im:
         assert 2 <= im.n_frames <= 12
@@ -213,7 +210,7 @@ def test_tight_accelerations_solved_arriving_at_rest(planner: str) -> None:
     # Extends, RRT and MT-RRT did not leave the first room here.
     problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
     r = mtrrt.plan(problem, planner, seed=1, max_iterations=3_000_000, time_limit=120.0, keep_trees=False)
-    assert r.solved, (r.status, r.stats["goal_distance"])
+    assert r.solved, (r.status, r.stats.goal_distance)
     assert abs(r.path[-1, 3]) <= 0.05
     assert not _check(problem, r)
 
@@ -262,8 +259,8 @@ def test_paper_extend_takes_one_step_per_sample() -> None:
     one = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400, **paper)
     many = mtrrt.plan(problem, "rrt", seed=0, max_iterations=400)
     # One node per successful Extend with the paper's Extend; several with extend_steps.
-    assert one.stats["nodes"] - 1 == one.stats["extend_calls"] - one.stats["rooted_invalid"]
-    assert many.stats["nodes"] - 1 > many.stats["extend_calls"] - many.stats["rooted_invalid"]
+    assert one.stats.nodes - 1 == one.stats.extend_calls - one.stats.rooted_invalid
+    assert many.stats.nodes - 1 > many.stats.extend_calls - many.stats.rooted_invalid
     with pytest.raises(ValueError, match=r"extend_steps.*0"):
         mtrrt.plan(problem, "rrt", extend_steps=0)
     with pytest.raises(ValueError, match=r"stoppable.*maybe"):

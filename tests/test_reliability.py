@@ -187,7 +187,7 @@ def test_a_far_footprint_plans_inside_a_large_map() -> None:
     problem = Problem(big, (30.0, 40.0, 0.0), (40.0, 45.0), 3.0, robot=FAR)
     r = mtrrt.plan(problem, "rrt", seed=1, max_iterations=20000)
     assert r.solved
-    assert check_path(big, FAR, r.path, r.controls, problem.start, problem.goal, 3.0) == []
+    assert check_path(big, FAR, r.path, r.controls, problem.start, problem.goal) == []
 
 
 # -- defect 6: one polygon check -----------------------------------------------------

@@ -4,26 +4,31 @@
 >>> problem = mtrrt.load_problem("maps/maze.png")
 >>> result = mtrrt.plan(problem, planner="mt-rrt", seed=1)
 
-Bad input raises ValueError (MapError, ProblemError, SuiteError); a bug in the native
-core (a Rust panic) raises InternalError, a RuntimeError, never a ValueError.
+Bad input raises ValueError (MapError, ProblemError, ParameterError, SuiteError); a bug in
+the native core (a Rust panic) raises InternalError, a RuntimeError, never a ValueError.
 """
 
 from mtrrt._core import InternalError
+from mtrrt.errors import ParameterError
 from mtrrt.maps import MapData, MapError, load_map, load_scen
-from mtrrt.planning import PLANNERS, Result, Tree, default_parameters, plan, planner_info
-from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.planning import PLANNERS, PRESETS, Result, Stats, Tree, default_parameters, plan, planner_info
+from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 from mtrrt.smoothing import smooth
 
 __all__ = [
     "PLANNERS",
+    "PRESETS",
     "Footprint",
+    "Goal",
     "InternalError",
     "MapData",
     "MapError",
+    "ParameterError",
     "Problem",
     "ProblemError",
     "Result",
     "Robot",
+    "Stats",
     "Tree",
     "default_parameters",
     "planner_info",

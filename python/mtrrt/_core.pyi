@@ -6,6 +6,8 @@ import numpy as np
 import numpy.typing as npt
 
 PLANNERS: list[str]
+PRESETS: list[str]
+STATS_FIELDS: list[str]
 
 class InternalError(RuntimeError): ...
 
@@ -44,50 +46,60 @@ class Robot:
     @property
     def bounding_radius(self) -> float: ...
 
-class TreeData:
-    kind: str
-    nodes: npt.NDArray[np.float64]
-    parents: npt.NDArray[np.int64]
-    born: npt.NDArray[np.uint64]
+class Goal:
+    def __init__(
+        self,
+        x: float,
+        y: float,
+        radius: float,
+        heading: float | None = None,
+        heading_tolerance: float | None = None,
+        speed_tolerance: float | None = None,
+        turn_rate_tolerance: float | None = None,
+    ) -> None: ...
+    def contains(self, x: float, y: float, theta: float, v: float, omega: float) -> bool: ...
 
-class RunStats:
-    elapsed_s: float
-    solution_time_s: float | None
-    trajectory_length: float | None
-    approximate_length: float | None
-    goal_distance: float
-    invalid_connections: int
-    rooted_invalid: int
-    extend_calls: int
-    iterations: int
-    nodes: int
-    collision_checks: int
-    cost_history: list[tuple[float, float]]
-    extras: list[tuple[str, float]]
+class TreeData:
+    @property
+    def kind(self) -> str: ...
+    @property
+    def nodes(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def parents(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def born(self) -> npt.NDArray[np.uint64]: ...
 
 class PlanOutcome:
-    status: str
-    solved: bool
-    approximate: bool
-    path: npt.NDArray[np.float64]
-    controls: npt.NDArray[np.float64]
-    trees: list[TreeData]
-    invalid_log: npt.NDArray[np.float64]
-    stats: RunStats
+    @property
+    def status(self) -> str: ...
+    @property
+    def solved(self) -> bool: ...
+    @property
+    def approximate(self) -> bool: ...
+    @property
+    def path(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def controls(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def trees(self) -> list[TreeData]: ...
+    @property
+    def invalid_log(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def stats(self) -> dict[str, Any]: ...
+    @property
+    def extras(self) -> list[tuple[str, float]]: ...
+    @property
+    def cost_history(self) -> npt.NDArray[np.float64]: ...
 
 def plan(
     world: World,
     robot: Robot,
     start: list[float],
-    goal: tuple[float, float],
-    goal_radius: float,
+    goal: Goal,
     planner: str,
     seed: int,
     params: dict[str, float | int | str] | None = None,
-    goal_heading: float | None = None,
-    goal_heading_tolerance: float | None = None,
-    goal_speed_tolerance: float | None = None,
-    goal_turn_rate_tolerance: float | None = None,
+    preset: str = "default",
     keep_trees: bool = True,
     record_invalid: bool = False,
 ) -> PlanOutcome: ...
@@ -96,18 +108,15 @@ def propagate_pose(
     x: float, y: float, theta: float, v: float, omega: float, t: float
 ) -> tuple[float, float, float]: ...
 def planners() -> list[dict[str, Any]]: ...
-def default_parameters(planner: str) -> dict[str, float | int | str]: ...
-def check_parameters(planner: str, params: dict[str, float | int | str] | None = None) -> None: ...
+def default_parameters(planner: str, preset: str = "default") -> dict[str, float | int | str]: ...
+def check_parameters(
+    planner: str, params: dict[str, float | int | str] | None = None, preset: str = "default"
+) -> None: ...
 def smooth(
     world: World,
     robot: Robot,
     path: npt.NDArray[np.float64],
-    goal: tuple[float, float],
-    goal_radius: float,
-    goal_heading: float | None = None,
-    goal_heading_tolerance: float | None = None,
-    goal_speed_tolerance: float | None = None,
-    goal_turn_rate_tolerance: float | None = None,
+    goal: Goal,
     attempts: int = 60,
     time_limit: float = 1.0,
     seed: int = 0,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -11,8 +12,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from mtrrt import _core
-from mtrrt.planning import PLANNERS, Result, plan, planner_info, result_to_json
-from mtrrt.problem import Footprint, Problem, load_problem
+from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
+from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
 
 # Exit statuses (docs/RELIABILITY.md): argparse exits 2 on a bad command line itself.
 EXIT_SOLVED = 0
@@ -46,6 +47,12 @@ def _add_plan_parser(sub: Any) -> None:
         "or a problem file; a map uses STEM.problem.yaml beside it when there is one",
     )
     p.add_argument("--planner", default="mt-rrt", choices=PLANNERS)
+    p.add_argument(
+        "--preset",
+        choices=PRESETS,
+        help="the planner's starting values: default, or paper (the literal reading of its reference); "
+        "default: the problem file's preset",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
         "--start",
@@ -101,30 +108,43 @@ def _add_plan_parser(sub: Any) -> None:
     )
 
 
-def _run_plan(args: argparse.Namespace) -> int:
-    problem = load_problem(args.map)
+def _robot_from_args(args: argparse.Namespace, problem: Problem) -> Problem:
+    """The problem with the robot flags applied."""
     robot = problem.robot
     limits = {k: getattr(args, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
     changes: dict[str, Any] = {k: v for k, v in limits.items() if v is not None}
     if args.radius is not None:
         changes["footprint"] = Footprint.disk(args.radius)
-    if changes:
-        robot = robot.__class__(**{**{f: getattr(robot, f) for f in ("footprint", *limits)}, **changes})
-    updates: dict[str, Any] = {"robot": robot}
+    return problem.replace(robot=dataclasses.replace(robot, **changes)) if changes else problem
+
+
+def _goal_from_args(args: argparse.Namespace, goal: Goal | None) -> Goal | None:
+    """The problem's goal with the goal flags applied (`--goal` moves it, or makes one)."""
+    changes: dict[str, Any] = {}
+    if args.goal_radius is not None:
+        changes["radius"] = args.goal_radius
+    if args.goal_heading is not None:
+        changes["heading"], changes["heading_tolerance"] = args.goal_heading
+    if args.goal_speed is not None:
+        changes["speed_tolerance"] = args.goal_speed
+    if args.goal_turn_rate is not None:
+        changes["turn_rate_tolerance"] = args.goal_turn_rate
+    if args.goal is not None:
+        x, y = args.goal
+        return dataclasses.replace(goal, x=x, y=y, **changes) if goal else Goal(x, y, **changes)
+    if changes and goal is None:
+        flag = {"radius": "radius", "heading": "heading", "speed_tolerance": "speed"}.get(next(iter(changes)), "turn-rate")
+        raise ProblemError(f"--goal-{flag} needs a goal: give --goal X Y")
+    return dataclasses.replace(goal, **changes) if goal and changes else goal
+
+
+def _run_plan(args: argparse.Namespace) -> int:
+    problem = _robot_from_args(args, load_problem(args.map))
+    updates: dict[str, Any] = {"goal": _goal_from_args(args, problem.goal)}
     if args.start is not None:
         if len(args.start) not in (3, 5):
             raise ValueError(f"--start takes X Y THETA or X Y THETA V OMEGA, got {len(args.start)} numbers")
         updates["start"] = tuple(args.start)
-    if args.goal is not None:
-        updates["goal"] = tuple(args.goal)
-    if args.goal_radius is not None:
-        updates["goal_radius"] = args.goal_radius
-    if args.goal_heading is not None:
-        updates["goal_heading"], updates["goal_heading_tolerance"] = args.goal_heading
-    if args.goal_speed is not None:
-        updates["goal_speed_tolerance"] = args.goal_speed
-    if args.goal_turn_rate is not None:
-        updates["goal_turn_rate_tolerance"] = args.goal_turn_rate
     problem = problem.replace(**updates)
     params: dict[str, Any] = dict(args.param)
     if args.time_limit is not None:
@@ -133,7 +153,7 @@ def _run_plan(args: argparse.Namespace) -> int:
         params["max_iterations"] = args.max_iterations
     if args.animate:
         params["record_invalid"] = True
-    result = plan(problem, planner=args.planner, seed=args.seed, **params)
+    result = plan(problem, planner=args.planner, seed=args.seed, preset=args.preset, **params)
     if args.animate:
         from mtrrt.animation import animate
 
@@ -168,19 +188,14 @@ def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
         verdict = "solved" if result.solved else f"not solved ({result.status})"
         print(f"{result.planner} on {args.map}, seed {result.seed}: {verdict}")
         if result.solved:
-            print(f"  time to first solution  {float(s['solution_time_s'] or 0.0) * 1e3:.2f} ms")
-            print(f"  trajectory length       {float(s['trajectory_length'] or 0.0):.2f}")
+            print(f"  time to first solution  {s.time_s * 1e3:.2f} ms")
+            print(f"  trajectory length       {s.trajectory_length or 0.0:.2f}")
         else:
             # No solution: no time to one and no length; how long it searched, and how near it came.
-            print(f"  no solution after       {float(s['elapsed_s'] or 0.0) * 1e3:.2f} ms")
-            print(
-                f"  closest to the goal     {result.goal_distance:.3f} (approximate path of {len(result.path)} states)"
-            )
-        print(f"  invalid connections     {int(s['invalid_connections'])}")
-        print(
-            f"  iterations {int(s['iterations'])}, nodes {int(s['nodes'])}, "
-            f"collision checks {int(s['collision_checks'])}"
-        )
+            print(f"  no solution after       {s.elapsed_s * 1e3:.2f} ms")
+            print(f"  closest to the goal     {s.goal_distance:.3f} (approximate path of {len(result.path)} states)")
+        print(f"  invalid connections     {s.invalid_connections}")
+        print(f"  iterations {s.iterations}, nodes {s.nodes}, collision checks {s.collision_checks}")
         if args.plot:
             print(f"  plot written to {args.plot}")
         if args.trajectory:
@@ -196,8 +211,12 @@ def _run_params(args: argparse.Namespace) -> int:
     for info in infos:
         kind = ", anytime" if info["anytime"] else ""
         print(f"{info['name']} — {info['summary']}{kind}\n  {info['reference']}")
-        for name, doc, default, allowed in info["params"]:
-            print(f"  {name:22s} {default!s:>10s}  {doc} ({allowed})")
+        for name, doc, default, paper, allowed in info["params"]:
+            if args.preset is None:
+                value = f"{default!s:>10s} {'' if paper == default else f'(paper {paper})':18s}"
+            else:
+                value = f"{(default if args.preset == 'default' else paper)!s:>10s}"
+            print(f"  {name:22s} {value} {doc} ({allowed})")
         print()
     return 0
 
@@ -208,8 +227,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
     _add_plan_parser(sub)
-    params = sub.add_parser("params", help="list every planner with its parameters and their defaults")
+    params = sub.add_parser(
+        "params", help="list every planner with its parameters, their defaults and their paper values"
+    )
     params.add_argument("planner", nargs="?", choices=PLANNERS, help="only this planner")
+    params.add_argument("--preset", choices=PRESETS, help="show the values of this preset only")
     from mtrrt.bench import cli as bench_cli
 
     bench_cli.add_parser(sub)

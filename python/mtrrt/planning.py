@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import weakref
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -33,13 +34,48 @@ class Tree:
 
 
 @dataclass(frozen=True)
+class Stats:
+    """The statistics of one run: the paper's metrics and the counts behind them. The
+    fields are the core's (`mtrrt._core.STATS_FIELDS`, checked by the tests); `extras`
+    holds the planner's own counts by name."""
+
+    elapsed_s: float  # wall time of the whole run, set-up included
+    solution_time_s: float | None  # wall time to the first solution; None when unsolved
+    trajectory_length: float | None  # arc length of the returned path; None when unsolved
+    approximate_length: float | None  # length of the approximate path of an unsolved run
+    goal_distance: float  # how far the returned path ends from the goal disk
+    invalid_connections: int  # connections whose collision check failed (every tree)
+    rooted_invalid: int  # those of the rooted tree alone (the paper's measure)
+    extend_calls: int  # Extends of the rooted tree (Monte-Carlo motions for SST, KPIECE1)
+    iterations: int  # samples drawn
+    nodes: int  # nodes over all trees
+    collision_checks: int  # pose and motion checks
+    extras: dict[str, float | int] = field(default_factory=dict)
+
+    @property
+    def time_s(self) -> float:
+        """Time to the first solution; the whole run's time when unsolved (the bench's "time")."""
+        return self.elapsed_s if self.solution_time_s is None else self.solution_time_s
+
+    def as_dict(self) -> dict[str, Any]:
+        """Every statistic by name, the extras and `time_s` included."""
+        out: dict[str, Any] = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "extras"}
+        out["time_s"] = self.time_s
+        out.update(self.extras)
+        return out
+
+
+def _extra(v: float) -> float | int:
+    return int(v) if float(v).is_integer() and abs(v) < 2**53 else float(v)
+
+
+@dataclass(frozen=True)
 class Result:
     """What one planning run returns.
 
     `path` (N, 5) and `controls` (N-1, 3) as [v, omega, duration]. When unsolved,
     `approximate` is True and the path leads to the state closest to the goal
-    (`goal_distance` away). `stats` holds every counter (ints), times and lengths
-    (floats, None when absent) and the planner's extra counts.
+    (`stats.goal_distance` away).
     """
 
     solved: bool
@@ -49,8 +85,9 @@ class Result:
     path: np.ndarray
     controls: np.ndarray
     trees: tuple[Tree, ...]
-    stats: dict[str, Any]
+    stats: Stats
     params: dict[str, Any] = field(default_factory=dict)
+    preset: str = "default"
     approximate: bool = False
     invalid_log: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
     cost_history: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
@@ -58,21 +95,19 @@ class Result:
     @property
     def time_s(self) -> float:
         """Time to the first solution; the whole run's time when unsolved."""
-        t = self.stats["solution_time_s"]
-        return float(self.stats["elapsed_s"] if t is None else t)  # type: ignore[arg-type]
+        return self.stats.time_s
 
     @property
     def trajectory_length(self) -> float | None:
-        t = self.stats["trajectory_length"]
-        return None if t is None else float(t)
+        return self.stats.trajectory_length
 
     @property
     def goal_distance(self) -> float:
-        return float(self.stats["goal_distance"])  # type: ignore[arg-type]
+        return self.stats.goal_distance
 
     @property
     def invalid_connections(self) -> int:
-        return int(self.stats["invalid_connections"])  # type: ignore[arg-type]
+        return self.stats.invalid_connections
 
     def trajectory(self) -> np.ndarray:
         """Time-stamped states at the control rate: (N, 6) as [t, x, y, theta, v, omega].
@@ -81,27 +116,6 @@ class Result:
         t_{i+1}. This is what a trajectory-tracking controller consumes."""
         t = np.concatenate([[0.0], np.cumsum(self.controls[:, 2])]) if len(self.controls) else np.zeros(1)
         return np.column_stack([t[: len(self.path)], self.path]) if len(self.path) else np.zeros((0, 6))
-
-
-_COUNTERS = (
-    "invalid_connections",
-    "rooted_invalid",
-    "extend_calls",
-    "iterations",
-    "nodes",
-    "collision_checks",
-)
-_MEASURES = ("elapsed_s", "solution_time_s", "trajectory_length", "approximate_length", "goal_distance")
-
-
-def _stats(raw: _core.RunStats) -> dict[str, float | int | None]:
-    stats: dict[str, float | int | None] = {k: getattr(raw, k) for k in _MEASURES}
-    stats.update({k: int(getattr(raw, k)) for k in _COUNTERS})
-    # time_s: the bench's "time" — to the first solution, or the whole run when unsolved.
-    stats["time_s"] = raw.elapsed_s if raw.solution_time_s is None else raw.solution_time_s
-    for k, v in raw.extras:
-        stats[k] = int(v) if float(v).is_integer() and abs(v) < 2**53 else float(v)
-    return stats
 
 
 def native_world(map_data: MapData) -> _core.World:
@@ -137,15 +151,18 @@ def native_robot(robot: Robot) -> _core.Robot:
     )
 
 
+PRESETS: tuple[str, ...] = tuple(_core.PRESETS)
+
+
 def planner_info() -> list[dict[str, Any]]:
-    """Every planner the core registers: name, reference, summary, anytime, params
-    as (name, doc, default, range)."""
+    """Every planner the core registers: name, reference, summary, anytime, groups, and
+    params as (name, doc, default, paper value, range)."""
     return [dict(p) for p in _core.planners()]
 
 
-def default_parameters(planner: str = "mt-rrt") -> dict[str, float | int | str]:
-    """Every parameter `planner` reads, with its default."""
-    return dict(_core.default_parameters(planner))
+def default_parameters(planner: str = "mt-rrt", preset: str = "default") -> dict[str, float | int | str]:
+    """Every parameter `planner` reads, with its value in `preset` ("default" or "paper")."""
+    return dict(_core.default_parameters(planner, preset))
 
 
 def planner_section(params: Mapping[str, Any], planner: str) -> dict[str, Any]:
@@ -170,12 +187,15 @@ def plan(
     planner: str = "mt-rrt",
     seed: int = 0,
     *,
+    preset: str | None = None,
     keep_trees: bool = True,
     record_invalid: bool = False,
     **params: float | int | str,
 ) -> Result:
-    """Plans on `problem`. Keyword parameters override the problem file's `planner:` section;
-    a parameter the planner does not read is an error naming both.
+    """Plans on `problem`. The planner starts from `preset` ("default", or "paper" for the
+    literal reading of its reference; the problem's own preset when None), then the
+    problem file's `planner:` section, then the keyword parameters; a parameter the
+    planner does not read is a ParameterError naming both.
 
     `keep_trees=False` skips copying the trees out (large runs, benches);
     `record_invalid=True` logs every invalid connection (for animations).
@@ -190,25 +210,20 @@ def plan(
         raise ProblemError("start is not set: give it in the problem file or as --start X Y THETA")
     if problem.goal is None:
         raise ProblemError("goal is not set: give it in the problem file or as --goal X Y")
+    preset = problem.preset if preset is None else preset
     merged = {**planner_section(problem.params, planner), **params}
     raw = _core.plan(
         native_world(problem.map),
         native_robot(problem.robot),
         list(problem.start),
-        (problem.goal[0], problem.goal[1]),
-        problem.goal_radius,
+        problem.goal.native(),
         planner,
         seed,
         merged,
-        goal_heading=problem.goal_heading,
-        goal_heading_tolerance=problem.goal_heading_tolerance,
-        goal_speed_tolerance=problem.goal_speed_tolerance,
-        goal_turn_rate_tolerance=problem.goal_turn_rate_tolerance,
+        preset=preset,
         keep_trees=keep_trees,
         record_invalid=record_invalid,
     )
-    trees = tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees)
-    stats = raw.stats
     return Result(
         solved=raw.solved,
         status=raw.status,
@@ -216,12 +231,13 @@ def plan(
         seed=seed,
         path=raw.path,
         controls=raw.controls,
-        trees=trees,
-        stats=_stats(stats),
+        trees=tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees),
+        stats=Stats(**raw.stats, extras={k: _extra(v) for k, v in raw.extras}),
         params=merged,
+        preset=preset,
         approximate=raw.approximate,
         invalid_log=raw.invalid_log,
-        cost_history=np.asarray(stats.cost_history, dtype=np.float64).reshape(-1, 2),
+        cost_history=raw.cost_history,
     )
 
 
@@ -231,9 +247,10 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
     def clean(x: float) -> float | None:
         return float(x) if math.isfinite(x) else None
 
-    stats = {k: (clean(v) if isinstance(v, float) else v) for k, v in result.stats.items()}
+    stats = {k: (clean(v) if isinstance(v, float) else v) for k, v in result.stats.as_dict().items()}
     if not result.solved:
         stats["time_s"] = None  # no solution, no time to one (the run's own is elapsed_s)
+    goal = dataclasses.asdict(problem.goal) if problem.goal else None
     return {
         "solved": result.solved,
         "status": result.status,
@@ -243,12 +260,8 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
         "map": problem.map.to_json_dict(),
         "robot": problem.robot.to_dict(),
         "start": list(problem.start) if problem.start else None,
-        "goal": list(problem.goal) if problem.goal else None,
-        "goal_radius": problem.goal_radius,
-        "goal_heading": problem.goal_heading,
-        "goal_heading_tolerance": problem.goal_heading_tolerance,
-        "goal_speed_tolerance": problem.goal_speed_tolerance,
-        "goal_turn_rate_tolerance": problem.goal_turn_rate_tolerance,
+        "goal": goal,
+        "preset": result.preset,
         "params": result.params,
         "path": [[clean(v) for v in row] for row in result.path.tolist()],
         "controls": [[clean(v) for v in row] for row in result.controls.tolist()],

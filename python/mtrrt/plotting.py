@@ -109,8 +109,9 @@ def draw_query(ax: Any, problem: Any) -> None:
     from matplotlib.patches import Circle
 
     if problem.goal is not None:
-        ax.add_patch(Circle(problem.goal, problem.goal_radius, color=GOAL_COLOUR, alpha=0.5, zorder=5))
-        ax.plot(*problem.goal, "o", color=GOAL_COLOUR, ms=5, zorder=6)
+        g = problem.goal
+        ax.add_patch(Circle(g.centre, g.radius, color=GOAL_COLOUR, alpha=0.5, zorder=5))
+        ax.plot(g.x, g.y, "o", color=GOAL_COLOUR, ms=5, zorder=6)
     if problem.start is not None:
         ax.plot(problem.start[0], problem.start[1], "o", color=START_COLOUR, ms=5, zorder=6)
 
@@ -136,8 +137,8 @@ def plot_result(problem: Any, result: Any, file: str | os.PathLike[str] | None =
         s = result.stats
         title = (
             f"{result.planner}, seed {result.seed}: "
-            + (f"{s['time_s'] * 1e3:.1f} ms, length {s['trajectory_length']:.0f}" if result.solved else result.status)
-            + f", {int(s['invalid_connections'])} invalid"
+            + (f"{s.time_s * 1e3:.1f} ms, length {s.trajectory_length or 0.0:.0f}" if result.solved else result.status)
+            + f", {s.invalid_connections} invalid"
         )
     draw_result(ax, problem, result, title)
     fig.tight_layout()

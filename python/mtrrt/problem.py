@@ -1,7 +1,8 @@
 """Planning problems: robot footprint and limits, start and goal on a map.
 
-Python checks types and finiteness (and that start and goal lie inside the map);
-the ranges of the robot limits and the planner parameter names are checked in Rust.
+Python checks types and finiteness (and that start and goal lie inside the map); the
+goal's fields, the ranges of the robot limits and the planner parameters are checked in
+Rust, so both sides give the same answer.
 """
 
 from __future__ import annotations
@@ -9,19 +10,21 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
+from mtrrt import _core
 from mtrrt.maps import MapData, _convex_ccw, _exists, _is_number, _read_mapping, load_map
 
 __all__ = [
     "DEFAULT_GOAL_RADIUS",
     "DEFAULT_ROBOT",
     "Footprint",
+    "Goal",
     "Problem",
     "ProblemError",
     "Robot",
@@ -41,7 +44,15 @@ PROBLEM_KEYS = frozenset(
         "goal_turn_rate_tolerance",
         "robot",
         "planner",
+        "preset",
     }
+)
+GOAL_KEYS = (
+    "goal_radius",
+    "goal_heading",
+    "goal_heading_tolerance",
+    "goal_speed_tolerance",
+    "goal_turn_rate_tolerance",
 )
 ROBOT_LIMITS = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
 
@@ -173,22 +184,96 @@ DEFAULT_ROBOT = Robot(Footprint.disk(4.0), v_min=0.0, v_max=20.0, omega_max=1.5,
 DEFAULT_GOAL_RADIUS = 10.0
 
 
+def _optional_number(value: object, field: str) -> float | None:
+    if value is None:
+        return None
+    if _is_number(value):
+        return float(value)  # type: ignore[arg-type]
+    raise ProblemError(f"{field} must be a number or None, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Goal:
+    """The goal region: within `radius` of (x, y); optionally a heading within
+    `heading_tolerance` (radians; the two come together), and |v| and |omega| within
+    `speed_tolerance` and `turn_rate_tolerance` on arrival. The native core checks the
+    fields (`mtrrt._core.Goal`), so a goal accepted here is one the planners accept."""
+
+    x: float
+    y: float
+    radius: float = DEFAULT_GOAL_RADIUS
+    heading: float | None = None
+    heading_tolerance: float | None = None
+    speed_tolerance: float | None = None  # arrive with |v| <= this
+    turn_rate_tolerance: float | None = None  # arrive with |omega| <= this
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "radius"):
+            value = getattr(self, name)
+            if not _is_number(value):
+                raise ProblemError(f"{_FIELD[name]} must be a number, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        for name in ("heading", "heading_tolerance", "speed_tolerance", "turn_rate_tolerance"):
+            object.__setattr__(self, name, _optional_number(getattr(self, name), _FIELD[name]))
+        self.native()
+
+    def native(self) -> _core.Goal:
+        """The goal as the native core holds it (checked there: a ProblemError names the field)."""
+        try:
+            return _core.Goal(
+                self.x,
+                self.y,
+                self.radius,
+                heading=self.heading,
+                heading_tolerance=self.heading_tolerance,
+                speed_tolerance=self.speed_tolerance,
+                turn_rate_tolerance=self.turn_rate_tolerance,
+            )
+        except ValueError as exc:
+            raise ProblemError(str(exc)) from None
+
+    def replace(self, **changes: Any) -> Goal:
+        """A copy with some fields changed (checked again)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return (self.x, self.y)
+
+    def contains(self, state: Sequence[float]) -> bool:
+        """True when (x, y, theta, v, omega) lies in the region."""
+        x, y, theta, v, omega = (float(c) for c in state)
+        return bool(self.native().contains(x, y, theta, v, omega))
+
+    @classmethod
+    def from_fields(cls, centre: object, fields: Mapping[str, Any]) -> Goal:
+        """A goal from a problem file's `goal: [x, y]` and its `goal_*` entries."""
+        x, y = _vector(centre, "x, y", "goal")
+        return cls(x, y, **{key.removeprefix("goal_"): value for key, value in fields.items()})
+
+    def to_fields(self) -> dict[str, Any]:
+        """The problem file's form: `goal` and the `goal_*` entries."""
+        return {"goal": [self.x, self.y], **{f"goal_{k}": getattr(self, k) for k in _GOAL_ATTRS}}
+
+
+# The problem file's name of each Goal field (what errors name).
+_GOAL_ATTRS = ("radius", "heading", "heading_tolerance", "speed_tolerance", "turn_rate_tolerance")
+_FIELD = {"x": "goal", "y": "goal", **{k: f"goal_{k}" for k in _GOAL_ATTRS}}
+
+
 @dataclass(frozen=True)
 class Problem:
-    """A map, a robot and a query. start/goal may be None until the caller supplies them."""
+    """A map, a robot and a query. start/goal may be None until the caller supplies them.
+    `params` are the problem file's `planner:` entries, on top of `preset`."""
 
     map: MapData
     # (x, y, theta) or the full state (x, y, theta, v, omega); without v and omega the
     # robot starts at rest (or at its slowest speed when v_min > 0).
     start: tuple[float, ...] | None
-    goal: tuple[float, float] | None
-    goal_radius: float = DEFAULT_GOAL_RADIUS
-    goal_heading: float | None = None
-    goal_heading_tolerance: float | None = None
-    goal_speed_tolerance: float | None = None  # arrive with |v| <= this
-    goal_turn_rate_tolerance: float | None = None  # arrive with |omega| <= this
+    goal: Goal | None
     robot: Robot = DEFAULT_ROBOT
     params: dict[str, float | int | str] = dataclasses.field(default_factory=dict)
+    preset: str = "default"
     source: str = ""  # the problem file, "" when there is none
 
     def __post_init__(self) -> None:
@@ -200,33 +285,16 @@ class Problem:
         if self.start is not None:
             full = isinstance(self.start, (list, tuple, np.ndarray)) and len(self.start) == 5
             set_(self, "start", _vector(self.start, "x, y, theta, v, omega" if full else "x, y, theta", "start"))
-        if self.goal is not None:
-            set_(self, "goal", _vector(self.goal, "x, y", "goal"))
-        set_(self, "goal_radius", _finite(self.goal_radius, "goal_radius", positive=True))
-        if (self.goal_heading is None) != (self.goal_heading_tolerance is None):
-            raise ProblemError(
-                "goal_heading and goal_heading_tolerance must be given together, got "
-                f"{self.goal_heading!r} and {self.goal_heading_tolerance!r}"
-            )
-        if self.goal_heading is not None:
-            set_(self, "goal_heading", _finite(self.goal_heading, "goal_heading"))
-            set_(
-                self,
-                "goal_heading_tolerance",
-                _finite(self.goal_heading_tolerance, "goal_heading_tolerance", positive=True),
-            )
-        for name in ("goal_speed_tolerance", "goal_turn_rate_tolerance"):
-            value = getattr(self, name)
-            if value is not None:
-                tol = _finite(value, name)
-                if tol < 0:
-                    raise ProblemError(f"{name} must be a finite number >= 0, got {value!r}")
-                set_(self, name, tol)
+        if self.goal is not None and not isinstance(self.goal, Goal):
+            raise ProblemError(f"goal must be a mtrrt.Goal (e.g. Goal(x, y, radius=10)), got {self.goal!r}")
+        if self.preset not in _core.PRESETS:
+            raise ProblemError(f"preset must be one of {', '.join(_core.PRESETS)}, got {self.preset!r}")
         if not isinstance(self.params, Mapping) or not all(isinstance(k, str) for k in self.params):
             raise ProblemError(f"planner must be a mapping of parameter names to values, got {self.params!r}")
         set_(self, "params", dict(self.params))
         xmin, ymin, xmax, ymax = self.map.bounds
-        for name, point in (("start", self.start), ("goal", self.goal)):
+        goal = self.goal.centre if self.goal is not None else None
+        for name, point in (("start", self.start), ("goal", goal)):
             if point is not None and not (xmin <= point[0] <= xmax and ymin <= point[1] <= ymax):
                 raise ProblemError(
                     f"{name} ({point[0]:g}, {point[1]:g}) is outside the map bounds "
@@ -265,24 +333,30 @@ def _parse_problem(path: Path, map_data: MapData | None) -> Problem:
         return Problem(
             map=map_data,
             start=data.get("start"),
-            goal=data.get("goal"),
-            goal_radius=data.get("goal_radius", DEFAULT_GOAL_RADIUS),
-            goal_heading=data.get("goal_heading"),
-            goal_heading_tolerance=data.get("goal_heading_tolerance"),
-            goal_speed_tolerance=data.get("goal_speed_tolerance"),
-            goal_turn_rate_tolerance=data.get("goal_turn_rate_tolerance"),
+            goal=_goal(data),
             robot=robot,
             params=params,
+            preset=data.get("preset", "default"),
             source=str(path),
         )
     except ProblemError as exc:
         raise ProblemError(f"{exc} in {path}") from None
 
 
+def _goal(data: Mapping[str, Any]) -> Goal | None:
+    """The goal of a problem file: `goal: [x, y]` with its `goal_*` entries (None ones left out)."""
+    fields = {k: data[k] for k in GOAL_KEYS if data.get(k) is not None}
+    if data.get("goal") is None:
+        if fields:
+            raise ProblemError(f"{next(iter(fields))} is given without a goal")
+        return None
+    return Goal.from_fields(data["goal"], fields)
+
+
 def load_problem(path: str | os.PathLike[str]) -> Problem:
     """Load a problem file, or a map (then STEM.problem.yaml beside it, if any, supplies the rest).
 
-    A map without a problem file gets DEFAULT_ROBOT, DEFAULT_GOAL_RADIUS and start = goal = None.
+    A map without a problem file gets DEFAULT_ROBOT and start = goal = None.
     A bare name of a bundled map (`room`, `clutter`, `maze`) that is not a file here loads the
     copy shipped inside the package, so an installed wheel needs no checkout.
     """

@@ -23,8 +23,9 @@ def turn_variation(path: np.ndarray) -> float:
 def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: float = 1.0, seed: int = 0) -> Result:
     """A copy of `result` with a shorter path that keeps every limit and stays collision-free.
 
-    Unsolved results come back unchanged. `stats` gains `raw_length`, `raw_turn_variation`,
-    `turn_variation` and `smoothing_time_s`; `trajectory_length` is the new length.
+    Unsolved results come back unchanged. `stats.extras` gains `raw_length`,
+    `raw_turn_variation`, `turn_variation` and `smoothing_time_s`; `stats.trajectory_length`
+    is the new length.
     """
     if not result.solved or problem.goal is None:
         return result
@@ -35,12 +36,7 @@ def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: 
         native_world(problem.map),
         native_robot(problem.robot),
         np.ascontiguousarray(result.path, dtype=np.float64),
-        (problem.goal[0], problem.goal[1]),
-        problem.goal_radius,
-        goal_heading=problem.goal_heading,
-        goal_heading_tolerance=problem.goal_heading_tolerance,
-        goal_speed_tolerance=problem.goal_speed_tolerance,
-        goal_turn_rate_tolerance=problem.goal_turn_rate_tolerance,
+        problem.goal.native(),
         attempts=attempts,
         time_limit=float(time_limit),
         seed=seed,
@@ -48,12 +44,14 @@ def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: 
     elapsed = time.perf_counter() - t0
     dt = problem.robot.dt
     controls = np.column_stack([path[1:, 3], path[1:, 4], np.full(len(path) - 1, dt)])
-    stats = dict(result.stats)
-    stats.update(
-        raw_length=result.stats["trajectory_length"],
+    extras = dict(result.stats.extras)
+    extras.update(
+        raw_length=result.stats.trajectory_length or 0.0,
         raw_turn_variation=turn_variation(result.path),
-        trajectory_length=float(np.abs(controls[:, 0]).sum() * dt),
         turn_variation=turn_variation(path),
         smoothing_time_s=elapsed,
+    )
+    stats = dataclasses.replace(
+        result.stats, trajectory_length=float(np.abs(controls[:, 0]).sum() * dt), extras=extras
     )
     return dataclasses.replace(result, path=path, controls=controls, stats=stats)

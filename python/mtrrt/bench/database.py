@@ -259,7 +259,8 @@ class BenchDatabase:
 
     def planner_config(self, spec: PlannerSpec) -> int:
         """The plannerConfigs id for ``spec`` (looked up by name and settings, like OMPL)."""
-        settings = settings_string({"planner": spec.planner, **spec.params})
+        preset = {} if spec.peer or spec.preset == "default" else {"preset": spec.preset}
+        settings = settings_string({"planner": spec.planner, **preset, **spec.params})
         row = self.conn.execute(
             "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?", (spec.label, settings)
         ).fetchone()

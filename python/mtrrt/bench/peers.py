@@ -219,15 +219,13 @@ def _checkers(si: Any, r: Any, world: Any, robot: Any) -> tuple[dict[str, int], 
 
 
 def _goal_region(ob: Any, ou: Any, si: Any, problem: Any, seed: int) -> Any:
-    """The problem's goal as a sampleable region: position within ``goal_radius`` (and
+    """The problem's goal as a sampleable region: position within its radius (and
     heading within the tolerance, when the problem has one), sampled uniformly in the disk
     with an RNG of the run's seed."""
     r = problem.robot
     v_min, v_max, w_max = float(r.v_min), float(r.v_max), float(r.omega_max)
-    gx, gy = float(problem.goal[0]), float(problem.goal[1])
-    radius = float(problem.goal_radius)
-    heading = problem.goal_heading
-    tol = problem.goal_heading_tolerance
+    g = problem.goal
+    gx, gy, radius, heading, tol = g.x, g.y, g.radius, g.heading, g.heading_tolerance
     rng = ou.RNG(int(seed) & 0x7FFFFFFF)
 
     class Goal(ob.GoalSampleableRegion):

@@ -89,6 +89,7 @@ class Job:
     run: int
     seed: int
     params: tuple[tuple[str, Any], ...] = ()
+    preset: str = "default"
     keep_trees: bool = False  # return path and trees (for Fig. 2)
 
     @property
@@ -142,6 +143,7 @@ def jobs(suite: Suite) -> list[Job]:
                             run=run,
                             seed=derive_seed(suite.name, suite.seed, m.key, p.label, run),
                             params=tuple(sorted(p.params.items())),
+                            preset=p.preset,
                         )
                     )
     return out
@@ -193,7 +195,7 @@ def validate_suite(suite: Suite, backend: Backend | None = None) -> None:
         if check is None:
             continue
         try:
-            check(p.planner, dict(p.params))
+            check(p.planner, dict(p.params), p.preset)
         except ValueError as exc:
             raise SuiteError(f"{field}: {exc}{where}") from None
 
@@ -286,8 +288,6 @@ _STAT_COLUMNS = {
     "collision_checks": "collision_checks",
 }
 
-
-_INTEGER_STATS = {"invalid_connections", "iterations", "nodes", "collision_checks", "rooted_invalid", "extend_calls"}
 # mtrrt's stop reasons (Result.status) as OMPL PlannerStatus values; the OMPL enum has
 # no "iteration limit", so it is a Timeout too and `time_limit_reached` tells them apart.
 _STATUS = {
@@ -300,8 +300,9 @@ _STATUS = {
 
 
 def result_values(result: Any) -> dict[str, Any]:
-    """Database columns from an ``mtrrt.plan`` Result (all numeric stats are kept)."""
-    stats: Mapping[str, Any] = getattr(result, "stats", {}) or {}
+    """Database columns from an ``mtrrt.plan`` Result: every numeric statistic (`Stats`,
+    its extras included), under OMPL's column names where OMPL has one."""
+    stats: Mapping[str, Any] = result.stats.as_dict()
     solved = bool(result.solved)
     reason = str(getattr(result, "status", "solved" if solved else "iteration limit"))
     values: dict[str, Any] = {
@@ -311,11 +312,8 @@ def result_values(result: Any) -> dict[str, Any]:
         "time_limit_reached": reason == "time limit",
     }
     for key, value in stats.items():
-        if isinstance(value, (str, bytes)) or value is None:
-            continue
-        if key in _INTEGER_STATS and float(value).is_integer():
-            value = int(value)  # Result.stats holds floats
-        values[_STAT_COLUMNS.get(key, key)] = value
+        if value is not None:
+            values[_STAT_COLUMNS.get(key, key)] = value
     controls = getattr(result, "controls", None)
     if solved and controls is not None:
         values["solution_segments"] = len(controls)
@@ -361,7 +359,7 @@ def _execute(job: Job) -> RunRecord:
         else:
             plan = _WORKER["backend"].resolve("plan")
             base_mb = _reset_peak_rss()
-            result = plan(problem, planner=job.algorithm, seed=job.seed, **params)
+            result = plan(problem, planner=job.algorithm, seed=job.seed, preset=job.preset, **params)
             values = result_values(result)
             illustration = _illustration(result) if job.keep_trees else None
         error = None

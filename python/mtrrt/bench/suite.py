@@ -34,6 +34,8 @@ from typing import Any
 
 import yaml
 
+from mtrrt import _core
+
 __all__ = [
     "DEFAULT_SUITE",
     "MapSpec",
@@ -73,6 +75,7 @@ class PlannerSpec:
     params: Mapping[str, Any] = field(default_factory=dict)
     peer: bool = False  # an OMPL peer rather than one of ours
     runs: int = 50
+    preset: str = "default"  # the planner's starting values (ours only): default or paper
 
 
 @dataclass(frozen=True)
@@ -313,17 +316,24 @@ def _parse_planners(
         raise SuiteError("planners must be a non-empty list")
     planners: list[PlannerSpec] = []
     for i, entry in enumerate(raw_planners):
+        preset = "default"
         if isinstance(entry, Mapping):
             planner = entry.get("planner")
             label = entry.get("label", planner)
             extra = _check_params(f"planners[{i}].params", entry.get("params"))
+            preset = entry.get("preset", preset)
+            unknown = sorted(set(entry) - {"planner", "label", "params", "preset"})
+            if unknown:
+                raise SuiteError(f"planners[{i}]: unknown key {unknown[0]!r}; allowed: planner, label, params, preset")
         else:
             planner, label, extra = entry, entry, {}
         if not isinstance(planner, str):
             raise SuiteError(f"planners[{i}] must name a planner, got {entry!r}")
+        if preset not in _core.PRESETS:
+            raise SuiteError(f"planners[{i}].preset must be one of {', '.join(_core.PRESETS)}, got {preset!r}")
         label = _check_name(f"planners[{i}].label", label)
         params = {**common, **_check_params(f"planner_params.{label}", per_planner.get(label)), **extra}
-        planners.append(PlannerSpec(label, planner, params, peer=False, runs=runs))
+        planners.append(PlannerSpec(label, planner, params, peer=False, runs=runs, preset=preset))
     return planners
 
 
