@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from mtrrt.planning import Stats
+
 
 @dataclass(frozen=True)
 class FakeTree:
@@ -35,7 +37,7 @@ class FakeResult:
     path: np.ndarray
     controls: np.ndarray
     trees: list[FakeTree]
-    stats: dict[str, Any]
+    stats: Stats
     problem: Any = None
 
 
@@ -49,8 +51,10 @@ def load_problem(path: str | Path) -> Any:
 FAKE_PARAMS = {"time_limit", "max_iterations", "fake_sleep", "fake_fail", "fake_die"}
 
 
-def check_parameters(planner: str, params: dict[str, Any] | None = None) -> None:
+def check_parameters(planner: str, params: dict[str, Any] | None = None, preset: str = "default") -> None:
     """What ``mtrrt._core.check_parameters`` checks, for the fake's own parameters."""
+    if preset not in ("default", "paper"):
+        raise ValueError(f"preset must be default or paper, got {preset!r}")
     if planner not in ("rrt", "b2u-rrt", "mt-rrt"):
         raise ValueError(f"planner: unknown planner {planner!r}")
     unknown = set(params or {}) - FAKE_PARAMS
@@ -62,8 +66,8 @@ def check_parameters(planner: str, params: dict[str, Any] | None = None) -> None
             raise ValueError(f"{key} must be a number > 0, got {value!r}")
 
 
-def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) -> FakeResult:
-    check_parameters(planner, params)
+def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, preset: str = "default", **params: Any) -> FakeResult:
+    check_parameters(planner, params, preset)
     if params.get("fake_fail") and seed % 7 == 0:
         raise RuntimeError("fake planner failure")
     if params.get("fake_die") and seed % 7 == 0:
@@ -92,16 +96,21 @@ def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, **params: Any) ->
         nodes = np.c_[rng.uniform(0, problem.map.width, m), rng.uniform(0, problem.map.height, m), np.zeros((m, 3))]
         parents = np.r_[-1, [int(rng.integers(0, i)) for i in range(1, m)]].astype(np.int64)
         trees.append(FakeTree(kind, nodes, parents))
-    stats = {
-        "time_s": iterations * 2e-5,
-        "trajectory_length": float(seg * (n - 1) * (1.0 + rng.random() * scale)),
-        "invalid_connections": int(rng.integers(0, 100) * scale),
-        "iterations": iterations,
-        "nodes": int(iterations * 0.6) + 1,
-        "collision_checks": iterations * 25,
-    }
-    if planner == "mt-rrt":
-        stats["info_trees_created"] = int(rng.integers(1, 10))
+    length = float(seg * (n - 1) * (1.0 + rng.random() * scale))
+    stats = Stats(
+        elapsed_s=iterations * 2e-5,
+        solution_time_s=iterations * 2e-5 if solved else None,
+        trajectory_length=length if solved else None,
+        approximate_length=None if solved else length,
+        goal_distance=0.0 if solved else 1.0,
+        invalid_connections=int(rng.integers(0, 100) * scale),
+        rooted_invalid=0,
+        extend_calls=iterations,
+        iterations=iterations,
+        nodes=int(iterations * 0.6) + 1,
+        collision_checks=iterations * 25,
+        extras={"heuristic_trees_created": int(rng.integers(1, 10))} if planner == "mt-rrt" else {},
+    )
     return FakeResult(
         bool(solved),
         "solved" if solved else "iteration limit",

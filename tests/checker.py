@@ -386,7 +386,8 @@ def _goal_messages(end: np.ndarray, goal: Any) -> list[str]:
     dist = float(np.hypot(end[0] - goal.x, end[1] - goal.y))
     if dist > goal.radius + SLACK:
         messages.append(
-            f"goal: the path ends {dist:.6g} from the goal ({goal.x:g}, {goal.y:g}), more than its radius {goal.radius:g}"
+            f"goal: the path ends {dist:.6g} from the goal ({goal.x:g}, {goal.y:g}), "
+            f"more than its radius {goal.radius:g}"
         )
     if goal.heading is not None:
         err = abs(float(wrap_angle(end[2] - goal.heading)))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import threading
 import time
@@ -116,3 +117,49 @@ def test_gil_is_released_while_planning(bundled: dict) -> None:
     assert r.status == "time limit"
     # With the GIL held for 0.5 s the counter could not have moved.
     assert ticks - before > 50
+
+
+def test_a_planner_parameter_error_names_field_value_and_planner(bundled: dict) -> None:
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "rrt", gmm_nodes=3)
+    assert (e.value.field, e.value.value, e.value.planner) == ("gmm_nodes", "3", "rrt")
+    assert isinstance(e.value, ValueError) and "gmm_nodes" in str(e.value)
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "mt-rrt", n_v=0)
+    assert (e.value.field, e.value.planner) == ("n_v", "mt-rrt") and "[1, 1000]" in str(e.value)
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "sst", preset="fast")
+    assert (e.value.field, e.value.value) == ("preset", '"fast"')
+
+
+def test_python_and_rust_agree_on_every_goal() -> None:
+    """A goal is checked once, in the core: the Python Goal and the native one accept and
+    reject the same fields with the same messages."""
+    cases = [
+        dict(x=1.0, y=2.0, radius=3.0),
+        dict(x=1.0, y=2.0, radius=0.0),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5),
+        dict(x=1.0, y=2.0, radius=3.0, heading_tolerance=0.5),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5, heading_tolerance=0.0),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5, heading_tolerance=4.0),
+        dict(x=1.0, y=2.0, radius=3.0, speed_tolerance=-0.1),
+        dict(x=1.0, y=2.0, radius=3.0, turn_rate_tolerance=0.2),
+        dict(x=math.inf, y=2.0, radius=3.0),
+    ]
+    for case in cases:
+        try:
+            _core.Goal(**case)
+            native = None
+        except ValueError as exc:
+            native = str(exc)
+        try:
+            mtrrt.Goal(**case)
+            python = None
+        except ValueError as exc:
+            python = str(exc)
+        assert python == native, case
+
+
+def test_stats_fields_are_the_cores() -> None:
+    names = [f.name for f in dataclasses.fields(mtrrt.Stats) if f.name != "extras"]
+    assert names == list(_core.STATS_FIELDS)

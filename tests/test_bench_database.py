@@ -91,7 +91,7 @@ def test_a_run_reads_back(tmp_path: Path) -> None:
             if k == "note":
                 assert "note" not in row
             elif k == "info trees created":
-                assert row["info_trees_created"] == 4
+                assert row["heuristic_trees_created"] == 4
             else:
                 assert row[k] == v, k
         exp = db.conn.execute(

@@ -47,7 +47,7 @@ def test_real_planner_results_do_not_depend_on_workers(tmp_path: Path) -> None:
     assert all(v[1] for v in one.values())  # the room is solved within the budget
     with BenchDatabase(tmp_path / "one.db") as d:
         mt = [r for r in read_runs(d.conn) if r["planner"] == "mt-rrt"]
-    assert all(r["info_trees_created"] >= 1 for r in mt)  # planner extras are kept
+    assert all(r["heuristic_trees_created"] >= 1 for r in mt)  # planner extras are kept
 
 
 def test_real_world_for_the_ompl_peer(tmp_path: Path) -> None:

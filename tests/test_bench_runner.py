@@ -32,7 +32,7 @@ DETERMINISTIC = (
     "invalid_connections",
     "iterations",
     "collision_checks",
-    "info_trees_created",
+    "heuristic_trees_created",
 )
 
 

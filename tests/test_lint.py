@@ -22,3 +22,9 @@ def test_ruff() -> None:
 def test_mypy() -> None:
     out = _run("mypy", "python/mtrrt")
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_native_stub_matches_the_binary() -> None:
+    """`python/mtrrt/_core.pyi` declares what the built module has (mypy's stubtest)."""
+    out = _run("mypy.stubtest", "mtrrt._core")
+    assert out.returncode == 0, out.stdout + out.stderr

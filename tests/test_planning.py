@@ -59,13 +59,13 @@ def test_tree_invariants(bundled: dict, planner: str) -> None:
         # Nothing is ever deleted: every node counted is in a returned tree.
         assert total == r.stats.nodes
     if planner == "mt-rrt":
-        s = r.stats
+        s = r.stats.extras
         alive = len(r.trees) - 1
-        assert s["info_trees_alive"] == alive
+        assert s["heuristic_trees_alive"] == alive
         # Every heuristic tree ever planted is alive, merged into another, or consumed.
-        assert s["info_trees_created"] == alive + s["info_trees_merged"] + s["info_trees_consumed"]
-        assert s["info_trees_consumed"] >= 1
-        assert total <= s["nodes"]
+        assert s["heuristic_trees_created"] == alive + s["heuristic_trees_merged"] + s["heuristic_trees_consumed"]
+        assert s["heuristic_trees_consumed"] >= 1
+        assert total <= r.stats.nodes
 
 
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)

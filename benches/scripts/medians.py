@@ -1,7 +1,7 @@
 """Median time to first solution per planner and problem over N seeds (quick sweeps).
 
-    python benches/scripts/medians.py maps/room.png maps/maze.png --planners rrt mt-rrt --seeds 20
-    python benches/scripts/medians.py maps/maze.png --planners mt-rrt --param mt-rrt:guidance=gmm
+python benches/scripts/medians.py maps/room.png maps/maze.png --planners rrt mt-rrt --seeds 20
+python benches/scripts/medians.py maps/maze.png --planners mt-rrt --param mt-rrt:guidance=gmm
 """
 
 from __future__ import annotations

@@ -1,9 +1,32 @@
-"""Type stub of the native module built from crates/mtrrt-py."""
+"""Type stub of the native module built from crates/mtrrt-py (checked against the binary by
+`python -m mypy.stubtest mtrrt._core`, tests/test_lint.py)."""
 
-from typing import Any
+from typing import Any, Self, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "World",
+    "Robot",
+    "Goal",
+    "TreeData",
+    "PlanOutcome",
+    "plan",
+    "propagate",
+    "propagate_pose",
+    "smooth",
+    "planners",
+    "default_parameters",
+    "check_parameters",
+    "convex_polygon",
+    "simple_polygon",
+    "_debug_panic",
+    "InternalError",
+    "PLANNERS",
+    "PRESETS",
+    "STATS_FIELDS",
+]
 
 PLANNERS: list[str]
 PRESETS: list[str]
@@ -11,17 +34,18 @@ STATS_FIELDS: list[str]
 
 class InternalError(RuntimeError): ...
 
+@final
 class World:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         bounds: tuple[float, float, float, float],
         occupancy: npt.NDArray[np.bool_] | None = None,
         resolution: float = 1.0,
-        origin: tuple[float, float] = (0.0, 0.0),
+        origin: tuple[float, float] = ...,
         rectangles: npt.NDArray[np.float64] | None = None,
         circles: npt.NDArray[np.float64] | None = None,
         polygons: list[npt.NDArray[np.float64]] | None = None,
-    ) -> None: ...
+    ) -> Self: ...
     @property
     def bounds(self) -> tuple[float, float, float, float]: ...
     @property
@@ -32,9 +56,10 @@ class World:
     ) -> bool: ...
     def clearance(self, robot: Robot, x: float, y: float, theta: float) -> float: ...
 
+@final
 class Robot:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         footprint: dict[str, Any],
         v_min: float,
         v_max: float,
@@ -42,13 +67,14 @@ class Robot:
         a_v: float,
         a_omega: float,
         dt: float,
-    ) -> None: ...
+    ) -> Self: ...
     @property
     def bounding_radius(self) -> float: ...
 
+@final
 class Goal:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         x: float,
         y: float,
         radius: float,
@@ -56,9 +82,10 @@ class Goal:
         heading_tolerance: float | None = None,
         speed_tolerance: float | None = None,
         turn_rate_tolerance: float | None = None,
-    ) -> None: ...
+    ) -> Self: ...
     def contains(self, x: float, y: float, theta: float, v: float, omega: float) -> bool: ...
 
+@final
 class TreeData:
     @property
     def kind(self) -> str: ...
@@ -69,6 +96,7 @@ class TreeData:
     @property
     def born(self) -> npt.NDArray[np.uint64]: ...
 
+@final
 class PlanOutcome:
     @property
     def status(self) -> str: ...

@@ -133,7 +133,8 @@ def _goal_from_args(args: argparse.Namespace, goal: Goal | None) -> Goal | None:
         x, y = args.goal
         return dataclasses.replace(goal, x=x, y=y, **changes) if goal else Goal(x, y, **changes)
     if changes and goal is None:
-        flag = {"radius": "radius", "heading": "heading", "speed_tolerance": "speed"}.get(next(iter(changes)), "turn-rate")
+        first = next(iter(changes))
+        flag = {"radius": "radius", "heading": "heading", "speed_tolerance": "speed"}.get(first, "turn-rate")
         raise ProblemError(f"--goal-{flag} needs a goal: give --goal X Y")
     return dataclasses.replace(goal, **changes) if goal and changes else goal
 

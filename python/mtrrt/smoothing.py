@@ -51,7 +51,5 @@ def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: 
         turn_variation=turn_variation(path),
         smoothing_time_s=elapsed,
     )
-    stats = dataclasses.replace(
-        result.stats, trajectory_length=float(np.abs(controls[:, 0]).sum() * dt), extras=extras
-    )
+    stats = dataclasses.replace(result.stats, trajectory_length=float(np.abs(controls[:, 0]).sum() * dt), extras=extras)
     return dataclasses.replace(result, path=path, controls=controls, stats=stats)

@@ -347,16 +347,19 @@ impl Params {
         }
     }
 
+    // The typed getters below are for readers that run once, before the search (a
+    // group's `read`, a planner's settings). Each panics when the planner did not declare
+    // the name or declared another kind: a bug in the planner, caught by the registry's
+    // tests, never by user input.
+
     fn get(&self, name: &str) -> &ParamValue {
         match self.values.iter().find(|(s, _)| s.name == name) {
             Some((_, v)) => v,
-            // A reader reading a parameter nobody declared is a bug in the planner, caught
-            // by the registry's tests, never by user input.
             None => panic!("planner {} reads undeclared parameter {name}", self.planner),
         }
     }
 
-    pub(crate) fn real(&self, name: &str) -> f64 {
+    pub fn real(&self, name: &str) -> f64 {
         match self.get(name) {
             ParamValue::Number(x) => *x,
             ParamValue::Whole(n) => *n as f64,
@@ -364,18 +367,18 @@ impl Params {
         }
     }
 
-    pub(crate) fn whole(&self, name: &str) -> u64 {
+    pub fn whole(&self, name: &str) -> u64 {
         match self.get(name) {
             ParamValue::Whole(n) => *n,
             other => panic!("parameter {name} is not whole: {other}"),
         }
     }
 
-    pub(crate) fn count(&self, name: &str) -> usize {
+    pub fn count(&self, name: &str) -> usize {
         usize::try_from(self.whole(name)).unwrap_or(usize::MAX)
     }
 
-    pub(crate) fn text(&self, name: &str) -> &str {
+    pub fn text(&self, name: &str) -> &str {
         match self.get(name) {
             ParamValue::Text(t) => t,
             other => panic!("parameter {name} is not text: {other}"),
@@ -383,7 +386,7 @@ impl Params {
     }
 
     /// True when a switch is "on".
-    pub(crate) fn on(&self, name: &str) -> bool {
+    pub fn on(&self, name: &str) -> bool {
         self.text(name) == "on"
     }
 }

@@ -10,11 +10,12 @@
 //! for 1..=`max_steps` steps while the motion stays valid. A new cell starts with score
 //! (1 + ln iteration) / (1 + distance to goal); the selected cell's score is multiplied
 //! by `good_score` when the expansion added motions, else by `bad_score`. With
-//! probability `approach_bias` (OMPL's goal bias) one of the 30 motions closest to the
-//! goal is expanded instead: the closest, whose distance then grows by 10 % so the
-//! others get their turn (OMPL's CloseSamples).
+//! probability `close_bias` (OMPL's goal bias) one of the 30 motions closest to the goal
+//! is expanded instead: the closest, whose distance then grows by 10 % so the others get
+//! their turn (OMPL's CloseSamples). Unlike the other planners' `approach_bias`, it acts
+//! from the first iteration, not only once the tree is near the goal.
 
-use super::groups::{APPROACH, BUDGETS, MOTION, STOPPING};
+use super::groups::{BUDGETS, MOTION, STOPPING};
 use super::{groups::Motion, PlannerInfo, Search};
 use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
 use crate::controls::RandomControls;
@@ -30,8 +31,15 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
     reference: "Sucan & Kavraki, WAFR 2008 (KPIECE1, as in OMPL's control::KPIECE1)",
     summary: "grid-guided exploration: expands from the least covered border cells of a projection",
-    groups: &[&BUDGETS, &APPROACH, &STOPPING, &MOTION],
+    groups: &[&BUDGETS, &STOPPING, &MOTION],
     params: &[
+        ParamSpec::real(
+            "close_bias",
+            "probability of expanding one of the 30 motions closest to the goal instead of a cell's (OMPL's goal bias)",
+            0.05,
+            0.0,
+            1.0,
+        ),
         ParamSpec::length(
             "cell_size",
             "side of a projection cell in map units (0 = v_max dt, one step's reach)",
@@ -59,12 +67,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
         ),
     ],
     overrides: &[
-        // OMPL's goal bias.
-        Override {
-            name: "approach_bias",
-            default: Fixed::Real(0.05),
-            paper: Fixed::Real(0.05),
-        },
         // Cell scores already steer KPIECE1 away from dead ends, and the braking filter's
         // cost outweighs its gain on the dynamics suite.
         Override {
@@ -89,6 +91,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         p.real("good_score"),
         p.real("bad_score"),
     );
+    let close_bias = p.real("close_bias");
     let dt = search.model.dt();
     let goal = search.problem.goal;
     let score_of = |it: u64, s: &State| new_cell_score(it, goal.excess(s).0 / reach);
@@ -100,7 +103,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let mut solved = search.in_goal(&search.problem.start).then_some(0);
     let mut motion: Vec<State> = Vec::new();
     while solved.is_none() && search.next_iteration() {
-        let biased = search.approach_turn();
+        let biased = close_bias > 0.0 && search.rng.random::<f64>() < close_bias;
         let (cell, from) = if let Some(n) = biased.then(|| search.close_samples().pick()).flatten() {
             (None, n)
         } else {

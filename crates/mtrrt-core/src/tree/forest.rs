@@ -116,6 +116,28 @@ impl Forest {
             .for_each_within(p, radius, |n, d2| f(n, d2.sqrt()));
     }
 
+    /// The nearest node of each live tree within `radius` of `p`, but `skip`'s, nearest
+    /// first (ties by node id, so the order is deterministic).
+    pub fn nearest_per_tree(&self, p: [f64; 2], radius: f64, skip: Option<u32>) -> Vec<(u32, f64)> {
+        let mut found: Vec<(u32, f64)> = Vec::new();
+        self.for_each_within(p, radius, |m, d| {
+            let t = self.tree_of[m as usize];
+            if Some(t) == skip {
+                return;
+            }
+            match found
+                .iter_mut()
+                .find(|(f, _)| self.tree_of[*f as usize] == t)
+            {
+                Some(slot) if d < slot.1 => *slot = (m, d),
+                Some(_) => {}
+                None => found.push((m, d)),
+            }
+        });
+        found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        found
+    }
+
     /// Deletes a tree and its nodes from the index.
     pub fn remove_tree(&mut self, tree: u32) {
         if let Some(nodes) = self.trees[tree as usize].take() {
