@@ -62,7 +62,7 @@ def test_start_and_goal(bundled: dict) -> None:
         ({"max_iterations": 2.5}, "max_iterations"),
         ({"connect_radius": math.inf}, "connect_radius"),
         ({"goal_bias": 2.0}, "goal_bias"),
-        ({"gmm_selection": "best"}, "gmm_selection"),
+        ({"guidance": "best"}, "guidance"),
         ({"n_v": 0}, "n_v"),
         ({"lambda": 3.0}, "lambda"),
         ({"w2": True}, "w2"),

@@ -81,7 +81,7 @@ def test_a_run_reads_back(tmp_path: Path) -> None:
             "iterations": 120,
             "collision_checks": 3000,
             "peak_memory": 1.5,
-            "info trees created": 4,
+            "heuristic trees created": 4,
             "note": "not a number",
         }
         db.insert_run(ids.experiments["wall"], ids.planners["mt-rrt"], values, wall_time=0.25)
@@ -90,7 +90,7 @@ def test_a_run_reads_back(tmp_path: Path) -> None:
         for k, v in values.items():
             if k == "note":
                 assert "note" not in row
-            elif k == "info trees created":
+            elif k == "heuristic trees created":
                 assert row["heuristic_trees_created"] == 4
             else:
                 assert row[k] == v, k

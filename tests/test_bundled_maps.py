@@ -48,7 +48,7 @@ def test_problem_start_and_goal_are_free(name: str) -> None:
     assert p.robot == DEFAULT_ROBOT and p.goal.radius == 10.0
     assert p.start[0] < 225 and p.start[1] < 175, "start in the bottom-left region (y up)"
     assert p.goal.x > 225 and p.goal.y > 175, "goal in the top-right region"
-    hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal, 0.0)]))
+    hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal.centre, 0.0)]))
     assert not hit.any() and not out.any()
     # The map alone finds the same problem file beside it.
     assert load_problem(MAPS / f"{name}.png").start == p.start
@@ -60,7 +60,7 @@ def test_bundled_files_match_the_generator(name: str) -> None:
     occ, start, goal = getattr(gen, name)()
     assert np.array_equal(occ, load_map(MAPS / f"{name}.png").occupancy)
     p = load_problem(MAPS / f"{name}.problem.yaml")
-    assert p.start[:2] == start and p.goal == goal
+    assert p.start[:2] == start and p.goal.centre == goal
     assert gen.reachable(occ, start, goal, gen.ROBOT_RADIUS + 1)
 
 

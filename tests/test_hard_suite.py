@@ -3,7 +3,7 @@
 Every problem loads, its start and goal are free for its robot (the independent checker),
 the suites validate, and the generated files match their generators. The dynamics problems
 use the full-state problem fields (5-number start, goal_speed_tolerance,
-goal_turn_rate_tolerance): `test_dynamics_problems_load` fails until load_problem accepts them.
+goal_turn_rate_tolerance).
 """
 
 from __future__ import annotations
@@ -178,26 +178,15 @@ def test_door_is_approached_at_speed() -> None:
 
 
 def test_dynamics_problems_load() -> None:
-    """Fails until load_problem takes the full-state fields (the lead's change); then it passes as is."""
-    failures = []
+    """Every dynamics problem loads with its full-state start and its goal tolerances."""
     for name in SCENES:
         for variant in ("", "-disk"):
             path = DYNAMICS / f"{name}{variant}.problem.yaml"
             data = yaml.safe_load(path.read_text(encoding="utf-8"))
-            try:
-                problem = load_problem(path)
-            except ValueError as exc:
-                failures.append(f"{path.name}: {exc}")
-                continue
-            assert problem.start is not None
+            problem = load_problem(path)
+            assert problem.start is not None and problem.goal is not None
             start = tuple(problem.start)
             assert start[:3] == tuple(data["start"][:3]) and (len(start) == 3 or start == tuple(data["start"]))
             for field in FULL_STATE_FIELDS:
-                assert getattr(problem, field) == data[field], f"{path.name}: {field}"
+                assert getattr(problem.goal, field.removeprefix("goal_")) == data[field], f"{path.name}: {field}"
             _free(problem, heading=float(data["goal_heading"]))
-    if failures:
-        pytest.fail(
-            f"{len(failures)} dynamics problems do not load yet; they need the full-state problem fields "
-            f"(start: [x, y, theta, v, omega], {', '.join(FULL_STATE_FIELDS)}):\n" + "\n".join(failures),
-            pytrace=False,
-        )

@@ -79,7 +79,11 @@ def test_same_seed_same_result_bit_for_bit(bundled: dict, planner: str) -> None:
     for ta, tb in zip(a.trees, b.trees, strict=True):
         assert ta.nodes.tobytes() == tb.nodes.tobytes() and ta.parents.tobytes() == tb.parents.tobytes()
     clock = {"time_s", "elapsed_s", "solution_time_s"}
-    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
+
+    def counts(r: mtrrt.Result) -> dict:
+        return {k: v for k, v in r.stats.as_dict().items() if k not in clock}
+
+    assert counts(a) == counts(b)
     assert a.path.tobytes() != c.path.tobytes()
 
 
@@ -131,27 +135,27 @@ def _as_box(problem: mtrrt.Problem) -> mtrrt.Problem:
 def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone(bundled: dict) -> None:
     # A box would be swept turned to face each sample, a pose it may never need: the filter
     # stays off for it, even under the position metric, so both settings make the same run.
-    def run(problem: mtrrt.Problem, sight: str) -> dict:
+    def run(problem: mtrrt.Problem, sight: str) -> mtrrt.Stats:
         return mtrrt.plan(problem, "rrt", seed=4, metric="position", sight_filter=sight).stats
 
     disk = bundled["maze"]
-    assert run(disk, "on")["extend_calls"] < run(disk, "off")["extend_calls"]
+    assert run(disk, "on").extend_calls < run(disk, "off").extend_calls
     box = _as_box(disk)
     on, off = run(box, "on"), run(box, "off")
-    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+    assert on.extend_calls == off.extend_calls and on.nodes == off.nodes
 
 
 def test_sample_gap_thins_a_disk_under_the_position_metric_only(bundled: dict) -> None:
     # Crowded samples are dropped only where the distance to the nearest node is a
     # position's: a box picks its node by pose, so both settings make the same run.
-    def run(problem: mtrrt.Problem, gap: float) -> dict:
+    def run(problem: mtrrt.Problem, gap: float) -> mtrrt.Stats:
         return mtrrt.plan(problem, "rrt", seed=4, sample_gap=gap).stats
 
     disk = bundled["maze"]
-    assert run(disk, 0.25)["extend_calls"] < run(disk, 0.0)["extend_calls"]
+    assert run(disk, 0.25).extend_calls < run(disk, 0.0).extend_calls
     box = _as_box(disk)
     on, off = run(box, 0.25), run(box, 0.0)
-    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+    assert on.extend_calls == off.extend_calls and on.nodes == off.nodes
 
 
 def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:

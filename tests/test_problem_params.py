@@ -44,7 +44,14 @@ def test_default_parameters_come_from_the_registry() -> None:
         assert isinstance(defaults["max_iterations"], int)
     defaults = mtrrt.default_parameters("mt-rrt")
     assert isinstance(defaults["n_v"], int) and isinstance(defaults["w2"], float) and defaults["w2"] == 0.3
-    assert defaults["gmm_selection"] == "random"
+    assert defaults["guidance"] == "follow"
+    paper = mtrrt.default_parameters("mt-rrt", preset="paper")
+    assert (paper["guidance"], paper["contact"], paper["goal_tree"], paper["extend_steps"]) == (
+        "gmm",
+        "distance",
+        "off",
+        1,
+    )
     assert "gmm_nodes" not in mtrrt.default_parameters("rrt")
 
 

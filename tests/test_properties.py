@@ -29,7 +29,7 @@ from mtrrt import _core
 from mtrrt.bench.suite import SuiteError, load_suite
 from mtrrt.maps import MapData, MapError, load_map, load_scen
 from mtrrt.planning import native_robot, native_world
-from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 
 from checker import check_path, check_tree, collision_mask
 from conftest import MAPS
@@ -157,12 +157,10 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         p["initial_trees"] = draw(st.integers(0, 6))
         p["guided_extensions"] = draw(st.integers(1, 40))
         p["gmm_nodes"] = draw(st.integers(0, 8))
-        p["gmm_selection"] = draw(st.sampled_from(["random", "farthest"]))
-        p["goal_route"] = draw(st.sampled_from(["retry", "once"]))
-        p["stall_bias"] = draw(st.sampled_from([0.0, 0.3, 1.0]))
-        p["route_shortcut"] = draw(st.sampled_from(["on", "off"]))
-        p["adaptive_merge"] = draw(st.sampled_from(["on", "off"]))
-        p["goal_steer"] = draw(st.sampled_from(["on", "off"]))
+        p["contact"] = draw(st.sampled_from(["sight", "distance"]))
+        p["guidance"] = draw(st.sampled_from(["follow", "gmm"]))
+        p["goal_tree"] = draw(st.sampled_from(["on", "off"]))
+        p["stall_after"] = draw(st.integers(1, 40))
     if planner == "b2u-rrt":
         p["heuristic_probability"] = draw(st.floats(0.0, 1.0))
     return p
@@ -190,7 +188,12 @@ def problems(draw: st.DrawFn) -> tuple[Problem, str, int, dict[str, float | int 
     assume(any(world.state_valid(nr, goal[0], goal[1], k * math.tau / 16) for k in range(16)))
     planner = draw(st.sampled_from(["rrt", "b2u-rrt", "mt-rrt"]))
     radius = draw(st.floats(0.5, 5.0))
-    return Problem(m, start, goal[:2], radius, robot=robot), planner, draw(st.integers(0, 2**32)), params(draw, planner)
+    return (
+        Problem(m, start, Goal(goal[0], goal[1], radius), robot=robot),
+        planner,
+        draw(st.integers(0, 2**32)),
+        params(draw, planner),
+    )
 
 
 # -- planning --------------------------------------------------------------------------

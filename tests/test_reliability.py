@@ -16,7 +16,7 @@ import pytest
 import mtrrt
 from mtrrt import _core, cli
 from mtrrt.maps import MapData, MapError, load_map
-from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 
 from checker import check_path
 from conftest import MAPS
@@ -179,12 +179,12 @@ FAR = Robot(Footprint.polygon([[25.0, 0.0], [26.0, 0.0], [25.0, 1.0]]), 0.0, 2.0
 def test_a_far_footprint_cannot_be_placed_on_a_small_map() -> None:
     small = MapData.from_shapes((0.0, 0.0, 10.0, 10.0))
     with pytest.raises(ValueError, match="start .*collision"):
-        mtrrt.plan(Problem(small, (5.0, 5.0, 0.0), (5.0, 8.0), 1.0, robot=FAR), "rrt", seed=0)
+        mtrrt.plan(Problem(small, (5.0, 5.0, 0.0), Goal(5.0, 8.0, 1.0), robot=FAR), "rrt", seed=0)
 
 
 def test_a_far_footprint_plans_inside_a_large_map() -> None:
     big = MapData.from_shapes((0.0, 0.0, 80.0, 80.0), rectangles=[[60.0, 0.0, 62.0, 30.0]])
-    problem = Problem(big, (30.0, 40.0, 0.0), (40.0, 45.0), 3.0, robot=FAR)
+    problem = Problem(big, (30.0, 40.0, 0.0), Goal(40.0, 45.0, 3.0), robot=FAR)
     r = mtrrt.plan(problem, "rrt", seed=1, max_iterations=20000)
     assert r.solved
     assert check_path(big, FAR, r.path, r.controls, problem.start, problem.goal) == []

@@ -20,14 +20,14 @@ import numpy as np
 
 import mtrrt
 from mtrrt.maps import MapData
-from mtrrt.problem import Problem
+from mtrrt.problem import Goal, Problem
 
 
 def walled() -> Problem:
     """A goal boxed in by a closed ring of walls: no planner can reach it."""
     occ = np.zeros((300, 300), dtype=bool)
     occ[130:170, 130] = occ[130:170, 169] = occ[130, 130:170] = occ[169, 130:170] = True
-    return Problem(MapData.from_occupancy(occ), (20.0, 20.0, 0.0), (150.0, 150.0), 5.0)
+    return Problem(MapData.from_occupancy(occ), (20.0, 20.0, 0.0), Goal(150.0, 150.0, 5.0))
 
 
 def budgets() -> None:
@@ -39,13 +39,13 @@ def budgets() -> None:
             r = mtrrt.plan(p, planner, seed=seed, time_limit=0.2, max_iterations=10**9)
             wall = time.perf_counter() - t0
             assert not r.solved and r.status == "time limit", r.status
-            over.append(r.stats["time_s"] - 0.2)
+            over.append(r.stats.time_s - 0.2)
             wall_over.append(wall - 0.2)
         r = mtrrt.plan(p, planner, seed=0, max_iterations=5000, time_limit=60)
         print(
             f"{planner:8s} time_limit 0.2 s: overshoot median {statistics.median(over) * 1e3:.2f} ms, "
             f"max {max(over) * 1e3:.2f} ms (stats); wall median {statistics.median(wall_over) * 1e3:.1f} ms, "
-            f"max {max(wall_over) * 1e3:.1f} ms; max_iterations 5000 -> iterations {int(r.stats['iterations'])}"
+            f"max {max(wall_over) * 1e3:.1f} ms; max_iterations 5000 -> iterations {r.stats.iterations}"
         )
 
 
@@ -103,12 +103,12 @@ def ctrl_c() -> None:
 MEMORY = """
 import sys, numpy as np, mtrrt
 from mtrrt.maps import MapData
-from mtrrt.problem import Problem
+from mtrrt.problem import Goal, Problem
 from mtrrt.planning import native_world, native_robot
 n = int(sys.argv[1])
 occ = np.zeros((1000, 1000), dtype=bool)
 occ[480:520, 480] = occ[480:520, 519] = occ[480, 480:520] = occ[519, 480:520] = True  # the goal boxed in
-p = Problem(MapData.from_occupancy(occ), (20.0, 20.0, 0.0), (500.0, 500.0), 1.0)
+p = Problem(MapData.from_occupancy(occ), (20.0, 20.0, 0.0), Goal(500.0, 500.0, 1.0))
 native_world(p.map)
 def hwm():
     for line in open("/proc/self/status"):

@@ -19,7 +19,9 @@ from pathlib import Path
 
 FILE_LIMIT = 800
 FUNCTION_LIMIT = 80
-ROOT = Path(subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True, check=True).stdout.strip())
+ROOT = Path(
+    subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True, check=True).stdout.strip()
+)
 _RUST_FN = re.compile(r"^\s*(pub(\([a-z]+\))?\s+)?(const\s+)?(unsafe\s+)?fn\s+(\w+)")
 
 
@@ -90,7 +92,11 @@ def main() -> None:
                     rows.append((length, f"fn   {rel}:{line} {name}: {length} lines"))
     for _, text in sorted(rows, reverse=True):
         print(text)
-    over = [r for r in rows if r[1].startswith("file") and r[0] > FILE_LIMIT or r[1].startswith("fn") and r[0] > FUNCTION_LIMIT]
+    over = [
+        r
+        for r in rows
+        if r[1].startswith("file") and r[0] > FILE_LIMIT or r[1].startswith("fn") and r[0] > FUNCTION_LIMIT
+    ]
     if not args.all:
         sys.exit(1 if over else 0)
 

@@ -5,7 +5,7 @@
 
 For each problem of the suite: export it (export.py), run `driver` once per planner and
 seed (seeds 1..runs, one process each, so every run is seeded by itself), keep the raw
-lines in FILE.csv and write FILE (default docs/results/ompl-cpp-<suite>[-<variant>].md): per
+lines in FILE.csv and write FILE (default out/ompl-cpp/<suite>[-<variant>].md): per
 problem and planner the success rate, the median time to the first solution (solved runs;
 and over all runs, counting a failure as the budget), the median path length (sum |v| dt),
 and for SST the median final cost at the budget. `--variant disk` runs NAME-disk.problem.yaml
@@ -114,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS), choices=PLANNERS)
     parser.add_argument("--driver", type=Path, default=HERE / "driver")
     parser.add_argument("--work", type=Path, default=Path("/tmp/mtrrt-ompl-cpp"), help="where exports go")
-    parser.add_argument("--out", type=Path, help="the Markdown file (default docs/results/ompl-cpp-<suite>.md)")
+    parser.add_argument("--out", type=Path, help="the Markdown file (default out/ompl-cpp/<suite>.md)")
     parser.add_argument("--driver-args", default="", help="extra driver options, e.g. '--cell 20'")
     parser.add_argument("--table-only", action="store_true", help="rewrite the table from the CSV of an earlier run")
     args = parser.parse_args(argv)
@@ -124,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     name, problems, suite_limit = suite_problems(args.suite, args.variant)
     budget = args.time_limit or float(suite_limit or 10.0)
     label = f"{name}-{args.variant}" if args.variant else name
-    out = args.out or ROOT / "docs" / "results" / f"ompl-cpp-{label}.md"
+    out = args.out or ROOT / "out" / "ompl-cpp" / f"{label}.md"
     extra = shlex.split(args.driver_args)
     rows: list[dict[str, str]] = []
     if args.table_only:

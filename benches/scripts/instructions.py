@@ -26,7 +26,8 @@ def _plan(problem_path: str, planner: str, seeds: int, params: list[str]) -> Non
     problem = mtrrt.load_problem(problem_path)
     extra = {k: _value(v) for k, _, v in (p.partition("=") for p in params)}
     for seed in range(seeds):
-        mtrrt.plan(problem, planner, seed=seed, keep_trees=False, time_limit=600, max_iterations=10**9, **extra)
+        budget = {"time_limit": 600, "max_iterations": 10**9}
+        mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **{**budget, **extra})
 
 
 def main() -> None:

@@ -45,8 +45,8 @@ def main() -> None:
                 r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **params)
                 times.append(r.time_s if r.solved else float("inf"))
                 solved += r.solved
-                invalid.append(r.stats["rooted_invalid"])
-                ext.append(r.stats["extend_calls"])
+                invalid.append(r.stats.rooted_invalid)
+                ext.append(r.stats.extend_calls)
             med = statistics.median(times)
             print(
                 f"{path:40s} {planner:8s} solved {solved:3d}/{args.seeds}  median {med * 1e3:9.1f} ms  "

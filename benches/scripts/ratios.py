@@ -1,11 +1,10 @@
 """MT-RRT's median time to first solution over RRT's on the same seeds, the two planners run
-back to back on each seed, so that the machine's drift (~1.5x within minutes) falls on both:
+back to back on each seed, so that the machine's drift falls on both:
 
     python benches/scripts/ratios.py maps/clutter.png maps/maze.png maps/room.png --seeds 300
 
-Prints one line per problem: both medians and their ratio (the issue's bar is 0.7 on clutter
-and maze, 1.0 on room). Seeds are 0..N-1, as in medians.py; an unsolved run counts as
-infinite.
+Prints one line per problem: both medians and their ratio. Seeds are 0..N-1, as in
+medians.py; an unsolved run counts as infinite.
 """
 
 from __future__ import annotations

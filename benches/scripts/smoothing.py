@@ -38,7 +38,7 @@ def main() -> None:
                         s.trajectory_length,
                         turn_variation(r.path),
                         turn_variation(s.path),
-                        s.stats["smoothing_time_s"] / r.time_s,
+                        s.stats.extras["smoothing_time_s"] / r.time_s,
                     )
                 )
             med = [statistics.median(c) for c in zip(*rows, strict=True)]

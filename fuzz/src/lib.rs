@@ -3,7 +3,7 @@
 //! the way a hostile file or caller could, and must never panic: bad input is an `Err`.
 
 use mtrrt_core::{
-    params_for, solve, Footprint, GoalRegion, Limits, Options, ParamValue, Problem, Raster, Robot,
+    params_for, solve, Footprint, GoalRegion, Limits, Options, ParamValue, Preset, Problem, Raster, Robot,
     Shapes, State, World, PLANNERS,
 };
 
@@ -155,7 +155,7 @@ const NAMES: [&str; 18] = [
     "gmm_nodes",
     "gmm_sigma_x",
     "gmm_sigma_y",
-    "gmm_selection",
+    "guidance",
     "initial_trees",
     "guided_extensions",
     "goal_tree_step",
@@ -184,14 +184,14 @@ pub fn native_case(data: &[u8]) {
     for _ in 0..b.below(6) {
         let name = NAMES[b.below(NAMES.len())];
         let value = match b.u8() % 4 {
-            0 => ParamValue::Text(["random", "farthest", "abc", ""][b.below(4)].to_string()),
+            0 => ParamValue::Text(["follow", "gmm", "abc", ""][b.below(4)].to_string()),
             1 => ParamValue::Whole(u64::from(b.u8()) << (b.u8() % 64)),
             _ => ParamValue::Number(b.f64()),
         };
         pairs.push((name, value));
     }
     let planner = ["rrt", "b2u-rrt", "mt-rrt", "sst", "kpiece", "nope"][b.below(6)];
-    let params = params_for(planner, pairs);
+    let params = params_for(planner, Preset::Default, pairs);
     let _ = mtrrt_core::polygon::convex_ccw(
         "fuzz",
         &(0..b.below(9))

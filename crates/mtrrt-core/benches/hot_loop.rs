@@ -140,12 +140,35 @@ fn tree_of(states: &[State]) -> KinoTree {
     t
 }
 
-fn benches(c: &mut Criterion) {
+/// The maze, the bundled robot, 10^6 random free states and 4096 random targets.
+struct Scene {
+    world: World,
+    robot: Robot,
+    all: Vec<State>,
+    targets: Vec<[f64; 2]>,
+    rng: ChaCha8Rng,
+}
+
+fn scene() -> Scene {
     let world = maze();
     let robot = robot();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let all = free_states(&world, &robot, *SIZES.last().unwrap(), &mut rng);
-    // The paper's Extend through the swappable pieces the planners use.
+    let targets = (0..4096)
+        .map(|_| uniform(&mut rng, world.bounds()))
+        .collect();
+    Scene {
+        world,
+        robot,
+        all,
+        targets,
+        rng,
+    }
+}
+
+/// One extension at each tree size: nearest, 5 x 5 candidates through the planners'
+/// pieces (`GridControls`, `Unicycle`), arc check; Alg. 2 without the node insertion.
+fn extend(c: &mut Criterion, sc: &mut Scene) {
     let mut grid = GridControls::new(5, 5, false);
     let weights = CostWeights {
         w1: 1.0,
@@ -156,50 +179,47 @@ fn benches(c: &mut Criterion) {
         limits: BUNDLED_LIMITS,
     };
     let valid = WorldValidity {
-        world: &world,
-        robot: &robot,
+        world: &sc.world,
+        robot: &sc.robot,
     };
-    let targets: Vec<[f64; 2]> = (0..4096)
-        .map(|_| uniform(&mut rng, world.bounds()))
-        .collect();
-
     let mut g = c.benchmark_group("extend");
     for &n in &SIZES {
-        let tree = tree_of(&all[..n]);
+        let tree = tree_of(&sc.all[..n]);
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             let mut k = 0;
             b.iter(|| {
-                // Alg. 2 without the node insertion: nearest, 5 x 5 candidates, arc check.
-                k = (k + 1) % targets.len();
-                let (near, _) = tree.nearest(targets[k]);
+                k = (k + 1) % sc.targets.len();
+                let (near, _) = tree.nearest(sc.targets[k]);
                 let s = tree.state(near);
-                let new = cheapest(&model, &mut grid, &mut rng, &s, targets[k], &weights);
+                let new = cheapest(&model, &mut grid, &mut sc.rng, &s, sc.targets[k], &weights);
                 black_box(valid.arc_free(&s, &new, 0.5))
             })
         });
     }
     g.finish();
+}
 
+/// Nearest-neighbour queries and batched insertions at each tree size.
+fn tree_queries(c: &mut Criterion, sc: &Scene) {
     let mut g = c.benchmark_group("nearest");
     for &n in &SIZES {
-        let tree = tree_of(&all[..n]);
+        let tree = tree_of(&sc.all[..n]);
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             let mut k = 0;
             b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(tree.nearest(targets[k]))
+                k = (k + 1) % sc.targets.len();
+                black_box(tree.nearest(sc.targets[k]))
             })
         });
     }
     g.finish();
-
     let mut g = c.benchmark_group("insert");
     for &n in &SIZES {
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
             b.iter_batched(
-                || tree_of(&all[..n]),
+                || tree_of(&sc.all[..n]),
                 |mut tree| {
-                    for s in &all[..256] {
+                    for s in &sc.all[..256] {
                         tree.push(*s, 0, 0);
                     }
                     tree
@@ -209,48 +229,50 @@ fn benches(c: &mut Criterion) {
         });
     }
     g.finish();
+}
 
-    let controls: Vec<(State, f64, f64)> = all[..4096]
+/// Arc and pose checks of random free states, and a GMM sample.
+fn checks(c: &mut Criterion, sc: &mut Scene) {
+    let controls: Vec<(State, f64, f64)> = sc.all[..4096]
         .iter()
         .map(|s| {
             let e = propagate(s, s.v, s.omega, 0.5);
             (*s, e.v, e.omega)
         })
         .collect();
+    let (world, robot) = (&sc.world, &sc.robot);
     c.bench_function("arc_check/maze", |b| {
         let mut k = 0;
         b.iter(|| {
             k = (k + 1) % controls.len();
             let (s, v, w) = controls[k];
-            black_box(world.motion_free(&robot, &s, v, w, 0.5))
+            black_box(world.motion_free(robot, &s, v, w, 0.5))
         })
     });
     c.bench_function("pose_check/maze", |b| {
         let mut k = 0;
         b.iter(|| {
-            k = (k + 1) % all.len().min(4096);
-            black_box(world.pose_free(&robot, &all[k]))
+            k = (k + 1) % sc.all.len().min(4096);
+            black_box(world.pose_free(robot, &sc.all[k]))
         })
     });
-
-    let gmm = Gmm::new(all[..20].iter().map(|s| [s.x, s.y]).collect(), [5.0, 5.0]);
+    let gmm = Gmm::new(
+        sc.all[..20].iter().map(|s| [s.x, s.y]).collect(),
+        [5.0, 5.0],
+    );
     c.bench_function("gmm_sample/kappa20", |b| {
-        b.iter(|| black_box(gmm.sample(&mut rng)))
+        b.iter(|| black_box(gmm.sample(&mut sc.rng)))
     });
+}
 
-    // Uniform poses: free and colliding as they come.
-    let uniform_poses: Vec<State> = targets
-        .iter()
-        .map(|t| State::new(t[0], t[1], 0.0, 0.0, 0.0))
-        .collect();
-    raster_shapes(c, &uniform_poses);
-
+/// Merging two chains of n/2 nodes: the smaller is re-rooted along its full depth.
+fn merge(c: &mut Criterion, sc: &Scene) {
+    let all = &sc.all;
     let mut g = c.benchmark_group("merge");
     for &n in &SIZES[..3] {
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
             b.iter_batched(
                 || {
-                    // Two chains of n/2 nodes: the smaller is re-rooted along its full depth.
                     let mut f = Forest::new();
                     let (ta, mut a) = f.new_tree([all[0].x, all[0].y], 0);
                     for s in &all[1..n / 2] {
@@ -271,6 +293,21 @@ fn benches(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    let mut sc = scene();
+    extend(c, &mut sc);
+    tree_queries(c, &sc);
+    checks(c, &mut sc);
+    // Uniform poses: free and colliding as they come.
+    let uniform_poses: Vec<State> = sc
+        .targets
+        .iter()
+        .map(|t| State::new(t[0], t[1], 0.0, 0.0, 0.0))
+        .collect();
+    raster_shapes(c, &uniform_poses);
+    merge(c, &sc);
 }
 
 criterion_group!(hot_loop, benches);

@@ -65,6 +65,15 @@ pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f
     }
 }
 
+/// Checks that `value` is finite and >= 0.
+pub(crate) fn check_non_negative(field: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(field, shown(value), "must be a finite number >= 0"))
+    }
+}
+
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn check_positive(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {

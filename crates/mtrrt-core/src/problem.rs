@@ -1,6 +1,6 @@
 //! A planning problem: world, robot, start state and goal region.
 
-use crate::error::{check_positive, check_range, invalid, Error, Result};
+use crate::error::{check_non_negative, check_positive, check_range, invalid, Error, Result};
 use crate::robot::{wrap_angle, Robot, State};
 use crate::world::World;
 
@@ -131,10 +131,10 @@ impl GoalRegion {
             check_range("goal_heading_tolerance", tol, 0.0, std::f64::consts::PI)?;
         }
         if let Some(tol) = self.speed {
-            check_range("goal_speed_tolerance", tol, 0.0, 1e12)?;
+            check_non_negative("goal_speed_tolerance", tol)?;
         }
         if let Some(tol) = self.turn_rate {
-            check_range("goal_turn_rate_tolerance", tol, 0.0, 1e12)?;
+            check_non_negative("goal_turn_rate_tolerance", tol)?;
         }
         Ok(())
     }
