@@ -1,4 +1,4 @@
-# The dynamics suite (issue 9, item 3): vector scenes where the dynamics matter, for a
+# The dynamics suite: vector scenes where the dynamics matter, for a
 # 0.5 x 0.25 m box with v in [-0.5, 0.5] m/s, |omega| <= 0.5 rad/s, a_v = a_omega = 0.25,
 # dt = 0.1 s; every goal asks for arriving nearly at rest (|v| <= 0.05) facing a given way
 # (+-0.3 rad). `maps/make_dynamics_scenes.py` writes the scenes and proves them solvable.
@@ -10,7 +10,7 @@
 # comparisons (benches/ompl_cpp/run.py benches/dynamics.yaml --variant disk).
 #
 # The problem files use the full-state fields (5-number start, goal_speed_tolerance,
-# goal_turn_rate_tolerance): they load once the full-state change is in.
+# goal_turn_rate_tolerance). Run it with `mtrrt bench dynamics`.
 name: dynamics
 description: "Dynamics suite: bug trap, kinked corridor, parallel parking, narrow door at speed; box robot, goals at rest with a heading"
 seed: 0

@@ -1,4 +1,4 @@
-"""Property tests (hypothesis): the standing reliability suite of issue 10.
+"""Property tests (hypothesis): the standing reliability suite.
 
 Random grids, scenes, robots (disk, rectangle, polygon) and parameters:
 - every solved path passes the independent checker (tests/checker.py), every tree the tree check;

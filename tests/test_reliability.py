@@ -1,4 +1,5 @@
-"""Issue 10 (reliability): one regression test per defect, each failing before its fix."""
+"""Reliability: bad input at the edges of the documented ranges, interrupted builds, corrupt
+files, and footprints far from their reference point; each test failed before its fix."""
 
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ def write(path: Path, text: str) -> Path:
     return path
 
 
-# -- defect 1: huge coordinates, panics ---------------------------------------------
+# -- huge coordinates, panics ---------------------------------------------
 
 
 @pytest.mark.parametrize(
@@ -76,7 +77,7 @@ def test_the_cli_exits_3_on_an_internal_error(
     assert "simulated bug" in capsys.readouterr().err
 
 
-# -- defect 2: world building honours Ctrl-C ----------------------------------------
+# -- world building honours Ctrl-C ----------------------------------------
 
 BUILD_SLOWLY = """
 import numpy as np, sys
@@ -107,7 +108,7 @@ def test_world_building_stops_on_ctrl_c() -> None:
     assert out.strip() == "interrupted"
 
 
-# -- defect 3: corrupt images --------------------------------------------------------
+# -- corrupt images --------------------------------------------------------
 
 
 def test_a_corrupt_png_is_an_error_naming_the_file(tmp_path: Path) -> None:
@@ -128,7 +129,7 @@ def test_a_truncated_png_is_an_error(tmp_path: Path) -> None:
         load_map(bad)
 
 
-# -- defect 4: bench suites are checked before the first run -------------------------
+# -- bench suites are checked before the first run -------------------------
 
 
 def _suite(tmp_path: Path, body: str, planners: str = "[rrt]") -> Path:
@@ -171,7 +172,7 @@ def test_a_map_without_a_start_fails_the_suite_up_front(tmp_path: Path, capsys: 
     assert "no start" in err and "bare" in err and str(path) in err
 
 
-# -- defect 5: footprints that reach far from the reference point --------------------
+# -- footprints that reach far from the reference point --------------------
 
 FAR = Robot(Footprint.polygon([[25.0, 0.0], [26.0, 0.0], [25.0, 1.0]]), 0.0, 2.0, 1.0, 4.0, 2.0, 0.5)
 
@@ -190,10 +191,10 @@ def test_a_far_footprint_plans_inside_a_large_map() -> None:
     assert check_path(big, FAR, r.path, r.controls, problem.start, problem.goal) == []
 
 
-# -- defect 6: one polygon check -----------------------------------------------------
+# -- one polygon check -----------------------------------------------------
 
 
-def test_python_and_rust_agree_on_the_issues_polygons(tmp_path: Path) -> None:
+def test_python_and_rust_agree_on_hard_polygons(tmp_path: Path) -> None:
     with pytest.raises(ProblemError, match="degenerate"):
         Footprint.polygon([[0, 0], [5.96e-8, 1], [0, 0.5]])
     scene = write(
@@ -214,7 +215,7 @@ def test_a_non_convex_obstacle_is_split_never_hulled() -> None:
         _core.World((0, 0, 10, 10), polygons=[np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float)])
 
 
-# -- defect 9: unsolved output -------------------------------------------------------
+# -- unsolved output -------------------------------------------------------
 
 
 def test_unsolved_output_has_no_time_or_length() -> None:
@@ -229,7 +230,7 @@ def test_unsolved_output_has_no_time_or_length() -> None:
     assert doc["stats"]["elapsed_s"] > 0
 
 
-# -- defect 10: small breakages ------------------------------------------------------
+# -- small breakages ------------------------------------------------------
 
 
 def test_a_broken_pipe_is_not_bad_input() -> None:

@@ -1,4 +1,4 @@
-"""Time and peak RSS of building the native world of a 4000 x 4000 raster (issue 10).
+"""Time and peak RSS of building the native world of a 4000 x 4000 raster.
 
     python tools/world_build_rss.py blocks|noise [SIDE]
 

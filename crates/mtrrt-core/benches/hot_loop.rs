@@ -54,8 +54,8 @@ fn maze() -> World {
     .expect("a world")
 }
 
-/// The question: parry `Voxels` or merged rectangles in a `Compound` for a
-/// raster? Voxels answer intersection tests but (parry 0.25) no distance queries, so
+/// Two ways to hold a raster's obstacles: parry `Voxels`, or merged rectangles in a
+/// `Compound`. Voxels answer intersection tests but (parry 0.25) no distance queries, so
 /// both are timed on the one query they share: a disk at a pose against the map.
 fn raster_shapes(c: &mut Criterion, poses: &[State]) {
     use nalgebra::{Isometry2, Point2, Vector2};

@@ -1,8 +1,8 @@
 //! Criterion bench of world building on 4000 x 4000 rasters: random blocks and 10 %
-//! pixel noise (issue 10: at most 1 s and 300 MB for a map of any content).
+//! pixel noise, the worst cases for the box merge and the distance transform.
 //!
 //! Run: `cargo bench -p mtrrt-core --bench world_build`
-//! Peak memory: `/usr/bin/time -v` on `tests/world_build_rss.py` (docs/RELIABILITY.md).
+//! Peak memory: `python tools/world_build_rss.py` (docs/RELIABILITY.md).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use mtrrt_core::{Raster, Shapes, World};

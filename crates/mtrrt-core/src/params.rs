@@ -250,11 +250,20 @@ pub trait Group: Sized {
 }
 
 /// The parameters one planner reads, with their values.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Params {
     planner: &'static str,
     groups: Vec<&'static str>,
     values: Vec<(&'static ParamSpec, ParamValue)>,
+    /// Which values a reader has asked for (bit k: `values[k]`), so the registry's tests
+    /// can show that every declared parameter is read.
+    read: std::cell::Cell<u64>,
+}
+
+impl PartialEq for Params {
+    fn eq(&self, other: &Self) -> bool {
+        (self.planner, &self.groups, &self.values) == (other.planner, &other.groups, &other.values)
+    }
 }
 
 impl Params {
@@ -272,7 +281,12 @@ impl Params {
             planner,
             groups: groups.iter().map(|g| g.name).collect(),
             values: specs.map(|s| (s, s.preset_value(preset))).collect(),
+            read: std::cell::Cell::new(0),
         };
+        assert!(
+            p.values.len() <= 64,
+            "{planner}: more parameters than the read mask holds"
+        );
         for o in overrides {
             let slot = p.values.iter_mut().find(|(s, _)| s.name == o.name);
             let value = match preset {
@@ -333,6 +347,16 @@ impl Params {
             .map(|(_, v)| v)
     }
 
+    /// The parameters no reader has asked for yet.
+    pub fn unread(&self) -> Vec<&'static str> {
+        let read = self.read.get();
+        let names = self.values.iter().enumerate();
+        names
+            .filter(|(k, _)| read & (1 << k) == 0)
+            .map(|(_, (s, _))| s.name)
+            .collect()
+    }
+
     /// True when the planner declares the group called `name`.
     pub fn declares(&self, name: &str) -> bool {
         self.groups.contains(&name)
@@ -353,8 +377,11 @@ impl Params {
     // tests, never by user input.
 
     fn get(&self, name: &str) -> &ParamValue {
-        match self.values.iter().find(|(s, _)| s.name == name) {
-            Some((_, v)) => v,
+        match self.values.iter().position(|(s, _)| s.name == name) {
+            Some(k) => {
+                self.read.set(self.read.get() | (1 << k));
+                &self.values[k].1
+            }
             None => panic!("planner {} reads undeclared parameter {name}", self.planner),
         }
     }

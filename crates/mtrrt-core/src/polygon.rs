@@ -232,7 +232,7 @@ mod tests {
 
     #[test]
     fn rejects_what_parry_cannot_represent() {
-        // Both were accepted by the Python check and rejected by the core (issue 10, defect 6).
+        // Both must be rejected here, where Python's polygon check comes too.
         for v in [
             vec![[0.0, 0.0], [5.96e-8, 1.0], [0.0, 0.5]],
             vec![[0.0, 0.0], [1e-5, 2.0], [0.0, 1.0]],

@@ -209,6 +209,31 @@ fn bad_problems_are_rejected_with_the_field_named() {
 }
 
 #[test]
+fn every_declared_parameter_is_read_and_every_preset_value_is_in_range() {
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    for info in PLANNERS {
+        for preset in Preset::ALL {
+            let params = info.preset(preset);
+            for spec in info.all_params() {
+                let value = params.value(spec.name).unwrap();
+                spec.check(value).unwrap_or_else(|e| {
+                    panic!("{} {}: {} {e}", info.name, preset.name(), spec.name)
+                });
+            }
+            solve(&p, &params, Options::seed(1), &mut || false).unwrap();
+            assert_eq!(
+                params.unread(),
+                Vec::<&str>::new(),
+                "{} never reads these",
+                info.name
+            );
+        }
+    }
+}
+
+#[test]
 fn registry_is_consistent() {
     use mtrrt_core::params::Range;
     let mut names = Vec::new();
@@ -261,10 +286,11 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
             .unwrap();
             if name == "mt-rrt" {
                 // Samples join the rooted tree within lambda only, so heuristic trees grow
-                // (the default join radius lets long Extends take most samples here).
+                // (in sight, long Extends would take most samples here).
                 params
-                    .set("join_radius", &ParamValue::Number(30.0))
+                    .set("contact", &ParamValue::Text("distance".into()))
                     .unwrap();
+                params.set("extend_steps", &ParamValue::Whole(1)).unwrap();
             }
             let out = solve(&p, &params, Options::seed(5), &mut || false).unwrap();
             for t in out
@@ -356,38 +382,6 @@ fn two_walls() -> (World, Robot, State, GoalRegion) {
         vec![[40.0, 0.0, 50.0, 270.0], [200.0, 0.0, 210.0, 250.0]],
         370.0,
     )
-}
-
-#[test]
-fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
-    // The start in a room open at its far end, the goal behind a second wall: the
-    // heuristic trees span the hall while the rooted tree finds the way out, and the goal
-    // tree's route zigzags through their uniform samples. A walk that aims past the
-    // route nodes in sight lays a shorter branch, with fewer nodes, than one that covers
-    // them one by one.
-    let (w, r, start, goal) = two_walls();
-    let p = Problem::new(&w, &r, start, goal).unwrap();
-    // Without goal_steer, whose goal tree grows straight edges across the hall and leaves
-    // few zigzags to cut (the measurement below predates it).
-    let totals = |shortcut: &str| {
-        let pairs = [
-            ("route_shortcut", ParamValue::Text(shortcut.into())),
-            ("goal_steer", ParamValue::Text("off".into())),
-        ];
-        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
-            (
-                out.stats.trajectory_length.unwrap(),
-                extra(out, "rooted_nodes"),
-            )
-        })
-    };
-    assert_eq!(default_of("mt-rrt", "route_shortcut"), "on");
-    let (on, off) = (totals("on"), totals("off"));
-    // Measured: 0.92 of the length and 0.84 of the rooted nodes.
-    assert!(
-        on.0 < 0.96 * off.0 && on.1 < 0.92 * off.1,
-        "(path length, rooted nodes) with shortcuts {on:?}, without {off:?}"
-    );
 }
 
 /// A serpentine of 10-unit corridors between `walls` 4-unit walls, each open at
@@ -499,98 +493,52 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
 }
 
 #[test]
-fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
-    // A longer serpentine: the goal tree spans the corridors early, and the
-    // rooted tree, too fast for the turns, stalls on its route at the first corners.
+fn mt_rrt_takes_the_goal_trees_route_through_a_serpentine() {
+    // A long serpentine: the goal tree spans the corridors early, and the rooted tree,
+    // too fast for the turns, stalls on its route at the corners; the walk resumes there
+    // and the stall bias works at them. Without the goal tree only uniform samples lead on.
     let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let extends = |route: &str, stall_bias: f64| -> Vec<u64> {
+    let extends = |goal_tree: &str| -> Vec<u64> {
         let pairs = [
-            ("goal_route", ParamValue::Text(route.into())),
-            ("stall_bias", ParamValue::Number(stall_bias)),
-            // The measurement below predates the sight filter, the sample gap, the route
-            // shortcuts and the goal steers, which make every variant cheaper here and
-            // narrow their gaps (with shortcuts, stall_bias 0.3 saves 5 % of the
-            // Extends, not 29 %).
+            ("goal_tree", ParamValue::Text(goal_tree.into())),
+            // Without the filters, which make both cheaper here and narrow the gap.
             ("sight_filter", ParamValue::Text("off".into())),
             ("sample_gap", ParamValue::Number(0.0)),
-            ("route_shortcut", ParamValue::Text("off".into())),
-            ("goal_steer", ParamValue::Text("off".into())),
         ];
         solved_runs(&p, "mt-rrt", &pairs, 8)
             .iter()
             .map(|out| out.stats.extend_calls)
             .collect()
     };
+    let (with, without) = (extends("on"), extends("off"));
     let total = |a: &[u64]| a.iter().sum::<u64>();
-    let (once, retry, biased) = (
-        extends("once", 0.0),
-        extends("retry", 0.0),
-        extends("retry", 0.3),
-    );
-    // Measured: 95 683 (once), 54 708 (retry, fewer in 7 of the 8 seeds), 39 082 (retry
-    // with the default stall_bias; each seed's run is chaotic, so only the total).
-    let wins = retry.iter().zip(&once).filter(|(r, o)| r < o).count();
+    let wins = with.iter().zip(&without).filter(|(a, b)| a < b).count();
     assert!(
-        4 * total(&retry) < 3 * total(&once) && wins >= 6,
-        "retry {retry:?} against once {once:?}"
-    );
-    assert!(
-        5 * total(&biased) < 4 * total(&retry),
-        "stall_bias 0.3 {biased:?} against 0 {retry:?}"
+        4 * total(&with) < 3 * total(&without) && wins >= 6,
+        "with the goal tree {with:?}, without {without:?}"
     );
 }
 
 #[test]
-fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
-    // A wide hall split by one long wall: open space, where merges find their segments
-    // free. With adaptive_merge the merge radius grows while they do, so the same
-    // samples join into fewer, larger heuristic trees. Without goal_steer, whose goal tree
-    // would take most of the samples in the goal's half of the hall.
-    let (w, r, start, goal) = hall([1000.0, 600.0], vec![[495.0, 0.0, 505.0, 560.0]], 980.0);
-    let p = Problem::new(&w, &r, start, goal).unwrap();
-    let totals = |adaptive: &str| {
-        let pairs = [
-            ("adaptive_merge", ParamValue::Text(adaptive.into())),
-            ("goal_steer", ParamValue::Text("off".into())),
-        ];
-        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
-            (
-                extra(out, "info_trees_merged"),
-                extra(out, "info_trees_created"),
-            )
-        })
-    };
-    assert_eq!(default_of("mt-rrt", "adaptive_merge"), "off");
-    let (on, off) = (totals("on"), totals("off"));
-    // Measured: 547 of 1267 trees merged with it, 362 of 1267 without.
-    assert!(
-        on.0 / on.1 > 1.25 * off.0 / off.1,
-        "(merged, created) adaptive {on:?}, lambda only {off:?}"
-    );
-}
-
-#[test]
-fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
+fn mt_rrt_grows_its_goal_tree_toward_far_samples() {
     // The start in a narrow room open at its far end, the goal behind a second wall: the
-    // rooted tree sees little of the hall, so most samples reach the heuristic trees.
-    // Without goal_steer the goal tree takes only those within lambda of it; with it,
-    // each also pulls the goal tree one lambda toward itself, and the tree spreads over
-    // the hall and meets the rooted tree sooner, with fewer rooted nodes.
+    // rooted tree sees little of the hall, so most samples reach the heuristic trees. Each
+    // also pulls the goal tree one lambda toward itself, so the tree spreads over the hall
+    // and meets the rooted tree sooner, with fewer rooted nodes than without it.
     let (w, r, start, goal) = two_walls();
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let totals = |steer: &str| {
-        let pairs = [("goal_steer", ParamValue::Text(steer.into()))];
+    let totals = |goal_tree: &str| {
+        let pairs = [("goal_tree", ParamValue::Text(goal_tree.into()))];
         sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
             (extra(out, "rooted_nodes"), extra(out, "goal_steers"))
         })
     };
-    assert_eq!(default_of("mt-rrt", "goal_steer"), "on");
+    assert_eq!(default_of("mt-rrt", "goal_tree"), "on");
     let (on, off) = (totals("on"), totals("off"));
-    assert_eq!(off.1, 0.0, "no goal steers while it is off");
-    // Measured: 4299 rooted nodes with it (440 goal steers), 6397 without.
+    assert_eq!(off.1, 0.0, "no goal steers without a goal tree");
     assert!(
         on.1 > 0.0 && on.0 < 0.8 * off.0,
-        "(rooted nodes, goal steers) with goal_steer {on:?}, without {off:?}"
+        "(rooted nodes, goal steers) with the goal tree {on:?}, without {off:?}"
     );
 }

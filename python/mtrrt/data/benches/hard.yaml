@@ -1,12 +1,9 @@
-# The hard suite (issue 7, item 1): maps nobody here drew (Navigation2 ROS maps, MovingAI
-# grids) and generated narrow-corridor mazes, each with a robot sized for the map and a
-# start and goal far apart along the free space (`maps/make_hard_maps.py` picks them,
-# proves each solvable and writes the geodesic into the problem file; attribution in
-# maps/hard/ATTRIBUTION.md). Run it with `mtrrt bench hard`.
-#
-# The target: every planner solves every problem in >= 95 % of the 20 seeds within 2 s,
-# MT-RRT within 1 s. The wall clock binds here (max_iterations is out of reach), so runs
-# are not reproducible bit for bit; their seeds still are.
+# The hard suite: maps nobody here drew (Navigation2 ROS maps, MovingAI grids) and
+# generated narrow-corridor mazes, each with a robot sized for the map and a start and goal
+# far apart along the free space (`maps/make_hard_maps.py` picks them, proves each solvable
+# and writes the geodesic into the problem file; attribution in maps/hard/ATTRIBUTION.md).
+# Run it with `mtrrt bench hard`. The wall clock binds here (max_iterations is out of
+# reach), so runs are not reproducible bit for bit; their seeds still are.
 name: hard
 description: "Hard suite: 7 problems (Nav2 depot, warehouse, tb3_sandbox; MovingAI 8room, Berlin; two 10 px-corridor mazes) x 5 planners x 20 runs, 2 s each"
 seed: 0

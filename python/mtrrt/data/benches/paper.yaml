@@ -17,13 +17,12 @@ planners:
   - mt-rrt
   - sst
   - kpiece
-  # The paper-literal readings (docs/PLANNERS.md): the Extend without the search-efficiency
-  # choices, MT-RRT with distance-only contacts and a fixed GMM budget per contact.
-  - {planner: rrt, label: rrt-paper, params: {free_sampling: "off", sight_filter: "off", sample_gap: 0, spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0, metric: position}}
-  - {planner: b2u-rrt, label: b2u-rrt-paper, params: {free_sampling: "off", sight_filter: "off", sample_gap: 0, spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0, metric: position, guide: tree}}
-  - planner: mt-rrt
-    label: mt-rrt-paper
-    params: {free_sampling: "off", sight_filter: "off", sample_gap: 0, spin: "on", extend_checks: 1, retire_after: 0, extend_steps: 1, stoppable: "off", brake_to_goal: "off", approach_bias: 0, metric: position, contact: distance, guidance: gmm, heuristic_spacing: 1.0e-9, goal_tree: "off", initial_trees: 20}
+  # The paper's literal readings (the `paper` preset, docs/PLANNERS.md): the Extend
+  # without the library's choices, B2U-RRT guided by its whole goal tree, MT-RRT with
+  # distance-only contacts and a fixed GMM budget per contact.
+  - {planner: rrt, label: rrt-paper, preset: paper}
+  - {planner: b2u-rrt, label: b2u-rrt-paper, preset: paper}
+  - {planner: mt-rrt, label: mt-rrt-paper, preset: paper}
 params:
   time_limit: 30.0        # seconds per run (a safety cap)
   max_iterations: 200000  # the budget that binds, so runs are reproducible
