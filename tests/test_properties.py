@@ -224,7 +224,8 @@ def test_the_same_seed_gives_the_same_bytes(case: tuple) -> None:
         (t.kind, t.nodes.tobytes(), t.parents.tobytes()) for t in b.trees
     ]
     clock = {"time_s", "elapsed_s", "solution_time_s"}
-    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
+    counts = [{k: v for k, v in r.stats.as_dict().items() if k not in clock} for r in (a, b)]
+    assert counts[0] == counts[1]
 
 
 @budget(1700)

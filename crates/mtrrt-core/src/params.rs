@@ -4,6 +4,7 @@
 //! readers (`Group`) turn the table into plain structs once, before the search.
 
 use crate::error::{Error, Result};
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
 /// A parameter value as it arrives from Python, the CLI or a problem file.
 #[derive(Debug, Clone, PartialEq)]
@@ -250,14 +251,26 @@ pub trait Group: Sized {
 }
 
 /// The parameters one planner reads, with their values.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Params {
     planner: &'static str,
     groups: Vec<&'static str>,
     values: Vec<(&'static ParamSpec, ParamValue)>,
     /// Which values a reader has asked for (bit k: `values[k]`), so the registry's tests
-    /// can show that every declared parameter is read.
-    read: std::cell::Cell<u64>,
+    /// can show that every declared parameter is read. Atomic, so one table can serve
+    /// runs on several threads.
+    read: AtomicU64,
+}
+
+impl Clone for Params {
+    fn clone(&self) -> Self {
+        Params {
+            planner: self.planner,
+            groups: self.groups.clone(),
+            values: self.values.clone(),
+            read: AtomicU64::new(self.read.load(Relaxed)),
+        }
+    }
 }
 
 impl PartialEq for Params {
@@ -281,7 +294,7 @@ impl Params {
             planner,
             groups: groups.iter().map(|g| g.name).collect(),
             values: specs.map(|s| (s, s.preset_value(preset))).collect(),
-            read: std::cell::Cell::new(0),
+            read: AtomicU64::new(0),
         };
         assert!(
             p.values.len() <= 64,
@@ -349,7 +362,7 @@ impl Params {
 
     /// The parameters no reader has asked for yet.
     pub fn unread(&self) -> Vec<&'static str> {
-        let read = self.read.get();
+        let read = self.read.load(Relaxed);
         let names = self.values.iter().enumerate();
         names
             .filter(|(k, _)| read & (1 << k) == 0)
@@ -379,7 +392,7 @@ impl Params {
     fn get(&self, name: &str) -> &ParamValue {
         match self.values.iter().position(|(s, _)| s.name == name) {
             Some(k) => {
-                self.read.set(self.read.get() | (1 << k));
+                self.read.fetch_or(1 << k, Relaxed);
                 &self.values[k].1
             }
             None => panic!("planner {} reads undeclared parameter {name}", self.planner),

@@ -476,7 +476,7 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // the covered corridor; their Extends only made the tree denser.
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
+    for planner in ["rrt", "b2u-rrt"] {
         let totals = |gap: f64| {
             let pairs = [("sample_gap", ParamValue::Number(gap))];
             sums(&solved_runs(&p, planner, &pairs, 6), |out| {
@@ -500,12 +500,7 @@ fn mt_rrt_takes_the_goal_trees_route_through_a_serpentine() {
     let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let extends = |goal_tree: &str| -> Vec<u64> {
-        let pairs = [
-            ("goal_tree", ParamValue::Text(goal_tree.into())),
-            // Without the filters, which make both cheaper here and narrow the gap.
-            ("sight_filter", ParamValue::Text("off".into())),
-            ("sample_gap", ParamValue::Number(0.0)),
-        ];
+        let pairs = [("goal_tree", ParamValue::Text(goal_tree.into()))];
         solved_runs(&p, "mt-rrt", &pairs, 8)
             .iter()
             .map(|out| out.stats.extend_calls)

@@ -93,7 +93,6 @@ pub enum Metric {
 }
 
 const OFF: Fixed = Fixed::Text("off");
-const ON: Fixed = Fixed::Text("on");
 
 /// The control-grid Extend (Alg. 2–3) and the search-efficiency choices around it.
 pub static EXTEND: GroupSpec = GroupSpec {
@@ -109,20 +108,6 @@ pub static EXTEND: GroupSpec = GroupSpec {
             true,
         )
         .paper(OFF),
-        ParamSpec::switch(
-            "spin",
-            "on: the grid keeps its turn-in-place (v = 0) candidates; off: the slowest motion instead",
-            false,
-        )
-        .paper(ON),
-        ParamSpec::whole(
-            "extend_checks",
-            "cheapest candidates collision-checked per Extend before it counts as invalid",
-            3,
-            1,
-            1000,
-        )
-        .paper(Fixed::Whole(1)),
         ParamSpec::whole(
             "retire_after",
             "failed Extends after which a node leaves the nearest-neighbour index (0 = never)",
@@ -160,13 +145,6 @@ pub static EXTEND: GroupSpec = GroupSpec {
             &["auto", "position", "pose"],
         )
         .paper(Fixed::Text("position")),
-        ParamSpec::real(
-            "heading_weight",
-            "metric = pose: a radian of heading weighs this many turning radii at full speed (the larger of v_max and -v_min, over omega_max)",
-            1.0,
-            0.0,
-            1e6,
-        ),
     ],
 };
 
@@ -174,10 +152,8 @@ pub static EXTEND: GroupSpec = GroupSpec {
 pub struct ExtendSettings {
     pub n_v: usize,
     pub n_omega: usize,
-    pub spin: bool,
     pub w1: f64,
     pub w2: f64,
-    pub checks: usize,
     pub retire_after: u16,
     pub steps: usize,
     pub free_sampling: bool,
@@ -185,7 +161,6 @@ pub struct ExtendSettings {
     /// In steps of v_max dt, before the agility scaling.
     pub sample_gap: f64,
     pub metric: Metric,
-    pub heading_weight: f64,
 }
 
 impl Group for ExtendSettings {
@@ -194,10 +169,8 @@ impl Group for ExtendSettings {
         ExtendSettings {
             n_v: p.count("n_v"),
             n_omega: p.count("n_omega"),
-            spin: p.on("spin"),
             w1: p.real("w1"),
             w2: p.real("w2"),
-            checks: p.count("extend_checks"),
             retire_after: p.whole("retire_after").min(u64::from(u16::MAX)) as u16,
             steps: p.count("extend_steps"),
             free_sampling: p.on("free_sampling"),
@@ -208,7 +181,6 @@ impl Group for ExtendSettings {
                 "auto" => Metric::Auto,
                 _ => Metric::Position,
             },
-            heading_weight: p.real("heading_weight"),
         }
     }
     /// The paper's Extend, sampling where the robot's centre fits (SST's and KPIECE1's
@@ -217,17 +189,14 @@ impl Group for ExtendSettings {
         ExtendSettings {
             n_v: 5,
             n_omega: 5,
-            spin: true,
             w1: 1.0,
             w2: 0.3,
-            checks: 1,
             retire_after: 0,
             steps: 1,
             free_sampling: true,
             sight_filter: false,
             sample_gap: 0.0,
             metric: Metric::Position,
-            heading_weight: 1.0,
         }
     }
 }
@@ -271,7 +240,7 @@ pub static STOPPING: GroupSpec = GroupSpec {
         .paper(OFF),
         ParamSpec::switch(
             "brake_to_goal",
-            "on: a new node near the goal that brakes to rest inside it ends the search with that braking",
+            "on: when the goal asks to arrive slowly (a speed tolerance), a new node near it whose braking to rest passes through it ends the search with that braking",
             true,
         )
         .paper(OFF),

@@ -4,6 +4,7 @@ use super::groups::{APPROACH, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
+use crate::params::{Fixed, Override};
 use crate::validity::Validity;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -12,7 +13,19 @@ pub static INFO: PlannerInfo = PlannerInfo {
     summary: "one tree from the start, extended toward uniform samples",
     groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING],
     params: &[],
-    overrides: &[],
+    // Node retirement and the braking filter do not pay for RRT (docs/PLANNERS.md).
+    overrides: &[
+        Override {
+            name: "retire_after",
+            default: Fixed::Whole(0),
+            paper: Fixed::Whole(0),
+        },
+        Override {
+            name: "stoppable",
+            default: Fixed::Text("off"),
+            paper: Fixed::Text("off"),
+        },
+    ],
     anytime: false,
 };
 

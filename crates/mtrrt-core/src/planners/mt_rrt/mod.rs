@@ -34,7 +34,7 @@ use super::groups::{
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::{Fixed, ParamSpec, Params};
+use crate::params::{Fixed, Override, ParamSpec, Params};
 use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use gate::TryGate;
@@ -103,7 +103,20 @@ pub static INFO: PlannerInfo = PlannerInfo {
         )
         .paper(Fixed::Whole(20)),
     ],
-    overrides: &[],
+    // The sight filter and the sample gap pay for RRT and B2U-RRT, not here: the heuristic
+    // trees already take the samples the rooted tree cannot use (docs/PLANNERS.md).
+    overrides: &[
+        Override {
+            name: "sight_filter",
+            default: Fixed::Text("off"),
+            paper: Fixed::Text("off"),
+        },
+        Override {
+            name: "sample_gap",
+            default: Fixed::Real(0.0),
+            paper: Fixed::Real(0.0),
+        },
+    ],
     anytime: false,
 };
 
@@ -126,9 +139,6 @@ struct Settings {
     gmm_nodes: usize,
     goal_tree: bool,
     initial_trees: usize,
-    /// How far ahead of its anchor the walk to the goal may aim: one Extend's reach,
-    /// scaled by the robot's agility.
-    shortcut_reach: f64,
 }
 
 impl Settings {
@@ -159,7 +169,6 @@ impl Settings {
             gmm_nodes: p.count("gmm_nodes"),
             goal_tree: p.on("goal_tree"),
             initial_trees: p.count("initial_trees"),
-            shortcut_reach: extend_steps * reach * model.agility(),
         }
     }
 }

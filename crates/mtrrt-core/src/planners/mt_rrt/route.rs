@@ -189,81 +189,21 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 anchor = n;
                 continue;
             }
-            match self.walk_step(route, at - 1, anchor, &mut stalled) {
-                Ok((n, passed)) => {
-                    at += passed - 1;
+            match self.cover_node(target, anchor, &mut stalled) {
+                Reach::Covered(n) => {
+                    self.route.covered.insert(target, n);
                     anchor = n;
                 }
-                Err(goal) => return goal,
+                Reach::Goal(goal) => return Some(goal),
+                Reach::OutOfBudget => return None,
+                Reach::Stalled => {
+                    self.route.stalled.insert(target);
+                    self.stall_at(target);
+                    return None;
+                }
             }
         }
         None
-    }
-
-    /// Covers `route[at]`, first aiming past it at the farthest node the shortcut allows
-    /// (`route_ahead`; a shortcut that stalls falls back to the node itself). Ok: the
-    /// covering rooted node and how many route nodes it passed; Err: the walk ends, with
-    /// the goal node if one was reached.
-    fn walk_step(
-        &mut self,
-        route: &[u32],
-        at: usize,
-        anchor: u32,
-        stalled: &mut u64,
-    ) -> Result<(u32, usize), Option<u32>> {
-        let ahead = self.route_ahead(route, at, anchor);
-        let mut reach = Reach::Stalled;
-        if ahead > at {
-            reach = self.cover_node(route[ahead], anchor, stalled);
-        }
-        let passed = if matches!(reach, Reach::Stalled) {
-            reach = self.cover_node(route[at], anchor, stalled);
-            &route[at..=at]
-        } else {
-            &route[at..=ahead]
-        };
-        match reach {
-            Reach::Covered(n) => {
-                for &k in passed {
-                    self.route.covered.insert(k, n);
-                }
-                Ok((n, passed.len()))
-            }
-            Reach::Goal(goal) => Err(Some(goal)),
-            Reach::OutOfBudget => Err(None),
-            Reach::Stalled => {
-                self.route.stalled.insert(route[at]);
-                self.stall_at(route[at]);
-                Err(None)
-            }
-        }
-    }
-
-    /// The farthest index of `route` after `at` whose node the walk may aim at straight
-    /// from `anchor`, or `at`. Every node up to it is within `shortcut_reach` of the anchor
-    /// and in its sight, and was not covered, passed over or stalled at before (those keep
-    /// their own handling). A heuristic route zigzags (its nodes are uniform samples within
-    /// lambda of each other): node by node, the rooted tree would copy every zigzag.
-    fn route_ahead(&mut self, route: &[u32], at: usize, anchor: u32) -> usize {
-        let reach = self.set.shortcut_reach;
-        if reach <= 0.0 {
-            return at;
-        }
-        let a = self.root.state(anchor).position();
-        let mut best = at;
-        for (k, &node) in route.iter().enumerate().skip(at + 1) {
-            let p = self.forest.position(node);
-            if (p[0] - a[0]).hypot(p[1] - a[1]) > reach
-                || self.route.covered.contains_key(&node)
-                || self.route.passed.contains(&node)
-                || self.route.stalled.contains(&node)
-                || !self.search.segment_free(a, p)
-            {
-                break;
-            }
-            best = k;
-        }
-        best
     }
 
     /// True (with probability `STALL_BIAS`) when the walk to the goal is stalled and this

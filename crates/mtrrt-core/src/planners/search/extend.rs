@@ -1,10 +1,10 @@
 //! The control-grid Extend of a rooted tree (paper Alg. 2) with the choices around it:
-//! which node is extended, which samples are dropped, how many candidates are checked,
-//! how many steps one Extend takes, and the braking filter on every new state.
+//! which node is extended, which samples are dropped, how many steps one Extend takes,
+//! and the braking filter on every new state.
 
 use super::Search;
 use crate::braking::{brakes_safely, braking_into};
-use crate::extend::{cheapest, ranked};
+use crate::extend::cheapest;
 use crate::model::Propagator;
 use crate::robot::State;
 use crate::tree::KinoTree;
@@ -65,8 +65,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         self.extend_from(tree, near, target)
     }
 
-    /// Alg. 2 from node `near_id`: the cheapest control whose arc is free. The paper
-    /// checks only the cheapest; `extend_checks` > 1 tries the next ones in cost order.
+    /// Alg. 2 from node `near_id`: the cheapest control, if its arc is free.
     pub fn extend_from(
         &mut self,
         tree: &mut KinoTree,
@@ -77,24 +76,18 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         self.stats.extend_calls += 1;
         let first = self.cheapest_from(&near, target);
         self.stats.collision_checks += 1;
-        let mut found = self.admissible(&near, &first).then_some(first);
-        if found.is_none() && self.extender.checks > 1 {
-            found = self.next_admissible(&near, target);
+        if self.admissible(&near, &first) {
+            return Some(self.grow(tree, near_id, first, target));
         }
-        match found {
-            Some(new) => Some(self.grow(tree, near_id, new, target)),
-            None => {
-                self.stats.rooted_invalid += 1;
-                self.invalid(near.position(), first.position());
-                let f = &mut tree.failures[near_id as usize];
-                *f = f.saturating_add(1);
-                let retire_after = self.extender.retire_after;
-                if retire_after > 0 && *f >= retire_after {
-                    tree.retire(near_id);
-                }
-                None
-            }
+        self.stats.rooted_invalid += 1;
+        self.invalid(near.position(), first.position());
+        let f = &mut tree.failures[near_id as usize];
+        *f = f.saturating_add(1);
+        let retire_after = self.extender.retire_after;
+        if retire_after > 0 && *f >= retire_after {
+            tree.retire(near_id);
         }
+        None
     }
 
     /// The cheapest candidate from `near` toward `target`.
@@ -108,33 +101,6 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
             target,
             &ex.weights,
         )
-    }
-
-    /// After the cheapest collided: the next candidates in cost order, up to
-    /// `extend_checks` in all, the first admissible one.
-    fn next_admissible(&mut self, near: &State, target: [f64; 2]) -> Option<State> {
-        let mut all = std::mem::take(&mut self.extender.ranked);
-        let ex = &mut self.extender;
-        ranked(
-            &self.model,
-            &mut ex.grid,
-            &mut self.rng,
-            near,
-            target,
-            &ex.weights,
-            &mut all,
-        );
-        // all[0] is the cheapest (same costs, same tie order).
-        let mut found = None;
-        for (_, cand) in all.iter().skip(1).take(self.extender.checks - 1) {
-            self.stats.collision_checks += 1;
-            if self.admissible(near, cand) {
-                found = Some(*cand);
-                break;
-            }
-        }
-        self.extender.ranked = all;
-        found
     }
 
     /// The step from `from` to `to` is free and (with `stoppable`) `to` can brake to rest

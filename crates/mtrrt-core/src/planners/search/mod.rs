@@ -30,7 +30,6 @@ type Closest = ((f64, f64), u32);
 struct Extender {
     grid: GridControls,
     weights: CostWeights,
-    checks: usize,
     retire_after: u16,
     steps: usize,
     /// `sight_filter`, for a disk robot under the position metric.
@@ -39,8 +38,6 @@ struct Extender {
     sample_gap: f64,
     /// Map units a radian of heading weighs in the nearest-node choice (0 = position only).
     heading_rho: f64,
-    /// Scratch: every candidate with its cost.
-    ranked: Vec<(f64, State)>,
 }
 
 /// Where uniform samples fall.
@@ -76,9 +73,9 @@ pub struct Search<'a, P, V> {
     motion: Vec<State>,
 }
 
-/// A radian of heading in map units for the nearest-node choice (0 = by position):
-/// `heading_weight` turning radii at full speed, v_max / omega_max, the distance over
-/// which a radian of heading is made up.
+/// A radian of heading in map units for the nearest-node choice (0 = by position): one
+/// turning radius at full speed, v_max / omega_max, the distance over which a radian of
+/// heading is made up.
 fn heading_rho(e: &ExtendSettings, robot: &Robot) -> f64 {
     let pose = match e.metric {
         Metric::Pose => true,
@@ -88,7 +85,7 @@ fn heading_rho(e: &ExtendSettings, robot: &Robot) -> f64 {
     let limits = &robot.limits;
     let speed = limits.v_max.max(-limits.v_min);
     if pose && limits.omega_max > 0.0 && speed > 0.0 {
-        e.heading_weight * speed / limits.omega_max
+        speed / limits.omega_max
     } else {
         0.0
     }
@@ -99,13 +96,12 @@ impl Extender {
         let rho = heading_rho(e, problem.robot);
         let reach = model.max_speed() * model.dt();
         Extender {
-            grid: GridControls::new(e.n_v, e.n_omega, !e.spin),
+            grid: GridControls::new(e.n_v, e.n_omega, false),
             weights: CostWeights {
                 w1: e.w1,
                 w2: e.w2,
                 inv_scale: 1.0 / problem.scale(),
             },
-            checks: e.checks,
             retire_after: e.retire_after,
             steps: e.steps,
             // A disk sweeps a segment facing any way; another footprint is swept turned
@@ -120,7 +116,6 @@ impl Extender {
                 0.0
             },
             heading_rho: rho,
-            ranked: Vec::new(),
         }
     }
 }
@@ -145,6 +140,9 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             omega: 0.0,
             ..start
         });
+        // Braking into the goal is for goals that ask to arrive slowly; elsewhere a node
+        // at speed reaches the goal by sampling, and the braking checks near it only cost.
+        stopping.brake_to_goal &= problem.goal.speed.is_some();
         let mut close = CloseSamples::default();
         let e = problem.goal.excess(&start);
         close.consider(e.0 + e.1 * reach, 0);
