@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+import mtrrt
 from mtrrt.bench.runner import derive_seed, jobs
 from mtrrt.bench.suite import SuiteError, load_suite, parse_suite
 
@@ -36,12 +37,13 @@ def test_paper_suite_is_the_papers_experiment() -> None:
     assert labels[:3] == ["rrt", "b2u-rrt", "mt-rrt"]
     # ... and the paper-literal readings beside the tuned ones, so Fig. 3 shows both.
     assert {"rrt-paper", "b2u-rrt-paper", "mt-rrt-paper"} <= set(labels)
-    paper = next(p for p in suite.ours if p.label == "mt-rrt-paper")
-    assert paper.params["guidance"] == "gmm" and paper.params["contact"] == "distance"
-    assert paper.params["goal_tree"] == "off"
-    # Every paper reading turns this library's search-efficiency filters off.
+    # Each paper reading is the planner's paper preset, every departure at the paper's value.
     for reading in (p for p in suite.ours if p.label.endswith("-paper")):
-        assert reading.params["sight_filter"] == "off" and reading.params["sample_gap"] == 0, reading.label
+        assert reading.preset == "paper" and reading.planner == reading.label.removesuffix("-paper")
+        values = mtrrt.default_parameters(reading.planner, preset="paper")
+        assert values["extend_steps"] == 1 and values["sight_filter"] == "off", reading.label
+    paper = mtrrt.default_parameters("mt-rrt", preset="paper")
+    assert (paper["guidance"], paper["contact"], paper["goal_tree"]) == ("gmm", "distance", "off")
     assert {p.label for p in suite.peers} >= {"control_RRT", "control_KPIECE1"}
     assert all("max_iterations" not in p.params for p in suite.peers)
     assert suite.maps[2].path == (REPO / "maps" / "maze.png").resolve()

@@ -25,7 +25,7 @@ def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str
     problem = bundled[name]
     solved = 0
     # An anytime planner (SST) improves until its budget ends: a smaller one keeps this quick.
-    budget = {"max_iterations": 120_000} if planner in ANYTIME else {}
+    budget = {"max_iterations": 20_000} if planner in ANYTIME else {}
     for seed in SEEDS:
         r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **budget)
         if not r.solved:
@@ -41,7 +41,7 @@ def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
 def test_tree_invariants(bundled: dict, planner: str) -> None:
     problem = bundled["clutter"]
-    r = mtrrt.plan(problem, planner, seed=5)
+    r = mtrrt.plan(problem, planner, seed=5, **({"max_iterations": 20_000} if planner in ANYTIME else {}))
     assert r.solved
     kinds = [t.kind for t in r.trees]
     assert kinds[0] == "rooted"

@@ -209,7 +209,9 @@ def test_tight_accelerations_solved_arriving_at_rest(planner: str) -> None:
     # the goal at rest (|v| <= 0.05) facing east. Before braking-aware trees and multi-step
     # Extends, RRT and MT-RRT did not leave the first room here.
     problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
-    r = mtrrt.plan(problem, planner, seed=1, max_iterations=3_000_000, time_limit=120.0, keep_trees=False)
+    # An anytime planner (SST) improves until its budget ends: a smaller one keeps this quick.
+    iterations = 100_000 if planner == "sst" else 3_000_000
+    r = mtrrt.plan(problem, planner, seed=1, max_iterations=iterations, time_limit=120.0, keep_trees=False)
     assert r.solved, (r.status, r.stats.goal_distance)
     assert abs(r.path[-1, 3]) <= 0.05
     assert not _check(problem, r)
@@ -244,7 +246,7 @@ def _brakes_to_rest(problem: mtrrt.Problem, nodes: np.ndarray) -> np.ndarray:
 
 def test_stoppable_trees_hold_only_states_that_can_brake() -> None:
     problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
-    stoppable = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500)
+    stoppable = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500, stoppable="on")
     nodes = stoppable.trees[0].nodes
     assert len(nodes) > 1000
     assert _brakes_to_rest(problem, nodes).all()

@@ -20,12 +20,10 @@ OUTPUTS = ("table.md", "table.csv", "solved.png", "boxplots.png", "fig2.png", "f
 @pytest.mark.parametrize("name", SUITES)
 def test_shipped_suite_runs_end_to_end(name: str, tmp_path: Path) -> None:
     out = tmp_path / name
-    run = subprocess.run(
-        [sys.executable, "-m", "mtrrt", "bench", name, "--runs", "1", "--workers", "2", "--out", str(out), "--quiet"],
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    # Short budgets: this checks the way through the bench, not the planners' results.
+    budgets = ["--time-limit", "1", "--max-iterations", "50000"]
+    cmd = [sys.executable, "-m", "mtrrt", "bench", name, "--runs", "1", "--workers", "2", "--out", str(out)]
+    run = subprocess.run([*cmd, *budgets, "--quiet"], capture_output=True, text=True, timeout=900)
     assert run.returncode == 0, run.stderr[-3000:]
     for file in OUTPUTS:
         assert (out / file).stat().st_size > 0, file

@@ -476,20 +476,18 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // the covered corridor; their Extends only made the tree denser.
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    for planner in ["rrt", "b2u-rrt"] {
-        let totals = |gap: f64| {
-            let pairs = [("sample_gap", ParamValue::Number(gap))];
-            sums(&solved_runs(&p, planner, &pairs, 6), |out| {
-                (out.stats.extend_calls, out.stats.nodes)
-            })
-        };
-        assert_eq!(default_number(planner, "sample_gap"), 0.25);
-        let (on, off) = (totals(0.25), totals(0.0));
-        assert!(
-            4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
-            "{planner}: (Extends, nodes) with the gap {on:?}, without {off:?}"
-        );
-    }
+    let totals = |gap: f64| {
+        let pairs = [("sample_gap", ParamValue::Number(gap))];
+        sums(&solved_runs(&p, "rrt", &pairs, 6), |out| {
+            (out.stats.extend_calls, out.stats.nodes)
+        })
+    };
+    assert_eq!(default_number("rrt", "sample_gap"), 0.25);
+    let (on, off) = (totals(0.25), totals(0.0));
+    assert!(
+        4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
+        "(Extends, nodes) with the gap {on:?}, without {off:?}"
+    );
 }
 
 #[test]

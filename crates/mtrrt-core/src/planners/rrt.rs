@@ -13,19 +13,12 @@ pub static INFO: PlannerInfo = PlannerInfo {
     summary: "one tree from the start, extended toward uniform samples",
     groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING],
     params: &[],
-    // Node retirement and the braking filter do not pay for RRT (docs/PLANNERS.md).
-    overrides: &[
-        Override {
-            name: "retire_after",
-            default: Fixed::Whole(0),
-            paper: Fixed::Whole(0),
-        },
-        Override {
-            name: "stoppable",
-            default: Fixed::Text("off"),
-            paper: Fixed::Text("off"),
-        },
-    ],
+    // The sample gap pays for RRT alone (docs/PLANNERS.md).
+    overrides: &[Override {
+        name: "sample_gap",
+        default: Fixed::Real(0.25),
+        paper: Fixed::Real(0.0),
+    }],
     anytime: false,
 };
 

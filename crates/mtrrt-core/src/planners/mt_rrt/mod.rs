@@ -103,18 +103,25 @@ pub static INFO: PlannerInfo = PlannerInfo {
         )
         .paper(Fixed::Whole(20)),
     ],
-    // The sight filter and the sample gap pay for RRT and B2U-RRT, not here: the heuristic
-    // trees already take the samples the rooted tree cannot use (docs/PLANNERS.md).
+    // Where MT-RRT's choices of the shared groups differ from the others' (the ablation in
+    // docs/PLANNERS.md): node retirement and the braking filter pay here alone, and the
+    // sight filter does not (the heuristic trees already take the samples the rooted tree
+    // cannot use).
     overrides: &[
+        Override {
+            name: "retire_after",
+            default: Fixed::Whole(4),
+            paper: Fixed::Whole(0),
+        },
+        Override {
+            name: "stoppable",
+            default: Fixed::Text("on"),
+            paper: Fixed::Text("off"),
+        },
         Override {
             name: "sight_filter",
             default: Fixed::Text("off"),
             paper: Fixed::Text("off"),
-        },
-        Override {
-            name: "sample_gap",
-            default: Fixed::Real(0.0),
-            paper: Fixed::Real(0.0),
         },
     ],
     anytime: false,
