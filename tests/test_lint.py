@@ -28,3 +28,9 @@ def test_native_stub_matches_the_binary() -> None:
     """`python/mtrrt/_core.pyi` declares what the built module has (mypy's stubtest)."""
     out = _run("mypy.stubtest", "mtrrt._core")
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_files_and_functions_stay_within_the_house_limits() -> None:
+    """No file over 800 lines and no function over 80, Rust or Python (tools/sizes.py)."""
+    out = subprocess.run([sys.executable, "tools/sizes.py"], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
