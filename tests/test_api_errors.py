@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import threading
 import time
@@ -45,11 +46,11 @@ def test_start_and_goal(bundled: dict) -> None:
     with pytest.raises(ValueError, match=r"start.*collision"):
         mtrrt.plan(room.replace(start=(*wall, 0.0)), "rrt")
     with pytest.raises(ValueError, match=r"goal.*collision"):
-        mtrrt.plan(room.replace(goal=wall), "rrt")
+        mtrrt.plan(room.replace(goal=room.goal.replace(x=wall[0], y=wall[1])), "rrt")
     with pytest.raises(ValueError, match=r"start .*outside"):
         room.replace(start=(-5.0, 10.0, 0.0))
     with pytest.raises(ValueError, match="goal_radius"):
-        room.replace(goal_radius=-1.0)
+        room.replace(goal=room.goal.replace(radius=-1.0))
     with pytest.raises(ValueError, match="start"):
         room.replace(start=(math.nan, 10.0, 0.0))
 
@@ -61,7 +62,7 @@ def test_start_and_goal(bundled: dict) -> None:
         ({"max_iterations": 2.5}, "max_iterations"),
         ({"connect_radius": math.inf}, "connect_radius"),
         ({"goal_bias": 2.0}, "goal_bias"),
-        ({"gmm_selection": "best"}, "gmm_selection"),
+        ({"guidance": "best"}, "guidance"),
         ({"n_v": 0}, "n_v"),
         ({"lambda": 3.0}, "lambda"),
         ({"w2": True}, "w2"),
@@ -109,10 +110,56 @@ def test_gil_is_released_while_planning(bundled: dict) -> None:
     t = threading.Thread(target=count)
     t.start()
     before = ticks
-    unreachable = bundled["maze"].replace(goal_radius=1e-6)
+    unreachable = bundled["maze"].replace(goal=bundled["maze"].goal.replace(radius=1e-6))
     r = mtrrt.plan(unreachable, "rrt", seed=0, max_iterations=10**9, time_limit=0.5)
     done.set()
     t.join()
     assert r.status == "time limit"
     # With the GIL held for 0.5 s the counter could not have moved.
     assert ticks - before > 50
+
+
+def test_a_planner_parameter_error_names_field_value_and_planner(bundled: dict) -> None:
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "rrt", gmm_nodes=3)
+    assert (e.value.field, e.value.value, e.value.planner) == ("gmm_nodes", "3", "rrt")
+    assert isinstance(e.value, ValueError) and "gmm_nodes" in str(e.value)
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "mt-rrt", n_v=0)
+    assert (e.value.field, e.value.planner) == ("n_v", "mt-rrt") and "[1, 1000]" in str(e.value)
+    with pytest.raises(mtrrt.ParameterError) as e:
+        mtrrt.plan(bundled["room"], "sst", preset="fast")
+    assert (e.value.field, e.value.value) == ("preset", '"fast"')
+
+
+def test_python_and_rust_agree_on_every_goal() -> None:
+    """A goal is checked once, in the core: the Python Goal and the native one accept and
+    reject the same fields with the same messages."""
+    cases = [
+        dict(x=1.0, y=2.0, radius=3.0),
+        dict(x=1.0, y=2.0, radius=0.0),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5),
+        dict(x=1.0, y=2.0, radius=3.0, heading_tolerance=0.5),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5, heading_tolerance=0.0),
+        dict(x=1.0, y=2.0, radius=3.0, heading=0.5, heading_tolerance=4.0),
+        dict(x=1.0, y=2.0, radius=3.0, speed_tolerance=-0.1),
+        dict(x=1.0, y=2.0, radius=3.0, turn_rate_tolerance=0.2),
+        dict(x=math.inf, y=2.0, radius=3.0),
+    ]
+    for case in cases:
+        try:
+            _core.Goal(**case)
+            native = None
+        except ValueError as exc:
+            native = str(exc)
+        try:
+            mtrrt.Goal(**case)
+            python = None
+        except ValueError as exc:
+            python = str(exc)
+        assert python == native, case
+
+
+def test_stats_fields_are_the_cores() -> None:
+    names = [f.name for f in dataclasses.fields(mtrrt.Stats) if f.name != "extras"]
+    assert names == list(_core.STATS_FIELDS)

@@ -45,10 +45,10 @@ def test_bundled_map_loads_as_450_by_350(name: str) -> None:
 def test_problem_start_and_goal_are_free(name: str) -> None:
     p = load_problem(MAPS / f"{name}.problem.yaml")
     assert p.map.source == str(MAPS / f"{name}.png")
-    assert p.robot == DEFAULT_ROBOT and p.goal_radius == 10.0
+    assert p.robot == DEFAULT_ROBOT and p.goal.radius == 10.0
     assert p.start[0] < 225 and p.start[1] < 175, "start in the bottom-left region (y up)"
-    assert p.goal[0] > 225 and p.goal[1] > 175, "goal in the top-right region"
-    hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal, 0.0)]))
+    assert p.goal.x > 225 and p.goal.y > 175, "goal in the top-right region"
+    hit, out = collision_mask(p.map, p.robot, np.array([p.start, (*p.goal.centre, 0.0)]))
     assert not hit.any() and not out.any()
     # The map alone finds the same problem file beside it.
     assert load_problem(MAPS / f"{name}.png").start == p.start
@@ -60,7 +60,7 @@ def test_bundled_files_match_the_generator(name: str) -> None:
     occ, start, goal = getattr(gen, name)()
     assert np.array_equal(occ, load_map(MAPS / f"{name}.png").occupancy)
     p = load_problem(MAPS / f"{name}.problem.yaml")
-    assert p.start[:2] == start and p.goal == goal
+    assert p.start[:2] == start and p.goal.centre == goal
     assert gen.reachable(occ, start, goal, gen.ROBOT_RADIUS + 1)
 
 
@@ -80,8 +80,12 @@ def test_package_copies_match_the_repository() -> None:
     for name in ("room", "clutter", "maze"):
         for suffix in (".png", ".problem.yaml"):
             assert (data / "maps" / f"{name}{suffix}").read_bytes() == (root / "maps" / f"{name}{suffix}").read_bytes()
-    for suite in ("paper", "hard"):
+    for suite in ("paper", "hard", "dynamics"):
         assert (data / "benches" / f"{suite}.yaml").read_bytes() == (root / "benches" / f"{suite}.yaml").read_bytes()
+    dynamics = sorted(p.name for p in (root / "maps" / "dynamics").iterdir())
+    assert sorted(p.name for p in (data / "maps" / "dynamics").iterdir()) == dynamics
+    for name in dynamics:
+        assert (data / "maps" / "dynamics" / name).read_bytes() == (root / "maps" / "dynamics" / name).read_bytes()
 
 
 def test_package_copies_of_the_hard_suite_match_the_repository() -> None:

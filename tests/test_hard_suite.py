@@ -3,7 +3,7 @@
 Every problem loads, its start and goal are free for its robot (the independent checker),
 the suites validate, and the generated files match their generators. The dynamics problems
 use the full-state problem fields (5-number start, goal_speed_tolerance,
-goal_turn_rate_tolerance): `test_dynamics_problems_load` fails until load_problem accepts them.
+goal_turn_rate_tolerance).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import yaml
 import mtrrt
 from mtrrt.bench.suite import load_suite
 from mtrrt.maps import load_map
-from mtrrt.problem import Footprint, Problem, Robot, load_problem
+from mtrrt.problem import Footprint, Goal, Problem, Robot, load_problem
 
 from checker import collision_mask
 from conftest import ROOT
@@ -47,7 +47,7 @@ def _script(name: str) -> ModuleType:
 
 def _free(problem: Problem, heading: float = 0.0) -> None:
     assert problem.start is not None and problem.goal is not None
-    poses = np.array([problem.start[:3], (*problem.goal, heading)])
+    poses = np.array([problem.start[:3], (*problem.goal.centre, heading)])
     hit, out = collision_mask(problem.map, problem.robot, poses)
     assert not hit.any() and not out.any(), f"{problem.source}: start or goal in collision ({hit}, {out})"
 
@@ -79,7 +79,7 @@ def test_hard_problem_loads_with_free_start_and_goal(name: str) -> None:
     match = re.search(r"^# Geodesic start -> goal: ([0-9.]+) map units", text, re.M)
     assert match, f"{path} has no geodesic comment"
     geodesic = float(match.group(1))
-    assert geodesic >= math.dist(problem.start[:2], problem.goal) - 1e-6
+    assert geodesic >= math.dist(problem.start[:2], problem.goal.centre) - 1e-6
     assert geodesic >= 35 * robot.v_max * robot.dt, "at least 35 full-speed steps"
     # Planner lengths default to the robot's step, so no problem file restates them.
     assert "connect_radius" not in problem.params
@@ -100,10 +100,10 @@ def test_maze_short_is_proven_solvable_and_the_proof_can_fail() -> None:
     problem = load_problem(HARD / "maze-short.problem.yaml")
     assert problem.start is not None
     radius = problem.robot.footprint.radius
-    proof = gen.prove(problem.map, radius, problem.start[:2], problem.goal, 2, 20.0)
+    proof = gen.prove(problem.map, radius, problem.start[:2], problem.goal.centre, 2, 20.0)
     assert proof.solvable and proof.geodesic == pytest.approx(499.04, abs=0.01)
     # A disk wider than the corridors (10 px) gets nowhere.
-    assert not gen.prove(problem.map, 5.5, problem.start[:2], problem.goal, 2, 20.0).solvable
+    assert not gen.prove(problem.map, 5.5, problem.start[:2], problem.goal.centre, 2, 20.0).solvable
 
 
 def test_hard_generator_crops_movingai_maps() -> None:
@@ -138,10 +138,12 @@ def _stripped(path: Path) -> Problem:
     return Problem(
         map=load_map(path.parent / data["map"]),
         start=tuple(data["start"][:3]),
-        goal=tuple(data["goal"]),
-        goal_radius=data["goal_radius"],
-        goal_heading=data["goal_heading"],
-        goal_heading_tolerance=data["goal_heading_tolerance"],
+        goal=Goal(
+            *data["goal"],
+            data["goal_radius"],
+            heading=data["goal_heading"],
+            heading_tolerance=data["goal_heading_tolerance"],
+        ),
         robot=Robot.from_dict(data["robot"]),
         params=data.get("planner", {}),
         source=str(path),
@@ -176,26 +178,15 @@ def test_door_is_approached_at_speed() -> None:
 
 
 def test_dynamics_problems_load() -> None:
-    """Fails until load_problem takes the full-state fields (the lead's change); then it passes as is."""
-    failures = []
+    """Every dynamics problem loads with its full-state start and its goal tolerances."""
     for name in SCENES:
         for variant in ("", "-disk"):
             path = DYNAMICS / f"{name}{variant}.problem.yaml"
             data = yaml.safe_load(path.read_text(encoding="utf-8"))
-            try:
-                problem = load_problem(path)
-            except ValueError as exc:
-                failures.append(f"{path.name}: {exc}")
-                continue
-            assert problem.start is not None
+            problem = load_problem(path)
+            assert problem.start is not None and problem.goal is not None
             start = tuple(problem.start)
             assert start[:3] == tuple(data["start"][:3]) and (len(start) == 3 or start == tuple(data["start"]))
             for field in FULL_STATE_FIELDS:
-                assert getattr(problem, field) == data[field], f"{path.name}: {field}"
+                assert getattr(problem.goal, field.removeprefix("goal_")) == data[field], f"{path.name}: {field}"
             _free(problem, heading=float(data["goal_heading"]))
-    if failures:
-        pytest.fail(
-            f"{len(failures)} dynamics problems do not load yet; they need the full-state problem fields "
-            f"(start: [x, y, theta, v, omega], {', '.join(FULL_STATE_FIELDS)}):\n" + "\n".join(failures),
-            pytrace=False,
-        )

@@ -16,7 +16,7 @@ ANYTIME = {p["name"] for p in mtrrt.planner_info() if p["anytime"]}
 
 
 def _violations(problem: mtrrt.Problem, r: mtrrt.Result) -> list[str]:
-    return check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius)
+    return check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal)
 
 
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
@@ -25,7 +25,7 @@ def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str
     problem = bundled[name]
     solved = 0
     # An anytime planner (SST) improves until its budget ends: a smaller one keeps this quick.
-    budget = {"max_iterations": 120_000} if planner in ANYTIME else {}
+    budget = {"max_iterations": 20_000} if planner in ANYTIME else {}
     for seed in SEEDS:
         r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **budget)
         if not r.solved:
@@ -41,7 +41,7 @@ def test_solves_98_of_100_seeds_and_every_path_is_valid(bundled: dict, name: str
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
 def test_tree_invariants(bundled: dict, planner: str) -> None:
     problem = bundled["clutter"]
-    r = mtrrt.plan(problem, planner, seed=5)
+    r = mtrrt.plan(problem, planner, seed=5, **({"max_iterations": 20_000} if planner in ANYTIME else {}))
     assert r.solved
     kinds = [t.kind for t in r.trees]
     assert kinds[0] == "rooted"
@@ -57,15 +57,15 @@ def test_tree_invariants(bundled: dict, planner: str) -> None:
         assert np.any(np.all(np.isclose(rooted, state, atol=0, rtol=0), axis=1))
     if planner != "mt-rrt":
         # Nothing is ever deleted: every node counted is in a returned tree.
-        assert total == r.stats["nodes"]
+        assert total == r.stats.nodes
     if planner == "mt-rrt":
-        s = r.stats
+        s = r.stats.extras
         alive = len(r.trees) - 1
-        assert s["info_trees_alive"] == alive
+        assert s["heuristic_trees_alive"] == alive
         # Every heuristic tree ever planted is alive, merged into another, or consumed.
-        assert s["info_trees_created"] == alive + s["info_trees_merged"] + s["info_trees_consumed"]
-        assert s["info_trees_consumed"] >= 1
-        assert total <= s["nodes"]
+        assert s["heuristic_trees_created"] == alive + s["heuristic_trees_merged"] + s["heuristic_trees_consumed"]
+        assert s["heuristic_trees_consumed"] >= 1
+        assert total <= r.stats.nodes
 
 
 @pytest.mark.parametrize("planner", mtrrt.PLANNERS)
@@ -79,12 +79,17 @@ def test_same_seed_same_result_bit_for_bit(bundled: dict, planner: str) -> None:
     for ta, tb in zip(a.trees, b.trees, strict=True):
         assert ta.nodes.tobytes() == tb.nodes.tobytes() and ta.parents.tobytes() == tb.parents.tobytes()
     clock = {"time_s", "elapsed_s", "solution_time_s"}
-    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
+
+    def counts(r: mtrrt.Result) -> dict:
+        return {k: v for k, v in r.stats.as_dict().items() if k not in clock}
+
+    assert counts(a) == counts(b)
     assert a.path.tobytes() != c.path.tobytes()
 
 
 def test_goal_heading_is_honoured(bundled: dict) -> None:
-    problem = bundled["clutter"].replace(goal_heading=np.pi / 2, goal_heading_tolerance=0.3)
+    clutter = bundled["clutter"]
+    problem = clutter.replace(goal=clutter.goal.replace(heading=np.pi / 2, heading_tolerance=0.3))
     r = mtrrt.plan(problem, "rrt", seed=3)
     assert r.solved
     end = r.path[-1]
@@ -95,13 +100,13 @@ def test_iteration_budget_stops_the_search(bundled: dict) -> None:
     for planner in mtrrt.PLANNERS:
         r = mtrrt.plan(bundled["maze"], planner, seed=0, max_iterations=50)
         assert not r.solved and r.status == "iteration limit"
-        assert r.stats["iterations"] <= 50
+        assert r.stats.iterations <= 50
         # The approximate path leads from the start to the closest state reached.
         assert r.approximate and len(r.path) >= 1 and len(r.controls) == len(r.path) - 1
         assert np.allclose(r.path[0, :3], bundled["maze"].start)
-        assert r.stats["trajectory_length"] is None and r.stats["solution_time_s"] is None
-        gx, gy = bundled["maze"].goal
-        d = max(0.0, float(np.hypot(r.path[-1, 0] - gx, r.path[-1, 1] - gy)) - bundled["maze"].goal_radius)
+        assert r.stats.trajectory_length is None and r.stats.solution_time_s is None
+        goal = bundled["maze"].goal
+        d = max(0.0, float(np.hypot(r.path[-1, 0] - goal.x, r.path[-1, 1] - goal.y)) - goal.radius)
         assert r.goal_distance == pytest.approx(d)
 
 
@@ -130,27 +135,27 @@ def _as_box(problem: mtrrt.Problem) -> mtrrt.Problem:
 def test_sight_filter_drops_samples_for_a_disk_and_leaves_other_footprints_alone(bundled: dict) -> None:
     # A box would be swept turned to face each sample, a pose it may never need: the filter
     # stays off for it, even under the position metric, so both settings make the same run.
-    def run(problem: mtrrt.Problem, sight: str) -> dict:
+    def run(problem: mtrrt.Problem, sight: str) -> mtrrt.Stats:
         return mtrrt.plan(problem, "rrt", seed=4, metric="position", sight_filter=sight).stats
 
     disk = bundled["maze"]
-    assert run(disk, "on")["extend_calls"] < run(disk, "off")["extend_calls"]
+    assert run(disk, "on").extend_calls < run(disk, "off").extend_calls
     box = _as_box(disk)
     on, off = run(box, "on"), run(box, "off")
-    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+    assert on.extend_calls == off.extend_calls and on.nodes == off.nodes
 
 
 def test_sample_gap_thins_a_disk_under_the_position_metric_only(bundled: dict) -> None:
     # Crowded samples are dropped only where the distance to the nearest node is a
     # position's: a box picks its node by pose, so both settings make the same run.
-    def run(problem: mtrrt.Problem, gap: float) -> dict:
+    def run(problem: mtrrt.Problem, gap: float) -> mtrrt.Stats:
         return mtrrt.plan(problem, "rrt", seed=4, sample_gap=gap).stats
 
     disk = bundled["maze"]
-    assert run(disk, 0.25)["extend_calls"] < run(disk, 0.0)["extend_calls"]
+    assert run(disk, 0.25).extend_calls < run(disk, 0.0).extend_calls
     box = _as_box(disk)
     on, off = run(box, 0.25), run(box, 0.0)
-    assert on["extend_calls"] == off["extend_calls"] and on["nodes"] == off["nodes"]
+    assert on.extend_calls == off.extend_calls and on.nodes == off.nodes
 
 
 def test_kiddo_remove_miss_does_not_break_nearest(bundled: dict) -> None:
@@ -178,13 +183,13 @@ def test_b2u_guides_along_the_branch_that_met_or_the_whole_tree(bundled: dict) -
         branch = mtrrt.plan(problem, "b2u-rrt", seed=seed)
         whole = mtrrt.plan(problem, "b2u-rrt", seed=seed, guide="tree")
         assert branch.solved and whole.solved
-        if whole.stats["trees_met"]:
+        if whole.stats.extras["trees_met"]:
             # The paper's reading: every goal-tree node is a GMM component.
-            assert whole.stats["guide_nodes"] == whole.stats["goal_tree_nodes"]
-        if branch.stats["trees_met"]:
+            assert whole.stats.extras["guide_nodes"] == whole.stats.extras["goal_tree_nodes"]
+        if branch.stats.extras["trees_met"]:
             met += 1
             goal_tree = next(t for t in branch.trees if t.kind == "goal")
             # One branch: as many components as some node's depth + 1, fewer than the tree.
-            assert branch.stats["guide_nodes"] - 1 in set(_depths(goal_tree.parents))
-            assert branch.stats["guide_nodes"] < branch.stats["goal_tree_nodes"]
+            assert branch.stats.extras["guide_nodes"] - 1 in set(_depths(goal_tree.parents))
+            assert branch.stats.extras["guide_nodes"] < branch.stats.extras["goal_tree_nodes"]
     assert met >= 3

@@ -1,4 +1,4 @@
-"""Property tests (hypothesis): the standing reliability suite of issue 10.
+"""Property tests (hypothesis): the standing reliability suite.
 
 Random grids, scenes, robots (disk, rectangle, polygon) and parameters:
 - every solved path passes the independent checker (tests/checker.py), every tree the tree check;
@@ -29,7 +29,7 @@ from mtrrt import _core
 from mtrrt.bench.suite import SuiteError, load_suite
 from mtrrt.maps import MapData, MapError, load_map, load_scen
 from mtrrt.planning import native_robot, native_world
-from mtrrt.problem import Footprint, Problem, ProblemError, Robot, load_problem
+from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 
 from checker import check_path, check_tree, collision_mask
 from conftest import MAPS
@@ -157,12 +157,10 @@ def params(draw: st.DrawFn, planner: str) -> dict[str, float | int | str]:
         p["initial_trees"] = draw(st.integers(0, 6))
         p["guided_extensions"] = draw(st.integers(1, 40))
         p["gmm_nodes"] = draw(st.integers(0, 8))
-        p["gmm_selection"] = draw(st.sampled_from(["random", "farthest"]))
-        p["goal_route"] = draw(st.sampled_from(["retry", "once"]))
-        p["stall_bias"] = draw(st.sampled_from([0.0, 0.3, 1.0]))
-        p["route_shortcut"] = draw(st.sampled_from(["on", "off"]))
-        p["adaptive_merge"] = draw(st.sampled_from(["on", "off"]))
-        p["goal_steer"] = draw(st.sampled_from(["on", "off"]))
+        p["contact"] = draw(st.sampled_from(["sight", "distance"]))
+        p["guidance"] = draw(st.sampled_from(["follow", "gmm"]))
+        p["goal_tree"] = draw(st.sampled_from(["on", "off"]))
+        p["stall_after"] = draw(st.integers(1, 40))
     if planner == "b2u-rrt":
         p["heuristic_probability"] = draw(st.floats(0.0, 1.0))
     return p
@@ -190,7 +188,12 @@ def problems(draw: st.DrawFn) -> tuple[Problem, str, int, dict[str, float | int 
     assume(any(world.state_valid(nr, goal[0], goal[1], k * math.tau / 16) for k in range(16)))
     planner = draw(st.sampled_from(["rrt", "b2u-rrt", "mt-rrt"]))
     radius = draw(st.floats(0.5, 5.0))
-    return Problem(m, start, goal[:2], radius, robot=robot), planner, draw(st.integers(0, 2**32)), params(draw, planner)
+    return (
+        Problem(m, start, Goal(goal[0], goal[1], radius), robot=robot),
+        planner,
+        draw(st.integers(0, 2**32)),
+        params(draw, planner),
+    )
 
 
 # -- planning --------------------------------------------------------------------------
@@ -203,9 +206,7 @@ def test_solved_paths_and_trees_pass_the_independent_checker(case: tuple) -> Non
     r = mtrrt.plan(problem, planner, seed=seed, **p)
     if r.solved:
         assert problem.start is not None and problem.goal is not None
-        bad = check_path(
-            problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal, problem.goal_radius
-        )
+        bad = check_path(problem.map, problem.robot, r.path, r.controls, problem.start, problem.goal)
         assert bad == [], bad[:5]
     for t in r.trees:
         bad = check_tree(problem.map, problem.robot, t.nodes, t.parents, t.kind)
@@ -223,7 +224,8 @@ def test_the_same_seed_gives_the_same_bytes(case: tuple) -> None:
         (t.kind, t.nodes.tobytes(), t.parents.tobytes()) for t in b.trees
     ]
     clock = {"time_s", "elapsed_s", "solution_time_s"}
-    assert {k: v for k, v in a.stats.items() if k not in clock} == {k: v for k, v in b.stats.items() if k not in clock}
+    counts = [{k: v for k, v in r.stats.as_dict().items() if k not in clock} for r in (a, b)]
+    assert counts[0] == counts[1]
 
 
 @budget(1700)

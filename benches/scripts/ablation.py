@@ -1,5 +1,5 @@
-"""Ablation of the departures from the paper: each one turned off alone (set to the paper's
-reading), against the defaults, on every shipped suite.
+"""Ablation of the departures from the paper: each one turned off alone (set to its value in
+the `paper` preset), against the defaults, on every shipped suite.
 
     python benches/scripts/ablation.py run --out ablation.jsonl --seeds 40 --paper-seeds 100
     python benches/scripts/ablation.py table ablation.jsonl
@@ -20,7 +20,6 @@ import math
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -30,50 +29,14 @@ from mtrrt.planning import native_world
 
 SUITES = ("paper", "hard", "dynamics")
 Params = dict[str, Any]
-Variant = Params | Callable[[mtrrt.Problem], Params]
 
 
-def _lambda(problem: mtrrt.Problem) -> Params:
-    r = problem.robot
-    return {"join_radius": 3.0 * max(abs(r.v_max), abs(r.v_min)) * r.dt}
-
-
-# Shared by the planners over the control-grid Extend: name -> the paper's setting.
-SHARED: dict[str, Variant] = {
-    "free_sampling": {"free_sampling": "off"},
-    "spin": {"spin": "on"},
-    "extend_checks": {"extend_checks": 1},
-    "retire_after": {"retire_after": 0},
-    "approach_bias": {"approach_bias": 0.0},
-    "extend_steps": {"extend_steps": 1},
-    "sight_filter": {"sight_filter": "off"},
-    "sample_gap": {"sample_gap": 0.0},
-    "metric": {"metric": "position"},
-    "stoppable": {"stoppable": "off"},
-    "brake_to_goal": {"brake_to_goal": "off"},
-}
-
-VARIANTS: dict[str, dict[str, Variant]] = {
-    "mt-rrt": {
-        **SHARED,
-        "contact": {"contact": "distance"},
-        "guidance": {"guidance": "gmm"},
-        "heuristic_spacing": {"heuristic_spacing": 1e-9},
-        "join_radius": _lambda,
-        "goal_tree": {"goal_tree": "off"},
-        "goal_route": {"goal_route": "once"},
-        "route_shortcut": {"route_shortcut": "off"},
-        "goal_steer": {"goal_steer": "off"},
-        "stall_bias": {"stall_bias": 0.0},
-        "initial_trees": {"initial_trees": 20},
-    },
-    "rrt": dict(SHARED),
-    "b2u-rrt": {**SHARED, "guide": {"guide": "tree"}},
-}
-
-
-def _params(variant: Variant, problem: mtrrt.Problem) -> Params:
-    return variant(problem) if callable(variant) else dict(variant)
+def variants(planner: str) -> dict[str, Params]:
+    """Every departure of `planner` from its paper, alone: each parameter whose `paper`
+    preset value differs from its default, set to the paper's value."""
+    default = mtrrt.default_parameters(planner)
+    paper = mtrrt.default_parameters(planner, preset="paper")
+    return {name: {name: paper[name]} for name in default if paper[name] != default[name]}
 
 
 def _done(out: Path) -> set[tuple[str, ...]]:
@@ -97,15 +60,16 @@ def _run_one(problem: mtrrt.Problem, planner: str, seed: int, budget: Params, pa
         "solved": r.solved,
         "time_s": r.time_s,
         "cpu_s": cpu,
-        "extend_calls": s["extend_calls"],
-        "collision_checks": s["collision_checks"],
-        "nodes": s["nodes"],
+        "extend_calls": s.extend_calls,
+        "collision_checks": s.collision_checks,
+        "nodes": s.nodes,
     }
 
 
 def run(args: argparse.Namespace) -> None:
     out = Path(args.out)
     done = _done(out)
+    variants_of = {planner: variants(planner) for planner in args.planners}
     with out.open("a") as sink:
         for suite_name in args.suites:
             suite = load_suite(suite_name)
@@ -113,7 +77,7 @@ def run(args: argparse.Namespace) -> None:
             for planner in args.planners:
                 spec_params = next(p.params for p in suite.ours if p.label == planner)
                 budget = {k: v for k, v in spec_params.items() if k in ("time_limit", "max_iterations")}
-                variants = {"default": {}, **VARIANTS[planner]}
+                variants = {"default": {}, **variants_of[planner]}
                 if args.only:
                     variants = {k: v for k, v in variants.items() if k == "default" or k in args.only}
                 names = list(variants)
@@ -126,7 +90,7 @@ def run(args: argparse.Namespace) -> None:
                             key = (planner, name, suite_name, spec.name, str(seed))
                             if key in done:
                                 continue
-                            row = _run_one(problem, planner, seed, budget, _params(variants[name], problem))
+                            row = _run_one(problem, planner, seed, budget, variants[name])
                             row.update(zip(("planner", "variant", "suite", "problem", "seed"), key, strict=True))
                             row["seed"] = seed
                             sink.write(json.dumps(row) + "\n")
@@ -171,7 +135,7 @@ def main() -> None:
     r = sub.add_parser("run")
     r.add_argument("--out", required=True)
     r.add_argument("--suites", nargs="+", default=list(SUITES))
-    r.add_argument("--planners", nargs="+", default=list(VARIANTS))
+    r.add_argument("--planners", nargs="+", default=["mt-rrt", "rrt", "b2u-rrt"])
     r.add_argument("--only", nargs="+", help="variants to run (with the defaults)")
     r.add_argument("--seeds", type=int, default=40)
     r.add_argument("--paper-seeds", type=int, default=100)

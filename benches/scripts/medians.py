@@ -1,7 +1,7 @@
 """Median time to first solution per planner and problem over N seeds (quick sweeps).
 
-    python benches/scripts/medians.py maps/room.png maps/maze.png --planners rrt mt-rrt --seeds 20
-    python benches/scripts/medians.py maps/maze.png --planners mt-rrt --param mt-rrt:guidance=gmm
+python benches/scripts/medians.py maps/room.png maps/maze.png --planners rrt mt-rrt --seeds 20
+python benches/scripts/medians.py maps/maze.png --planners mt-rrt --param mt-rrt:guidance=gmm
 """
 
 from __future__ import annotations
@@ -45,8 +45,8 @@ def main() -> None:
                 r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **params)
                 times.append(r.time_s if r.solved else float("inf"))
                 solved += r.solved
-                invalid.append(r.stats["rooted_invalid"])
-                ext.append(r.stats["extend_calls"])
+                invalid.append(r.stats.rooted_invalid)
+                ext.append(r.stats.extend_calls)
             med = statistics.median(times)
             print(
                 f"{path:40s} {planner:8s} solved {solved:3d}/{args.seeds}  median {med * 1e3:9.1f} ms  "

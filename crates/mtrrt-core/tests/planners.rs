@@ -2,8 +2,8 @@
 
 use mtrrt_core::robot::propagate;
 use mtrrt_core::{
-    params_for, solve, Footprint, GoalRegion, Options, Outcome, ParamValue, Problem, Robot, Shapes,
-    State, World, BUNDLED_LIMITS, PLANNERS,
+    params_for, solve, Footprint, GoalRegion, Options, Outcome, ParamValue, Preset, Problem, Robot,
+    Shapes, State, World, BUNDLED_LIMITS, PLANNERS,
 };
 
 fn world() -> World {
@@ -44,7 +44,7 @@ fn solved_runs(
 ) -> Vec<Outcome> {
     let mut all = pairs.to_vec();
     all.push(("time_limit", ParamValue::Number(600.0)));
-    let params = params_for(planner, all).unwrap();
+    let params = params_for(planner, Preset::Default, all).unwrap();
     (0..seeds)
         .map(|seed| {
             let out = solve(p, &params, Options::seed(seed), &mut || false).unwrap();
@@ -66,6 +66,28 @@ fn sums<T: Copy + Default + std::ops::Add<Output = T>>(
         })
 }
 
+/// `planner`'s default of `name`, as text.
+fn default_of(planner: &str, name: &str) -> String {
+    match params_for(planner, Preset::Default, [])
+        .unwrap()
+        .value(name)
+    {
+        Some(ParamValue::Text(t)) => t.clone(),
+        other => panic!("{planner} {name}: {other:?}"),
+    }
+}
+
+/// `planner`'s default of `name`, as a number.
+fn default_number(planner: &str, name: &str) -> f64 {
+    match params_for(planner, Preset::Default, [])
+        .unwrap()
+        .value(name)
+    {
+        Some(ParamValue::Number(x)) => *x,
+        other => panic!("{planner} {name}: {other:?}"),
+    }
+}
+
 /// A stats extra by name.
 fn extra(out: &Outcome, name: &str) -> f64 {
     out.stats.extras.iter().find(|e| e.0 == name).unwrap().1
@@ -79,7 +101,7 @@ fn each_planner_solves_and_its_path_is_consistent() {
     let p = Problem::new(&w, &r, START, goal).unwrap();
     for info in PLANNERS {
         let name = info.name;
-        let params = params_for(name, []).unwrap();
+        let params = params_for(name, Preset::Default, []).unwrap();
         let out = solve(&p, &params, Options::seed(3), &mut || false).unwrap();
         assert!(out.solved(), "{name}: {:?}", out.status);
         assert_eq!(out.path.len(), out.controls.len() + 1);
@@ -113,7 +135,12 @@ fn budgets_and_cancel_stop_the_search() {
     let p = Problem::new(&w, &r, START, goal).unwrap();
     for info in PLANNERS {
         let name = info.name;
-        let params = params_for(name, [("max_iterations", ParamValue::Whole(3))]).unwrap();
+        let params = params_for(
+            name,
+            Preset::Default,
+            [("max_iterations", ParamValue::Whole(3))],
+        )
+        .unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert!(!out.solved());
         assert!(out.stats.iterations <= 3);
@@ -124,10 +151,15 @@ fn budgets_and_cancel_stop_the_search() {
         let d = ((end.x - 180.0).hypot(end.y - 20.0) - 10.0).max(0.0);
         assert!((out.stats.goal_distance - d).abs() < 1e-9, "{name}");
         assert!(out.stats.trajectory_length.is_none() && out.stats.solution_time_s.is_none());
-        let params = params_for(name, []).unwrap();
+        let params = params_for(name, Preset::Default, []).unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || true).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::Cancelled, "{name}");
-        let params = params_for(name, [("max_nodes", ParamValue::Whole(12))]).unwrap();
+        let params = params_for(
+            name,
+            Preset::Default,
+            [("max_nodes", ParamValue::Whole(12))],
+        )
+        .unwrap();
         let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
         assert_eq!(out.status, mtrrt_core::Status::NodeLimit, "{name}");
         assert!(out.stats.nodes <= 12, "{name}: {}", out.stats.nodes);
@@ -159,15 +191,46 @@ fn bad_problems_are_rejected_with_the_field_named() {
     };
     let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
     assert!(e.contains("goal_radius") && e.contains("-1"), "{e}");
-    let e = params_for("prm", []).unwrap_err().to_string();
+    let e = params_for("prm", Preset::Default, [])
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("prm") && e.contains("mt-rrt") && e.contains("sst"),
         "{e}"
     );
-    let e = params_for("rrt", [("gmm_nodes", ParamValue::Whole(5))])
-        .unwrap_err()
-        .to_string();
+    let e = params_for(
+        "rrt",
+        Preset::Default,
+        [("gmm_nodes", ParamValue::Whole(5))],
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("gmm_nodes") && e.contains("rrt"), "{e}");
+}
+
+#[test]
+fn every_declared_parameter_is_read_and_every_preset_value_is_in_range() {
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    for info in PLANNERS {
+        for preset in Preset::ALL {
+            let params = info.preset(preset);
+            for spec in info.all_params() {
+                let value = params.value(spec.name).unwrap();
+                spec.check(value).unwrap_or_else(|e| {
+                    panic!("{} {}: {} {e}", info.name, preset.name(), spec.name)
+                });
+            }
+            solve(&p, &params, Options::seed(1), &mut || false).unwrap();
+            assert_eq!(
+                params.unread(),
+                Vec::<&str>::new(),
+                "{} never reads these",
+                info.name
+            );
+        }
+    }
 }
 
 #[test]
@@ -188,7 +251,7 @@ fn registry_is_consistent() {
             );
             seen.push(spec.name);
             // Every default is inside its own range.
-            spec.check(&spec.default_value())
+            spec.check(&spec.default.value())
                 .unwrap_or_else(|e| panic!("{}: {e}", info.name));
             if let Range::Choice(words) = spec.range {
                 assert!(!words.is_empty());
@@ -215,14 +278,19 @@ fn heuristic_and_goal_tree_headings_are_the_edges_swept() {
     for name in ["mt-rrt", "b2u-rrt"] {
         let mut edges = 0;
         for budget in [30u64, 100, 300] {
-            let mut params =
-                params_for(name, [("max_iterations", ParamValue::Whole(budget))]).unwrap();
+            let mut params = params_for(
+                name,
+                Preset::Default,
+                [("max_iterations", ParamValue::Whole(budget))],
+            )
+            .unwrap();
             if name == "mt-rrt" {
                 // Samples join the rooted tree within lambda only, so heuristic trees grow
-                // (the default join radius lets long Extends take most samples here).
+                // (in sight, long Extends would take most samples here).
                 params
-                    .set("join_radius", &ParamValue::Number(30.0))
+                    .set("contact", &ParamValue::Text("distance".into()))
                     .unwrap();
+                params.set("extend_steps", &ParamValue::Whole(1)).unwrap();
             }
             let out = solve(&p, &params, Options::seed(5), &mut || false).unwrap();
             for t in out
@@ -260,6 +328,7 @@ fn mt_rrt_runs_straight_for_a_goal_tree_in_sight() {
     let extends = |goal_tree: &str, seed: u64| {
         let params = params_for(
             "mt-rrt",
+            Preset::Default,
             [("goal_tree", ParamValue::Text(goal_tree.into()))],
         )
         .unwrap();
@@ -315,41 +384,6 @@ fn two_walls() -> (World, Robot, State, GoalRegion) {
     )
 }
 
-#[test]
-fn mt_rrt_cuts_the_zigzags_of_its_route_to_the_goal() {
-    // The start in a room open at its far end, the goal behind a second wall: the
-    // heuristic trees span the hall while the rooted tree finds the way out, and the goal
-    // tree's route zigzags through their uniform samples. A walk that aims past the
-    // route nodes in sight lays a shorter branch, with fewer nodes, than one that covers
-    // them one by one.
-    let (w, r, start, goal) = two_walls();
-    let p = Problem::new(&w, &r, start, goal).unwrap();
-    // Without goal_steer, whose goal tree grows straight edges across the hall and leaves
-    // few zigzags to cut (the measurement below predates it).
-    let totals = |shortcut: &str| {
-        let pairs = [
-            ("route_shortcut", ParamValue::Text(shortcut.into())),
-            ("goal_steer", ParamValue::Text("off".into())),
-        ];
-        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
-            (
-                out.stats.trajectory_length.unwrap(),
-                extra(out, "rooted_nodes"),
-            )
-        })
-    };
-    assert_eq!(
-        params_for("mt-rrt", []).unwrap().text("route_shortcut"),
-        "on"
-    );
-    let (on, off) = (totals("on"), totals("off"));
-    // Measured: 0.92 of the length and 0.84 of the rooted nodes.
-    assert!(
-        on.0 < 0.96 * off.0 && on.1 < 0.92 * off.1,
-        "(path length, rooted nodes) with shortcuts {on:?}, without {off:?}"
-    );
-}
-
 /// A serpentine of 10-unit corridors between `walls` 4-unit walls, each open at
 /// alternate ends, for a disk of radius 2 with 10-unit steps (the hard suite's mazes):
 /// the world, the robot, a start in the first corridor and a goal in the last.
@@ -395,6 +429,7 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
             .filter(|&seed| {
                 let params = params_for(
                     "sst",
+                    Preset::Default,
                     [
                         ("explore_share", ParamValue::Number(share)),
                         ("max_iterations", ParamValue::Whole(40_000)),
@@ -406,7 +441,7 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
             })
             .count()
     };
-    let default = params_for("sst", []).unwrap().real("explore_share");
+    let default = default_number("sst", "explore_share");
     assert!(default > 0.0, "explore_share is on by default");
     let (with, without) = (solved(default), solved(0.0));
     assert!(
@@ -427,7 +462,7 @@ fn rrt_drops_the_samples_that_their_nearest_node_does_not_see() {
             (out.stats.extend_calls, out.stats.rooted_invalid)
         })
     };
-    assert_eq!(params_for("rrt", []).unwrap().text("sight_filter"), "on");
+    assert_eq!(default_of("rrt", "sight_filter"), "on");
     let (on, off) = (totals("on"), totals("off"));
     assert!(
         2 * on.0 < off.0 && 4 * on.1 < off.1,
@@ -441,118 +476,62 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // the covered corridor; their Extends only made the tree denser.
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
-        let totals = |gap: f64| {
-            let pairs = [("sample_gap", ParamValue::Number(gap))];
-            sums(&solved_runs(&p, planner, &pairs, 6), |out| {
-                (out.stats.extend_calls, out.stats.nodes)
-            })
-        };
-        assert_eq!(params_for(planner, []).unwrap().real("sample_gap"), 0.25);
-        let (on, off) = (totals(0.25), totals(0.0));
-        assert!(
-            4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
-            "{planner}: (Extends, nodes) with the gap {on:?}, without {off:?}"
-        );
-    }
+    let totals = |gap: f64| {
+        let pairs = [("sample_gap", ParamValue::Number(gap))];
+        sums(&solved_runs(&p, "rrt", &pairs, 6), |out| {
+            (out.stats.extend_calls, out.stats.nodes)
+        })
+    };
+    assert_eq!(default_number("rrt", "sample_gap"), 0.25);
+    let (on, off) = (totals(0.25), totals(0.0));
+    assert!(
+        4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
+        "(Extends, nodes) with the gap {on:?}, without {off:?}"
+    );
 }
 
 #[test]
-fn mt_rrt_takes_up_the_goal_route_where_it_stalled() {
-    // A longer serpentine: the goal tree spans the corridors early, and the
-    // rooted tree, too fast for the turns, stalls on its route at the first corners.
+fn mt_rrt_takes_the_goal_trees_route_through_a_serpentine() {
+    // A long serpentine: the goal tree spans the corridors early, and the rooted tree,
+    // too fast for the turns, stalls on its route at the corners; the walk resumes there
+    // and the stall bias works at them. Without the goal tree only uniform samples lead on.
     let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let extends = |route: &str, stall_bias: f64| -> Vec<u64> {
-        let pairs = [
-            ("goal_route", ParamValue::Text(route.into())),
-            ("stall_bias", ParamValue::Number(stall_bias)),
-            // The measurement below predates the sight filter, the sample gap, the route
-            // shortcuts and the goal steers, which make every variant cheaper here and
-            // narrow their gaps (with shortcuts, stall_bias 0.3 saves 5 % of the
-            // Extends, not 29 %).
-            ("sight_filter", ParamValue::Text("off".into())),
-            ("sample_gap", ParamValue::Number(0.0)),
-            ("route_shortcut", ParamValue::Text("off".into())),
-            ("goal_steer", ParamValue::Text("off".into())),
-        ];
+    let extends = |goal_tree: &str| -> Vec<u64> {
+        let pairs = [("goal_tree", ParamValue::Text(goal_tree.into()))];
         solved_runs(&p, "mt-rrt", &pairs, 8)
             .iter()
             .map(|out| out.stats.extend_calls)
             .collect()
     };
+    let (with, without) = (extends("on"), extends("off"));
     let total = |a: &[u64]| a.iter().sum::<u64>();
-    let (once, retry, biased) = (
-        extends("once", 0.0),
-        extends("retry", 0.0),
-        extends("retry", 0.3),
-    );
-    // Measured: 95 683 (once), 54 708 (retry, fewer in 7 of the 8 seeds), 39 082 (retry
-    // with the default stall_bias; each seed's run is chaotic, so only the total).
-    let wins = retry.iter().zip(&once).filter(|(r, o)| r < o).count();
+    let wins = with.iter().zip(&without).filter(|(a, b)| a < b).count();
     assert!(
-        4 * total(&retry) < 3 * total(&once) && wins >= 6,
-        "retry {retry:?} against once {once:?}"
-    );
-    assert!(
-        5 * total(&biased) < 4 * total(&retry),
-        "stall_bias 0.3 {biased:?} against 0 {retry:?}"
+        4 * total(&with) < 3 * total(&without) && wins >= 6,
+        "with the goal tree {with:?}, without {without:?}"
     );
 }
 
 #[test]
-fn mt_rrt_merges_its_heuristic_trees_from_farther_where_merges_pass() {
-    // A wide hall split by one long wall: open space, where merges find their segments
-    // free. With adaptive_merge the merge radius grows while they do, so the same
-    // samples join into fewer, larger heuristic trees. Without goal_steer, whose goal tree
-    // would take most of the samples in the goal's half of the hall.
-    let (w, r, start, goal) = hall([1000.0, 600.0], vec![[495.0, 0.0, 505.0, 560.0]], 980.0);
-    let p = Problem::new(&w, &r, start, goal).unwrap();
-    let totals = |adaptive: &str| {
-        let pairs = [
-            ("adaptive_merge", ParamValue::Text(adaptive.into())),
-            ("goal_steer", ParamValue::Text("off".into())),
-        ];
-        sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
-            (
-                extra(out, "info_trees_merged"),
-                extra(out, "info_trees_created"),
-            )
-        })
-    };
-    assert_eq!(
-        params_for("mt-rrt", []).unwrap().text("adaptive_merge"),
-        "off"
-    );
-    let (on, off) = (totals("on"), totals("off"));
-    // Measured: 547 of 1267 trees merged with it, 362 of 1267 without.
-    assert!(
-        on.0 / on.1 > 1.25 * off.0 / off.1,
-        "(merged, created) adaptive {on:?}, lambda only {off:?}"
-    );
-}
-
-#[test]
-fn mt_rrt_grows_its_goal_tree_toward_far_samples_with_goal_steer() {
+fn mt_rrt_grows_its_goal_tree_toward_far_samples() {
     // The start in a narrow room open at its far end, the goal behind a second wall: the
-    // rooted tree sees little of the hall, so most samples reach the heuristic trees.
-    // Without goal_steer the goal tree takes only those within lambda of it; with it,
-    // each also pulls the goal tree one lambda toward itself, and the tree spreads over
-    // the hall and meets the rooted tree sooner, with fewer rooted nodes.
+    // rooted tree sees little of the hall, so most samples reach the heuristic trees. Each
+    // also pulls the goal tree one lambda toward itself, so the tree spreads over the hall
+    // and meets the rooted tree sooner, with fewer rooted nodes than without it.
     let (w, r, start, goal) = two_walls();
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let totals = |steer: &str| {
-        let pairs = [("goal_steer", ParamValue::Text(steer.into()))];
+    let totals = |goal_tree: &str| {
+        let pairs = [("goal_tree", ParamValue::Text(goal_tree.into()))];
         sums(&solved_runs(&p, "mt-rrt", &pairs, 16), |out| {
             (extra(out, "rooted_nodes"), extra(out, "goal_steers"))
         })
     };
-    assert_eq!(params_for("mt-rrt", []).unwrap().text("goal_steer"), "on");
+    assert_eq!(default_of("mt-rrt", "goal_tree"), "on");
     let (on, off) = (totals("on"), totals("off"));
-    assert_eq!(off.1, 0.0, "no goal steers while it is off");
-    // Measured: 4299 rooted nodes with it (440 goal steers), 6397 without.
+    assert_eq!(off.1, 0.0, "no goal steers without a goal tree");
     assert!(
         on.1 > 0.0 && on.0 < 0.8 * off.0,
-        "(rooted nodes, goal steers) with goal_steer {on:?}, without {off:?}"
+        "(rooted nodes, goal steers) with the goal tree {on:?}, without {off:?}"
     );
 }
