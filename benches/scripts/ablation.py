@@ -77,10 +77,10 @@ def run(args: argparse.Namespace) -> None:
             for planner in args.planners:
                 spec_params = next(p.params for p in suite.ours if p.label == planner)
                 budget = {k: v for k, v in spec_params.items() if k in ("time_limit", "max_iterations")}
-                variants = {"default": {}, **variants_of[planner]}
+                configs = {"default": {}, **variants_of[planner]}
                 if args.only:
-                    variants = {k: v for k, v in variants.items() if k == "default" or k in args.only}
-                names = list(variants)
+                    configs = {k: v for k, v in configs.items() if k == "default" or k in args.only}
+                names = list(configs)
                 for spec in suite.maps:
                     problem = mtrrt.load_problem(spec.path)
                     native_world(problem.map)  # built once, before any run is timed
@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> None:
                             key = (planner, name, suite_name, spec.name, str(seed))
                             if key in done:
                                 continue
-                            row = _run_one(problem, planner, seed, budget, variants[name])
+                            row = _run_one(problem, planner, seed, budget, configs[name])
                             row.update(zip(("planner", "variant", "suite", "problem", "seed"), key, strict=True))
                             row["seed"] = seed
                             sink.write(json.dumps(row) + "\n")
