@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sqlite3
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -29,20 +30,25 @@ def _png(path: Path, min_size: tuple[int, int]) -> np.ndarray:
     return img
 
 
-def test_figure3_png(tmp_path: Path) -> None:
-    runs = [
+def _runs(maps: Sequence[str], planners: Sequence[str], invalid_per_planner: int = 0) -> list[dict[str, Any]]:
+    """Three solved runs per map and planner, each planner slower than the one before."""
+    return [
         {
             "map": m,
             "planner": p,
             "solved": 1,
             "time": t * (1 + i),
             "solution_length": 10.0 + i,
-            "invalid_connections": 3 * i + t,
+            "invalid_connections": invalid_per_planner * i + t,
         }
-        for m in ("room", "clutter", "maze")
-        for i, p in enumerate(("rrt", "b2u-rrt", "mt-rrt"))
+        for m in maps
+        for i, p in enumerate(planners)
         for t in (1.0, 2.0, 4.0)
     ]
+
+
+def test_figure3_png(tmp_path: Path) -> None:
+    runs = _runs(("room", "clutter", "maze"), ("rrt", "b2u-rrt", "mt-rrt"), invalid_per_planner=3)
     table = compute_table(runs, reference="rrt")
     img = _png(figure3(table, tmp_path / "f3.png"), (600, 1200))
     assert img.shape[1] > img.shape[0]  # 2 rows x 3 columns: wider than tall
@@ -127,19 +133,7 @@ def test_figure2_labels_more_than_26_panels(tmp_path: Path, monkeypatch: pytest.
 
 def test_figure3_labels_more_than_26_panels(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     maps = [f"m{j}" for j in range(14)]  # 2 rows x 14 maps = 28 panels
-    runs = [
-        {
-            "map": m,
-            "planner": p,
-            "solved": 1,
-            "time": t * (1 + i),
-            "solution_length": 10.0 + i,
-            "invalid_connections": t,
-        }
-        for m in maps
-        for i, p in enumerate(("rrt", "mt-rrt"))
-        for t in (1.0, 2.0, 4.0)
-    ]
+    runs = _runs(maps, ("rrt", "mt-rrt"))
     titles = _titles(monkeypatch)
     _png(figure3(compute_table(runs, reference="rrt"), tmp_path / "f3.png", dpi=20), (50, 50))
     (panels,) = titles

@@ -4,8 +4,8 @@ the `paper` preset), against the defaults, on every shipped suite.
     python benches/scripts/ablation.py run --out ablation.jsonl --seeds 40 --paper-seeds 100
     python benches/scripts/ablation.py table ablation.jsonl
 
-`run` plans every seed with the defaults and then with each variant back to back (in an
-order that rotates with the seed), so a slow phase of a shared machine hits them alike. Each
+`run` plans every seed with the defaults and with each variant back to back (in an order
+shuffled anew for each seed), so a slow phase of a shared machine hits them alike. Each
 suite keeps its own budgets. Rows go to a JSON-lines file as they finish; a second `run`
 with the same file skips the rows it holds. `table` prints, per planner, variant and suite,
 the geometric mean over runs of CPU time / the default's on the same seed (an unsolved run
@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import random
 import sys
 import time
 from collections import defaultdict
@@ -85,8 +86,10 @@ def run(args: argparse.Namespace) -> None:
                     problem = mtrrt.load_problem(spec.path)
                     native_world(problem.map)  # built once, before any run is timed
                     for seed in range(seeds):
-                        k = seed % len(names)
-                        for name in names[k:] + names[:k]:
+                        # A fresh order each seed: a run's predecessor (its caches, the
+                        # allocator's state) is no one variant's alone.
+                        order = random.Random(seed).sample(names, len(names))
+                        for name in order:
                             key = (planner, name, suite_name, spec.name, str(seed))
                             if key in done:
                                 continue
@@ -98,7 +101,12 @@ def run(args: argparse.Namespace) -> None:
                     print(f"{suite_name} {planner} {spec.name} done", file=sys.stderr, flush=True)
 
 
+NAMES = {"mt-rrt": "MT-RRT", "rrt": "RRT", "b2u-rrt": "B2U-RRT"}
+
+
 def table(args: argparse.Namespace) -> None:
+    """The Markdown of docs/PLANNERS.md: a table per planner, a row per variant (the
+    defaults first), a cell per suite."""
     rows = [json.loads(line) for line in Path(args.file).read_text().splitlines()]
     rows = [r for r in rows if r["seed"] >= args.skip_seeds]
     base = {(r["planner"], r["suite"], r["problem"], r["seed"]): r for r in rows if r["variant"] == "default"}
@@ -113,20 +121,20 @@ def table(args: argparse.Namespace) -> None:
         solved[key].append(bool(r["solved"]))
     suites = [s for s in SUITES if any(k[2] == s for k in logs)]
     for planner in dict.fromkeys(k[0] for k in logs):
-        print(f"\n{planner}: time / default (geometric mean over runs), solved share\n")
+        print(f"\n{NAMES.get(planner, planner)}:\n")
         print("| off | " + " | ".join(suites) + " |")
         print("|:--|" + "--:|" * len(suites))
-        for variant in dict.fromkeys(k[1] for k in logs if k[0] == planner):
-            cells = []
-            for s in suites:
-                key = (planner, variant, s)
-                if key not in logs:
-                    cells.append("—")
-                    continue
-                ratio = math.exp(sum(logs[key]) / len(logs[key]))
-                share = sum(solved[key]) / len(solved[key])
-                cells.append(f"{ratio:.2f} ({share:.0%})")
-            print(f"| {variant} | " + " | ".join(cells) + " |")
+        variants = sorted(dict.fromkeys(k[1] for k in logs if k[0] == planner), key=lambda v: v != "default")
+        for variant in variants:
+            cells = [_cell(logs.get((planner, variant, s)), solved.get((planner, variant, s))) for s in suites]
+            label = "*(the defaults)*" if variant == "default" else variant
+            print(f"| {label} | " + " | ".join(cells) + " |")
+
+
+def _cell(logs: list[float] | None, solved: list[bool] | None) -> str:
+    if not logs or not solved:
+        return "—"
+    return f"{math.exp(sum(logs) / len(logs)):.2f} ({sum(solved) / len(solved):.0%})"
 
 
 def main() -> None:
