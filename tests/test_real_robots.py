@@ -246,7 +246,7 @@ def _brakes_to_rest(problem: mtrrt.Problem, nodes: np.ndarray) -> np.ndarray:
 
 def test_stoppable_trees_hold_only_states_that_can_brake() -> None:
     problem = mtrrt.load_problem(DYNAMICS / "kinked.problem.yaml")
-    stoppable = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500, stoppable="on")
+    stoppable = mtrrt.plan(problem, "rrt", seed=2, max_iterations=1500)
     nodes = stoppable.trees[0].nodes
     assert len(nodes) > 1000
     assert _brakes_to_rest(problem, nodes).all()

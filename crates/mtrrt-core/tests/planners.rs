@@ -476,18 +476,20 @@ fn a_sample_where_the_tree_already_is_is_mostly_dropped() {
     // the covered corridor; their Extends only made the tree denser.
     let (w, r, start, goal) = serpentine(6);
     let p = Problem::new(&w, &r, start, goal).unwrap();
-    let totals = |gap: f64| {
-        let pairs = [("sample_gap", ParamValue::Number(gap))];
-        sums(&solved_runs(&p, "rrt", &pairs, 6), |out| {
-            (out.stats.extend_calls, out.stats.nodes)
-        })
-    };
-    assert_eq!(default_number("rrt", "sample_gap"), 0.25);
-    let (on, off) = (totals(0.25), totals(0.0));
-    assert!(
-        4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
-        "(Extends, nodes) with the gap {on:?}, without {off:?}"
-    );
+    for planner in ["rrt", "b2u-rrt", "mt-rrt"] {
+        let totals = |gap: f64| {
+            let pairs = [("sample_gap", ParamValue::Number(gap))];
+            sums(&solved_runs(&p, planner, &pairs, 6), |out| {
+                (out.stats.extend_calls, out.stats.nodes)
+            })
+        };
+        assert_eq!(default_number(planner, "sample_gap"), 0.25);
+        let (on, off) = (totals(0.25), totals(0.0));
+        assert!(
+            4 * on.0 < 3 * off.0 && 4 * on.1 < 3 * off.1,
+            "{planner}: (Extends, nodes) with the gap {on:?}, without {off:?}"
+        );
+    }
 }
 
 #[test]
@@ -498,7 +500,12 @@ fn mt_rrt_takes_the_goal_trees_route_through_a_serpentine() {
     let (w, r, start, goal) = serpentine(10);
     let p = Problem::new(&w, &r, start, goal).unwrap();
     let extends = |goal_tree: &str| -> Vec<u64> {
-        let pairs = [("goal_tree", ParamValue::Text(goal_tree.into()))];
+        let pairs = [
+            ("goal_tree", ParamValue::Text(goal_tree.into())),
+            // Without the filters, which make both cheaper here and narrow the gap.
+            ("sight_filter", ParamValue::Text("off".into())),
+            ("sample_gap", ParamValue::Number(0.0)),
+        ];
         solved_runs(&p, "mt-rrt", &pairs, 8)
             .iter()
             .map(|out| out.stats.extend_calls)

@@ -111,10 +111,11 @@ pub static EXTEND: GroupSpec = GroupSpec {
         ParamSpec::whole(
             "retire_after",
             "failed Extends after which a node leaves the nearest-neighbour index (0 = never)",
-            0,
+            4,
             0,
             65535,
-        ),
+        )
+        .paper(Fixed::Whole(0)),
         ParamSpec::whole(
             "extend_steps",
             "steps an Extend may take toward its sample, re-choosing the cheapest control each step",
@@ -132,10 +133,11 @@ pub static EXTEND: GroupSpec = GroupSpec {
         ParamSpec::real(
             "sample_gap",
             "a sample nearer its nearest node than this many steps (of v_max dt, scaled by the robot's agility: the least share of its speed and turn-rate ranges one step can change) is dropped 4 times in 5 without an Extend (position metric only; 0 = never)",
-            0.0,
+            0.25,
             0.0,
             100.0,
-        ),
+        )
+        .paper(Fixed::Real(0.0)),
         ParamSpec::choice(
             "metric",
             "the node to extend: the nearest by position, or by pose to the sample given a random heading; auto: by pose for footprints other than a disk",
@@ -233,8 +235,9 @@ pub static STOPPING: GroupSpec = GroupSpec {
         ParamSpec::switch(
             "stoppable",
             "on: a state joins a tree only if it can brake to rest without collision; off: any free state",
-            false,
-        ),
+            true,
+        )
+        .paper(OFF),
         ParamSpec::switch(
             "brake_to_goal",
             "on: when the goal asks to arrive slowly (a speed tolerance), a new node near it whose braking to rest passes through it ends the search with that braking",

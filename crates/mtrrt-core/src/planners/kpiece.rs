@@ -21,7 +21,7 @@ use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SC
 use crate::controls::RandomControls;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::ParamSpec;
+use crate::params::{Fixed, Override, ParamSpec};
 use crate::robot::State;
 use crate::tree::KinoTree;
 use crate::validity::Validity;
@@ -66,7 +66,13 @@ pub static INFO: PlannerInfo = PlannerInfo {
             1.0,
         ),
     ],
-    overrides: &[],
+    // Cell scores already steer KPIECE1 away from dead ends, and the braking filter's cost
+    // outweighs its gain on the dynamics suite.
+    overrides: &[Override {
+        name: "stoppable",
+        default: Fixed::Text("off"),
+        paper: Fixed::Text("off"),
+    }],
     anytime: false,
 };
 

@@ -4,7 +4,6 @@ use super::groups::{APPROACH, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::{Fixed, Override};
 use crate::validity::Validity;
 
 pub static INFO: PlannerInfo = PlannerInfo {
@@ -13,12 +12,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     summary: "one tree from the start, extended toward uniform samples",
     groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING],
     params: &[],
-    // The sample gap pays for RRT alone (docs/PLANNERS.md).
-    overrides: &[Override {
-        name: "sample_gap",
-        default: Fixed::Real(0.25),
-        paper: Fixed::Real(0.0),
-    }],
+    overrides: &[],
     anytime: false,
 };
 

@@ -61,11 +61,6 @@ pub static INFO: PlannerInfo = PlannerInfo {
         .paper(Fixed::Real(0.0)),
     ],
     overrides: &[
-        Override {
-            name: "stoppable",
-            default: Fixed::Text("on"),
-            paper: Fixed::Text("off"),
-        },
         // OMPL's SST samples the goal 5 % of the time.
         Override {
             name: "goal_bias",

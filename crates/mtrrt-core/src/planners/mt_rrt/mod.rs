@@ -34,7 +34,7 @@ use super::groups::{
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
-use crate::params::{Fixed, Override, ParamSpec, Params};
+use crate::params::{Fixed, ParamSpec, Params};
 use crate::tree::{CoarseGrid, Forest, KinoTree, NO_PARENT};
 use crate::validity::Validity;
 use gate::TryGate;
@@ -103,27 +103,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
         )
         .paper(Fixed::Whole(20)),
     ],
-    // Where MT-RRT's choices of the shared groups differ from the others' (the ablation in
-    // docs/PLANNERS.md): node retirement and the braking filter pay here alone, and the
-    // sight filter does not (the heuristic trees already take the samples the rooted tree
-    // cannot use).
-    overrides: &[
-        Override {
-            name: "retire_after",
-            default: Fixed::Whole(4),
-            paper: Fixed::Whole(0),
-        },
-        Override {
-            name: "stoppable",
-            default: Fixed::Text("on"),
-            paper: Fixed::Text("off"),
-        },
-        Override {
-            name: "sight_filter",
-            default: Fixed::Text("off"),
-            paper: Fixed::Text("off"),
-        },
-    ],
+    overrides: &[],
     anytime: false,
 };
 
