@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from mtrrt.bench import cli, figures
 from mtrrt.bench.figures import figure2, figure3, panel_label
@@ -95,6 +96,9 @@ def test_figure2_png(tmp_path: Path) -> None:
     rgb = img[..., :3]
     red = (rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.2) & (rgb[..., 2] < 0.2)
     assert red.sum() > 50
+    # written with a palette, which keeps a figure of dense trees small
+    with Image.open(tmp_path / "f2.png") as im:
+        assert im.mode == "P" and len(im.getcolors(256) or []) <= 64
 
 
 def test_panel_labels_run_past_z_like_spreadsheet_columns() -> None:
@@ -110,9 +114,9 @@ def _titles(monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
     seen: list[list[str]] = []
     save = figures._save
 
-    def capture(fig: Any, path: Path, dpi: int) -> Path:
+    def capture(fig: Any, path: Path, dpi: int, palette: bool = False) -> Path:
         seen.append([ax.get_title() for ax in fig.axes])
-        return save(fig, path, dpi)
+        return save(fig, path, dpi, palette)
 
     monkeypatch.setattr(figures, "_save", capture)
     return seen

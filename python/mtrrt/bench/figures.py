@@ -96,13 +96,25 @@ def _grid(n: int, per_row: int = 3) -> tuple[int, int]:
     return (n + cols - 1) // cols, cols
 
 
-def _save(fig: Any, path: str | Path, dpi: int) -> Path:
+def _save(fig: Any, path: str | Path, dpi: int, palette: bool = False) -> Path:
     plt = _pyplot()
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=dpi)
     plt.close(fig)
+    if palette and out.suffix.lower() == ".png":
+        _palette(out)
     return out
+
+
+def _palette(png: Path) -> None:
+    """Rewrites a PNG with a 64-colour palette: the full-colour antialiasing of thousands
+    of tree edges makes a figure of trees 3-4x larger for no visible gain."""
+    from PIL import Image
+
+    with Image.open(png) as im:
+        flat = im.convert("RGB").quantize(colors=64, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    flat.save(png, optimize=True)
 
 
 def solved_fraction(
@@ -421,4 +433,4 @@ def figure2(
             status = "" if ill is None or ill.get("solved") else " (not solved)"
             ax.set_title(f"({panel_label(i * len(maps) + j)}) {m.capitalize()}, {display_name(p)}.{status}", fontsize=9)
     fig.tight_layout()
-    return _save(fig, path, dpi)
+    return _save(fig, path, dpi, palette=True)
