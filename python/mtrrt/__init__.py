@@ -13,9 +13,13 @@ from mtrrt.errors import ParameterError
 from mtrrt.maps import MapData, MapError, load_map, load_scen
 from mtrrt.planning import PLANNERS, PRESETS, Result, Stats, Tree, default_parameters, plan, planner_info
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
+from mtrrt.provenance import COMMIT as __commit__
+from mtrrt.provenance import VERSION as __version__
 from mtrrt.smoothing import smooth
 
 __all__ = [
+    "__commit__",
+    "__version__",
     "PLANNERS",
     "PRESETS",
     "Footprint",

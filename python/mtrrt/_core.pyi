@@ -26,8 +26,12 @@ __all__ = [
     "PLANNERS",
     "PRESETS",
     "STATS_FIELDS",
+    "BUILD_COMMIT",
+    "__version__",
 ]
 
+__version__: str  # the workspace version in Cargo.toml
+BUILD_COMMIT: str  # the commit built from ("-dirty" suffixed), or "unknown"
 PLANNERS: list[str]
 PRESETS: list[str]
 STATS_FIELDS: list[str]

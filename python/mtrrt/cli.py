@@ -11,7 +11,7 @@ import traceback
 from collections.abc import Sequence
 from typing import Any
 
-from mtrrt import _core
+from mtrrt import _core, provenance
 from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
 
@@ -225,6 +225,9 @@ def _run_params(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + "."
+    )
+    parser.add_argument(
+        "--version", action="version", version=f"mtrrt {provenance.VERSION} (commit {provenance.COMMIT})"
     )
     sub = parser.add_subparsers(dest="command", required=True)
     _add_plan_parser(sub)

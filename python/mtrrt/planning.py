@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from mtrrt import _core
+from mtrrt import _core, provenance
 from mtrrt.maps import MapData, MapError
 from mtrrt.problem import Problem, ProblemError, Robot
 
@@ -252,6 +252,7 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
         stats["time_s"] = None  # no solution, no time to one (the run's own is elapsed_s)
     goal = dataclasses.asdict(problem.goal) if problem.goal else None
     return {
+        "mtrrt": provenance.describe(),
         "solved": result.solved,
         "status": result.status,
         "approximate": result.approximate,

@@ -259,5 +259,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PLANNERS", mtrrt_core::names())?;
     m.add("PRESETS", Preset::ALL.map(Preset::name).to_vec())?;
     m.add("STATS_FIELDS", Stats::FIELDS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("BUILD_COMMIT", env!("MTRRT_COMMIT"))?;
     Ok(())
 }

@@ -142,12 +142,9 @@ def _cpuinfo() -> str:
 
 
 def _version() -> str:
-    try:
-        from importlib.metadata import version
+    from mtrrt import provenance
 
-        return "mtrrt " + version("mtrrt")
-    except Exception:  # noqa: BLE001  (not installed: a source checkout)
-        return "mtrrt 0.0.0"
+    return provenance.label()
 
 
 @dataclass(frozen=True)
