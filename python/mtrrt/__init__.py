@@ -11,6 +11,7 @@ the native core (a Rust panic) raises InternalError, a RuntimeError, never a Val
 from mtrrt._core import InternalError
 from mtrrt.errors import ParameterError
 from mtrrt.maps import MapData, MapError, load_map, load_scen
+from mtrrt.planner import Planner
 from mtrrt.planning import PLANNERS, PRESETS, Result, Stats, Tree, default_parameters, plan, planner_info
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 from mtrrt.provenance import COMMIT as __commit__
@@ -28,6 +29,7 @@ __all__ = [
     "MapData",
     "MapError",
     "ParameterError",
+    "Planner",
     "Problem",
     "ProblemError",
     "Result",

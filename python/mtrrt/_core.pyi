@@ -13,6 +13,7 @@ __all__ = [
     "TreeData",
     "PlanOutcome",
     "plan",
+    "plan_many",
     "propagate",
     "propagate_pose",
     "smooth",
@@ -135,6 +136,18 @@ def plan(
     keep_trees: bool = True,
     record_invalid: bool = False,
 ) -> PlanOutcome: ...
+def plan_many(
+    world: World,
+    robot: Robot,
+    starts: list[list[float]],
+    goals: list[Goal],
+    planner: str,
+    seeds: list[int],
+    params: dict[str, float | int | str] | None = None,
+    preset: str = "default",
+    workers: int = 1,
+    keep_trees: bool = False,
+) -> list[PlanOutcome]: ...
 def propagate(states: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def propagate_pose(
     x: float, y: float, theta: float, v: float, omega: float, t: float

@@ -182,6 +182,31 @@ def planner_section(params: Mapping[str, Any], planner: str) -> dict[str, Any]:
     return out
 
 
+def check_seed(seed: int, field: str = "seed") -> int:
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ValueError(f"{field} must be a whole number in [0, 2**64), got {seed!r}")
+    return seed
+
+
+def result_of(raw: _core.PlanOutcome, planner: str, seed: int, params: dict[str, Any], preset: str) -> Result:
+    """The typed Result of one native outcome."""
+    return Result(
+        solved=raw.solved,
+        status=raw.status,
+        planner=planner,
+        seed=seed,
+        path=raw.path,
+        controls=raw.controls,
+        trees=tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees),
+        stats=Stats(**raw.stats, extras={k: _extra(v) for k, v in raw.extras}),
+        params=params,
+        preset=preset,
+        approximate=raw.approximate,
+        invalid_log=raw.invalid_log,
+        cost_history=raw.cost_history,
+    )
+
+
 def plan(
     problem: Problem,
     planner: str = "mt-rrt",
@@ -204,8 +229,7 @@ def plan(
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
-        raise ValueError(f"seed must be a whole number in [0, 2**64), got {seed!r}")
+    check_seed(seed)
     if problem.start is None:
         raise ProblemError("start is not set: give it in the problem file or as --start X Y THETA")
     if problem.goal is None:
@@ -224,21 +248,7 @@ def plan(
         keep_trees=keep_trees,
         record_invalid=record_invalid,
     )
-    return Result(
-        solved=raw.solved,
-        status=raw.status,
-        planner=planner,
-        seed=seed,
-        path=raw.path,
-        controls=raw.controls,
-        trees=tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees),
-        stats=Stats(**raw.stats, extras={k: _extra(v) for k, v in raw.extras}),
-        params=merged,
-        preset=preset,
-        approximate=raw.approximate,
-        invalid_log=raw.invalid_log,
-        cost_history=raw.cost_history,
-    )
+    return result_of(raw, planner, seed, merged, preset)
 
 
 def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:

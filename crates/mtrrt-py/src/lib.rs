@@ -2,6 +2,7 @@
 
 mod convert;
 mod errors;
+mod many;
 mod world;
 
 use convert::{outcome_object, params_from, rows_array, states_array, value_object, PyGoal};
@@ -17,7 +18,7 @@ use world::{PyRobot, PyWorld};
 
 /// A start state: (x, y, theta) at rest (or creeping at the slowest allowed speed), or
 /// the full (x, y, theta, v, omega).
-fn start_state(start: &[f64], robot: &PyRobot) -> PyResult<State> {
+pub(crate) fn start_state(start: &[f64], robot: &PyRobot) -> PyResult<State> {
     let l = robot.inner.limits;
     match start {
         [x, y, th] => Ok(State::new(*x, *y, *th, 0.0f64.clamp(l.v_min, l.v_max), 0.0)),
@@ -246,6 +247,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTree>()?;
     m.add_class::<PyOutcome>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(many::plan_many, m)?)?;
     m.add_function(wrap_pyfunction!(propagate, m)?)?;
     m.add_function(wrap_pyfunction!(propagate_pose, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
