@@ -4,9 +4,12 @@ threads, exactly what one query at a time gives, in order; every path checks out
 from __future__ import annotations
 
 import dataclasses
+import json
+import re
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +20,7 @@ from mtrrt import Goal, Planner, ProblemError
 from checker import check_path
 from conftest import MAPS
 
+CLI = [sys.executable, "-m", "mtrrt"]
 BUDGET = {"max_iterations": 20000, "time_limit": 60.0}
 
 
@@ -145,3 +149,71 @@ def _pocket_map(tmp: object) -> object:
     path = Path(str(tmp)) / "pocket.png"
     Image.fromarray(img).save(path)
     return path
+
+
+# -- mtrrt plan-many ---------------------------------------------------------
+
+
+def _movingai(tmp: Path) -> tuple[Path, Path]:
+    """A 120 x 120 open MovingAI map with a wall across its middle, and a .scen of 4 queries
+    in two buckets, each around the wall."""
+    rows = ["." * 120 for _ in range(120)]
+    rows[60] = "." * 20 + "@" * 80 + "." * 20
+    (tmp / "w.map").write_text("type octile\nheight 120\nwidth 120\nmap\n" + "\n".join(rows) + "\n")
+    lines = ["version 1"]
+    for bucket, (sx, sy, gx, gy) in [
+        (0, (60, 20, 60, 100)),
+        (0, (30, 100, 90, 20)),
+        (1, (90, 100, 30, 20)),
+        (1, (60, 100, 60, 20)),
+    ]:
+        lines.append(f"{bucket}\tw.map\t120\t120\t{sx}\t{sy}\t{gx}\t{gy}\t100.0")
+    (tmp / "w.map.scen").write_text("\n".join(lines) + "\n")
+    return tmp / "w.map", tmp / "w.map.scen"
+
+
+def test_cli_plan_many_on_a_scen_bucket(tmp_path: Path) -> None:
+    world, scen = _movingai(tmp_path)
+    cmd = [*CLI, "plan-many", str(world), "--queries", str(scen), "--bucket", "1", "--workers", "2"]
+    out = subprocess.run([*cmd, "--max-iterations", "50000", "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    rows = [json.loads(line) for line in out.stdout.splitlines()]
+    assert [r["query"] for r in rows] == [0, 1] and all(r["solved"] for r in rows)
+    assert rows[0]["start"] == [90.5, 19.5, 0.0] and rows[0]["goal"] == [30.5, 99.5]  # y up: row 100 -> y 19.5
+    assert "2 queries, 2 solved" in out.stderr and "on 2 threads" in out.stderr
+
+
+def test_cli_plan_many_on_a_csv_matches_the_api(tmp_path: Path) -> None:
+    starts, goals = _queries(3, seed=4)
+    csv = tmp_path / "q.csv"
+    csv.write_text(
+        "start_x,start_y,start_theta,goal_x,goal_y,seed\n"
+        + "".join(
+            f"{s[0]},{s[1]},{s[2]},{g[0]},{g[1]},{7 + k}\n" for k, (s, g) in enumerate(zip(starts, goals, strict=True))
+        )
+    )
+    cmd = [*CLI, "plan-many", str(MAPS / "maze.png"), "--queries", str(csv), "--max-iterations", "20000", "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    rows = [json.loads(line) for line in out.stdout.splitlines()]
+    api = Planner(MAPS / "maze.png", max_iterations=20000).plan_many(starts, goals, seeds=[7, 8, 9])
+    assert [r["seed"] for r in rows] == [7, 8, 9]
+    assert [r["length"] for r in rows] == [r.stats.trajectory_length for r in api]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("start_x,start_y\n1,2\n", "needs the columns"),
+        ("start_x,start_y,start_theta,goal_x,goal_y\n1,2,x,4,5\n", "line 2 .* non-numeric"),
+        ("start_x,start_y,start_theta,goal_x,goal_y\n", "holds no query"),
+    ],
+)
+def test_cli_plan_many_bad_queries_file(tmp_path: Path, text: str, message: str) -> None:
+    csv = tmp_path / "q.csv"
+    csv.write_text(text)
+    out = subprocess.run(
+        [*CLI, "plan-many", str(MAPS / "maze.png"), "--queries", str(csv)], capture_output=True, text=True
+    )
+    assert out.returncode == 2
+    assert re.search(message, out.stderr), out.stderr

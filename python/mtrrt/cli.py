@@ -236,8 +236,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     params.add_argument("planner", nargs="?", choices=PLANNERS, help="only this planner")
     params.add_argument("--preset", choices=PRESETS, help="show the values of this preset only")
+    from mtrrt import cli_many
     from mtrrt.bench import cli as bench_cli
 
+    cli_many.add_parser(sub, _param)
     bench_cli.add_parser(sub)
     return parser
 
@@ -261,6 +263,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             status = _run_plan(args)
         elif args.command == "params":
             status = _run_params(args)
+        elif args.command == "plan-many":
+            from mtrrt import cli_many
+
+            status = cli_many.run(args)
         else:
             from mtrrt.bench import cli as bench_cli
 
