@@ -106,34 +106,24 @@ def test_overrides_and_errors(tmp_path: Path) -> None:
 
 def test_ctrl_c_stops_a_long_plan() -> None:
     # An unreachable goal radius would be rejected, so use a budget that would take minutes.
+    # The CLI's main() runs after "ready", so the signal lands in it, not in the imports
+    # (which on a loaded machine can take longer than any fixed wait).
+    argv = ["plan", str(MAPS / "maze.png"), "--planner", "rrt", "--goal-radius", "0.01"]
+    # Without the goal approach a 0.01 px goal takes minutes (with it, about a second).
+    argv += ["--param", "approach_bias=0", "--param", "brake_to_goal=off"]
+    argv += ["--max-iterations", "1000000000000", "--time-limit", "600"]
+    run_main = f"import sys, mtrrt.cli; print('ready', flush=True); sys.exit(mtrrt.cli.main({argv!r}))"
     proc = subprocess.Popen(
-        [
-            *CLI,
-            "plan",
-            str(MAPS / "maze.png"),
-            "--planner",
-            "rrt",
-            "--goal-radius",
-            "0.01",
-            # Without the goal approach a 0.01 px goal takes minutes (with it, about a second).
-            "--param",
-            "approach_bias=0",
-            "--param",
-            "brake_to_goal=off",
-            "--max-iterations",
-            "1000000000000",
-            "--time-limit",
-            "600",
-        ],
+        [sys.executable, "-c", run_main],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
     )
-    time.sleep(2.0)
-    t0 = time.monotonic()
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "ready"
+    time.sleep(1.0)  # into loading the map or planning; either must stop
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=10)
-    assert time.monotonic() - t0 < 5.0
+    _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err
