@@ -82,14 +82,15 @@ def test_the_cli_exits_3_on_an_internal_error(
 BUILD_SLOWLY = """
 import numpy as np, sys
 from mtrrt import _core
-occ = np.zeros((4000, 4000), dtype=bool)
+occ = np.zeros((8000, 8000), dtype=bool)
 occ[::7, ::5] = True
 rng = np.random.default_rng(0)
-circles = np.c_[rng.uniform(0, 4000, (400, 2)), rng.uniform(1, 5, 400)]
+circles = np.c_[rng.uniform(0, 8000, (400, 2)), rng.uniform(1, 5, 400)]
 print("building", flush=True)
 try:
-    # Circles make every one of the 16 M cells ask parry: many seconds of work.
-    _core.World((0.0, 0.0, 4000.0, 4000.0), occupancy=occ, circles=circles)
+    # Circles make every one of the 64 M cells ask parry: ~15 s of work, so that the signal
+    # lands inside it even when a loaded machine delays the parent.
+    _core.World((0.0, 0.0, 8000.0, 8000.0), occupancy=occ, circles=circles)
     print("built", flush=True)
 except KeyboardInterrupt:
     print("interrupted", flush=True)
@@ -102,7 +103,7 @@ def test_world_building_stops_on_ctrl_c() -> None:
     assert proc.stdout.readline().strip() == "building"
     import time
 
-    time.sleep(0.5)  # inside the build (which takes seconds), not a timed assertion
+    time.sleep(0.5)  # inside the build (~15 s), not a timed assertion
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=120)
     assert out.strip() == "interrupted"
