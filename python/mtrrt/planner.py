@@ -62,6 +62,14 @@ class Planner:
             raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
         return Goal(goal[0], goal[1], radius=self.goal_radius)
 
+    def _native_goal(self, goal: GoalLike) -> _core.Goal:
+        """As `goal(goal).native()`, without the dataclass for an (x, y) pair."""
+        if isinstance(goal, Goal):
+            return goal.native()
+        if len(goal) != 2:
+            raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
+        return _core.Goal(float(goal[0]), float(goal[1]), self.goal_radius)
+
     def plan(self, start: Sequence[float], goal: GoalLike, seed: int = 0, *, keep_trees: bool = True) -> Result:
         """One query: from `start` ((x, y, theta) at rest, or (x, y, theta, v, omega)) to
         `goal`. The same checks, budgets and Ctrl-C as `mtrrt.plan`."""
@@ -98,7 +106,7 @@ class Planner:
             check_seed(seed, f"seeds[{k}]")
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"workers must be a whole number >= 1, got {workers!r}")
-        native_goals = [self.goal(g).native() for g in goals]
+        native_goals = [self._native_goal(g) for g in goals]
         raws = _core.plan_many(
             self._world,
             self._robot,

@@ -65,10 +65,6 @@ class Stats:
         return out
 
 
-def _extra(v: float) -> float | int:
-    return int(v) if float(v).is_integer() and abs(v) < 2**53 else float(v)
-
-
 @dataclass(frozen=True)
 class Result:
     """What one planning run returns.
@@ -198,7 +194,7 @@ def result_of(raw: _core.PlanOutcome, planner: str, seed: int, params: dict[str,
         path=raw.path,
         controls=raw.controls,
         trees=tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees),
-        stats=Stats(**raw.stats, extras={k: _extra(v) for k, v in raw.extras}),
+        stats=Stats(**raw.stats, extras=raw.extras),
         params=params,
         preset=preset,
         approximate=raw.approximate,

@@ -153,7 +153,7 @@ pub struct PyTree {
 }
 
 /// What one planning run returns. `stats` maps each of `STATS_FIELDS` to an int, a float
-/// or None; `extras` holds the planner's own counts.
+/// or None; `extras` the planner's own counts by name (an int where the value is whole).
 #[pyclass(name = "PlanOutcome", module = "mtrrt._core", frozen, get_all)]
 pub struct PyOutcome {
     status: &'static str,
@@ -164,7 +164,7 @@ pub struct PyOutcome {
     trees: Vec<Py<PyTree>>,
     invalid_log: Py<PyArray2<f64>>,
     stats: Py<PyDict>,
-    extras: Vec<(&'static str, f64)>,
+    extras: Py<PyDict>,
     cost_history: Py<PyArray2<f64>>,
 }
 
@@ -176,6 +176,19 @@ fn stats_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>>
             StatValue::Count(n) => d.set_item(name, n)?,
             StatValue::Real(x) => d.set_item(name, x)?,
             StatValue::Missing => d.set_item(name, py.None())?,
+        }
+    }
+    Ok(d)
+}
+
+/// The planner's own counts by name: whole values as ints (they are counts), others as floats.
+fn extras_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for &(name, value) in &o.stats.extras {
+        if value.fract() == 0.0 && value.abs() < 9_007_199_254_740_992.0 {
+            d.set_item(name, value as i64)?;
+        } else {
+            d.set_item(name, value)?;
         }
     }
     Ok(d)
@@ -202,6 +215,6 @@ pub fn outcome_object(py: Python<'_>, o: Outcome) -> PyResult<PyOutcome> {
         invalid_log: rows_array(py, &o.invalid_log).unbind(),
         stats: stats_dict(py, &o)?.unbind(),
         cost_history: rows_array(py, &o.stats.cost_history).unbind(),
-        extras: o.stats.extras,
+        extras: extras_dict(py, &o)?.unbind(),
     })
 }
