@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -13,6 +12,7 @@ from pathlib import Path
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Goal, Robot
 
+import conftest
 from checker import check_path
 from conftest import MAPS
 
@@ -112,7 +112,10 @@ def test_ctrl_c_stops_a_long_plan() -> None:
     # Without the goal approach a 0.01 px goal takes minutes (with it, about a second).
     argv += ["--param", "approach_bias=0", "--param", "brake_to_goal=off"]
     argv += ["--max-iterations", "1000000000000", "--time-limit", "600"]
-    run_main = f"import sys, mtrrt.cli; print('ready', flush=True); sys.exit(mtrrt.cli.main({argv!r}))"
+    run_main = (
+        f"{conftest.DEFAULT_SIGINT}; import sys, mtrrt.cli; print('ready', flush=True); "
+        f"sys.exit(mtrrt.cli.main({argv!r}))"
+    )
     proc = subprocess.Popen(
         [sys.executable, "-c", run_main],
         stdout=subprocess.PIPE,
@@ -123,7 +126,6 @@ def test_ctrl_c_stops_a_long_plan() -> None:
     assert proc.stdout is not None
     assert proc.stdout.readline().strip() == "ready"
     time.sleep(1.0)  # into loading the map or planning; either must stop
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    _, err = conftest.interrupt(proc, timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err

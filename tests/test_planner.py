@@ -6,7 +6,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import re
-import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -18,7 +17,7 @@ import mtrrt
 from mtrrt import Goal, Planner, ProblemError
 
 from checker import check_path
-from conftest import MAPS
+from conftest import MAPS, interrupt
 
 CLI = [sys.executable, "-m", "mtrrt"]
 BUDGET = {"max_iterations": 20000, "time_limit": 60.0}
@@ -109,6 +108,8 @@ def test_bad_parameters_are_refused_when_the_planner_is_made() -> None:
 
 
 MANY_FOREVER = """
+import signal
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as at a terminal (conftest.DEFAULT_SIGINT)
 import sys
 import mtrrt
 p = mtrrt.Planner(sys.argv[1], planner="rrt", max_iterations=10**12, time_limit=1e6, goal_bias=0.0)
@@ -132,8 +133,7 @@ def test_plan_many_stops_on_ctrl_c(tmp_path: object) -> None:
     import time
 
     time.sleep(1.0)  # inside the queries (which never end), not a timed assertion
-    proc.send_signal(signal.SIGINT)
-    out, _ = proc.communicate(timeout=60)
+    out, _ = interrupt(proc, timeout=60)
     assert out.strip() == "interrupted"
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import textwrap
@@ -20,7 +19,7 @@ from mtrrt.maps import MapData, MapError, load_map
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
 
 from checker import check_path
-from conftest import MAPS
+from conftest import MAPS, interrupt
 
 CLI = [sys.executable, "-m", "mtrrt"]
 
@@ -80,6 +79,8 @@ def test_the_cli_exits_3_on_an_internal_error(
 # -- world building honours Ctrl-C ----------------------------------------
 
 BUILD_SLOWLY = """
+import signal
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as at a terminal (conftest.DEFAULT_SIGINT)
 import numpy as np, sys
 from mtrrt import _core
 occ = np.zeros((8000, 8000), dtype=bool)
@@ -104,8 +105,7 @@ def test_world_building_stops_on_ctrl_c() -> None:
     import time
 
     time.sleep(0.5)  # inside the build (~15 s), not a timed assertion
-    proc.send_signal(signal.SIGINT)
-    out, _ = proc.communicate(timeout=120)
+    out, _ = interrupt(proc, timeout=120)
     assert out.strip() == "interrupted"
 
 
