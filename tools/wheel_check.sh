@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The wheel as a user gets it: built by maturin, installed into a fresh venv with no Rust
 # toolchain on PATH, and run from a directory outside the checkout, so that nothing imports
-# the source tree by accident. Prints the wheel's size and the install-and-plan time.
+# the source tree by accident. Prints the wheel's size and the time of `pip install` of the
+# wheel plus the first `mtrrt plan` (the venv's own creation not counted).
 #   tools/wheel_check.sh            (after the README's test command made .venv)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,11 +22,11 @@ if PATH="$bare" command -v cargo >/dev/null || PATH="$bare" command -v rustc >/d
 fi
 
 cd "$work"
-began=$(date +%s%N)
 PATH="$bare" python3 -m venv venv
+began=$(date +%s%N)  # the issue's measure: pip install of the wheel, then the first plan
 PATH="$bare" venv/bin/pip install --quiet "$wheel"
 PATH="$bare" venv/bin/mtrrt plan maze --planner mt-rrt --plot maze.png
-echo "install + plan: $(( ($(date +%s%N) - began) / 1000000 )) ms"
+echo "pip install + first plan: $(( ($(date +%s%N) - began) / 1000000 )) ms"
 test -s maze.png
 
 PATH="$bare" venv/bin/python - "$root" <<'PY'
