@@ -23,7 +23,7 @@ EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
 
 
-def _param(text: str) -> tuple[str, float | int | str]:
+def parse_param(text: str) -> tuple[str, float | int | str]:
     name, sep, raw = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"--param must be NAME=VALUE, got {text!r}")
@@ -83,7 +83,7 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--dt", type=float, help="time step of one edge")
     p.add_argument(
         "--param",
-        type=_param,
+        type=parse_param,
         action="append",
         default=[],
         metavar="NAME=VALUE",
@@ -108,10 +108,11 @@ def _add_plan_parser(sub: Any) -> None:
     )
 
 
-def _robot_from_args(args: argparse.Namespace, problem: Problem) -> Problem:
-    """The problem with the robot flags applied."""
+def robot_from_args(args: argparse.Namespace, problem: Problem) -> Problem:
+    """The problem with the robot flags applied (those the command has: `--radius` and,
+    for `plan`, the limits)."""
     robot = problem.robot
-    limits = {k: getattr(args, k) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
+    limits = {k: getattr(args, k, None) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
     changes: dict[str, Any] = {k: v for k, v in limits.items() if v is not None}
     if args.radius is not None:
         changes["footprint"] = Footprint.disk(args.radius)
@@ -139,19 +140,25 @@ def _goal_from_args(args: argparse.Namespace, goal: Goal | None) -> Goal | None:
     return dataclasses.replace(goal, **changes) if goal and changes else goal
 
 
+def planner_params(args: argparse.Namespace) -> dict[str, Any]:
+    """The planner parameters the flags give: every `--param`, then the budgets."""
+    params: dict[str, Any] = dict(args.param)
+    if args.time_limit is not None:
+        params["time_limit"] = args.time_limit
+    if args.max_iterations is not None:
+        params["max_iterations"] = args.max_iterations
+    return params
+
+
 def _run_plan(args: argparse.Namespace) -> int:
-    problem = _robot_from_args(args, load_problem(args.map))
+    problem = robot_from_args(args, load_problem(args.map))
     updates: dict[str, Any] = {"goal": _goal_from_args(args, problem.goal)}
     if args.start is not None:
         if len(args.start) not in (3, 5):
             raise ValueError(f"--start takes X Y THETA or X Y THETA V OMEGA, got {len(args.start)} numbers")
         updates["start"] = tuple(args.start)
     problem = problem.replace(**updates)
-    params: dict[str, Any] = dict(args.param)
-    if args.time_limit is not None:
-        params["time_limit"] = args.time_limit
-    if args.max_iterations is not None:
-        params["max_iterations"] = args.max_iterations
+    params = planner_params(args)
     if args.animate:
         params["record_invalid"] = True
     result = plan(problem, planner=args.planner, seed=args.seed, preset=args.preset, **params)
@@ -239,7 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     from mtrrt import cli_many
     from mtrrt.bench import cli as bench_cli
 
-    cli_many.add_parser(sub, _param)
+    cli_many.add_parser(sub)
     bench_cli.add_parser(sub)
     return parser
 

@@ -4,19 +4,19 @@ and a pool of threads in the core."""
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 import time
 from typing import Any
 
+from mtrrt.cli import parse_param, planner_params, robot_from_args
 from mtrrt.planner import Planner
 from mtrrt.planning import PLANNERS, PRESETS
-from mtrrt.problem import Footprint, load_problem
+from mtrrt.problem import load_problem
 from mtrrt.queries import load_queries
 
 
-def add_parser(sub: Any, param_type: Any) -> None:
+def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "plan-many",
         help="plan every query of a CSV or MovingAI .scen file on one map",
@@ -37,22 +37,15 @@ def add_parser(sub: Any, param_type: Any) -> None:
     p.add_argument("--workers", type=int, default=1, metavar="N", help="threads in the core (default 1)")
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget of each query")
     p.add_argument("--max-iterations", type=int, metavar="N", help="sample budget of each query")
-    p.add_argument("--param", type=param_type, action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--param", type=parse_param, action="append", default=[], metavar="NAME=VALUE")
     p.add_argument("--radius", type=float, metavar="R", help="robot disk footprint radius")
     p.add_argument("--json", action="store_true", help="one JSON object per query")
 
 
 def run(args: argparse.Namespace) -> int:
-    problem = load_problem(args.map)
-    if args.radius is not None:
-        problem = problem.replace(robot=dataclasses.replace(problem.robot, footprint=Footprint.disk(args.radius)))
+    problem = robot_from_args(args, load_problem(args.map))
     queries = load_queries(args.queries, problem.map, args.bucket)
-    params: dict[str, Any] = dict(args.param)
-    if args.time_limit is not None:
-        params["time_limit"] = args.time_limit
-    if args.max_iterations is not None:
-        params["max_iterations"] = args.max_iterations
-    planner = Planner(problem, planner=args.planner, preset=args.preset, **params)
+    planner = Planner(problem, planner=args.planner, preset=args.preset, **planner_params(args))
     began = time.perf_counter()
     results = planner.plan_many(queries.starts, queries.goals, queries.seeds, workers=args.workers)
     wall = time.perf_counter() - began

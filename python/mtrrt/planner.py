@@ -56,19 +56,14 @@ class Planner:
 
     def goal(self, goal: GoalLike) -> Goal:
         """A Goal as given, or (x, y) within this planner's goal radius (the source's)."""
-        if isinstance(goal, Goal):
-            return goal
-        if len(goal) != 2:
-            raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
-        return Goal(goal[0], goal[1], radius=self.goal_radius)
+        return goal if isinstance(goal, Goal) else Goal(*_xy(goal), radius=self.goal_radius)
 
     def _native_goal(self, goal: GoalLike) -> _core.Goal:
         """As `goal(goal).native()`, without the dataclass for an (x, y) pair."""
         if isinstance(goal, Goal):
             return goal.native()
-        if len(goal) != 2:
-            raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
-        return _core.Goal(float(goal[0]), float(goal[1]), self.goal_radius)
+        x, y = _xy(goal)
+        return _core.Goal(float(x), float(y), self.goal_radius)
 
     def plan(self, start: Sequence[float], goal: GoalLike, seed: int = 0, *, keep_trees: bool = True) -> Result:
         """One query: from `start` ((x, y, theta) at rest, or (x, y, theta, v, omega)) to
@@ -122,3 +117,10 @@ class Planner:
         return [
             result_of(raw, self.planner, seed, self.params, self.preset) for raw, seed in zip(raws, seeds, strict=True)
         ]
+
+
+def _xy(goal: Sequence[float]) -> tuple[float, float]:
+    """An (x, y) goal's two values, as given (the Goal dataclass checks them)."""
+    if len(goal) != 2:
+        raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
+    return goal[0], goal[1]

@@ -6,17 +6,16 @@ use crate::convert::{outcome_object, params_from, PyGoal, PyOutcome};
 use crate::errors::{guarded, interruptible, value_error};
 use crate::start_state;
 use crate::world::{PyRobot, PyWorld};
-use mtrrt_core::{Options, Outcome, Problem, State};
+use mtrrt_core::{Options, Outcome, Problem};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Relaxed};
 use std::time::Duration;
 
-/// One query, checked: where it starts, where it must end, and its seed.
-struct Query {
-    start: State,
-    goal: mtrrt_core::GoalRegion,
+/// One query, checked: its problem (start and goal on the shared world) and its seed.
+struct Query<'a> {
+    problem: Problem<'a>,
     seed: u64,
 }
 
@@ -60,8 +59,7 @@ pub fn plan_many(
     let outcomes = interruptible(py, "plan_many", |cancel| {
         let stop = AtomicBool::new(false);
         let solve = |q: &Query| {
-            let problem = Problem::new(&world.inner, &robot.inner, q.start, q.goal)?;
-            mtrrt_core::solve(&problem, &params, options(q.seed), &mut || {
+            mtrrt_core::solve(&q.problem, &params, options(q.seed), &mut || {
                 stop.load(Relaxed)
             })
         };
@@ -93,20 +91,19 @@ fn query_error(k: usize, e: PyErr) -> PyErr {
 }
 
 /// Every query's start and goal checked against the world (as `plan` checks one).
-fn checked_queries(
-    world: &PyWorld,
-    robot: &PyRobot,
+fn checked_queries<'a>(
+    world: &'a PyWorld,
+    robot: &'a PyRobot,
     starts: &[Vec<f64>],
     goals: &[PyRef<'_, PyGoal>],
     seeds: &[u64],
-) -> PyResult<Vec<Query>> {
+) -> PyResult<Vec<Query<'a>>> {
     let mut queries = Vec::with_capacity(starts.len());
     for (k, ((start, goal), &seed)) in starts.iter().zip(goals).zip(seeds).enumerate() {
         let start = start_state(start, robot).map_err(|e| query_error(k, e))?;
-        let goal = goal.inner;
-        Problem::new(&world.inner, &robot.inner, start, goal)
+        let problem = Problem::new(&world.inner, &robot.inner, start, goal.inner)
             .map_err(|e| query_error(k, value_error(e)))?;
-        queries.push(Query { start, goal, seed });
+        queries.push(Query { problem, seed });
     }
     Ok(queries)
 }
