@@ -96,6 +96,8 @@ def test_bad_queries_name_the_query() -> None:
     inside_wall = (0.0, 0.0)  # the maze's border is a wall
     with pytest.raises(ValueError, match="query 2: "):
         p.plan_many(starts, [goals[0], goals[1], inside_wall])
+    with pytest.raises(ProblemError, match="goal must be a number, got 'a'"):
+        p.plan_many(starts[:1], [("a", 1.0)])
     with pytest.raises(ProblemError, match="goal must be a Goal or"):
         p.plan(starts[0], (1.0, 2.0, 3.0))
 

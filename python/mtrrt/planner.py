@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from mtrrt import _core
-from mtrrt.maps import MapData
+from mtrrt.maps import MapData, _is_number
 from mtrrt.planning import PLANNERS, Result, check_seed, native_robot, native_world, planner_section, result_of
 from mtrrt.problem import DEFAULT_GOAL_RADIUS, Goal, Problem, ProblemError, Robot, load_problem
 
@@ -63,6 +63,8 @@ class Planner:
         if isinstance(goal, Goal):
             return goal.native()
         x, y = _xy(goal)
+        if not (_is_number(x) and _is_number(y)):
+            return self.goal(goal).native()  # the dataclass's error names the field and value
         return _core.Goal(float(x), float(y), self.goal_radius)
 
     def plan(self, start: Sequence[float], goal: GoalLike, seed: int = 0, *, keep_trees: bool = True) -> Result:
