@@ -73,6 +73,24 @@ def test_plan_many_agrees_with_plan_and_with_mtrrt_plan() -> None:
         direct = mtrrt.plan(problem, "mt-rrt", seed=seed, keep_trees=False, **BUDGET)
         np.testing.assert_array_equal(r.path, single.path)
         np.testing.assert_array_equal(r.path, direct.path)
+        assert r.stats == dataclasses.replace(
+            single.stats, elapsed_s=r.stats.elapsed_s, solution_time_s=r.stats.solution_time_s
+        )
+    as_arrays = p.plan_many(np.asarray(starts), np.asarray(goals), seeds=[5, 6, 7])
+    assert [r.path.tolist() for r in as_arrays] == [r.path.tolist() for r in many]
+
+
+def test_results_are_built_with_every_field() -> None:
+    """Results skip their dataclasses' __init__ (for speed): each must still hold every
+    field, and compare and copy as a dataclass does."""
+    starts, goals = _queries(1, seed=3)
+    result = Planner(MAPS / "maze.png", **BUDGET).plan(starts[0], goals[0], seed=1)
+    assert set(vars(result)) == {f.name for f in dataclasses.fields(mtrrt.Result)}
+    assert set(vars(result.stats)) == {f.name for f in dataclasses.fields(mtrrt.Stats)}
+    copy = dataclasses.replace(result)
+    assert copy.stats == result.stats and copy.status == result.status
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.solved = False  # type: ignore[misc]
 
 
 def test_a_planner_from_a_map_or_a_problem_plans_alike() -> None:
@@ -96,8 +114,12 @@ def test_bad_queries_name_the_query() -> None:
     inside_wall = (0.0, 0.0)  # the maze's border is a wall
     with pytest.raises(ValueError, match="query 2: "):
         p.plan_many(starts, [goals[0], goals[1], inside_wall])
-    with pytest.raises(ProblemError, match="goal must be a number, got 'a'"):
+    with pytest.raises(ProblemError, match=r"query 0: goal must be a Goal or \(x, y\) numbers, got \('a', 1.0\)"):
         p.plan_many(starts[:1], [("a", 1.0)])
+    with pytest.raises(ProblemError, match=r"query 1: start must be \[x, y, theta\] or"):
+        p.plan_many([starts[0], ("x", 1, 2)], goals[:2])
+    with pytest.raises(ValueError, match=r"query 0: goal must be finite: \[NaN, 1\]"):
+        p.plan_many(starts[:1], [(float("nan"), 1.0)])
     with pytest.raises(ProblemError, match="goal must be a Goal or"):
         p.plan(starts[0], (1.0, 2.0, 3.0))
 

@@ -1,6 +1,7 @@
 """Type stub of the native module built from crates/mtrrt-py (checked against the binary by
 `python -m mypy.stubtest mtrrt._core`, tests/test_lint.py)."""
 
+from collections.abc import Sequence
 from typing import Any, Self, final
 
 import numpy as np
@@ -127,26 +128,28 @@ class PlanOutcome:
 def plan(
     world: World,
     robot: Robot,
-    start: list[float],
-    goal: Goal,
+    start: Sequence[float],
+    goal: Goal | Sequence[float],
     planner: str,
     seed: int,
     params: dict[str, float | int | str] | None = None,
     preset: str = "default",
     keep_trees: bool = True,
     record_invalid: bool = False,
+    goal_radius: float = 1.0,
 ) -> PlanOutcome: ...
 def plan_many(
     world: World,
     robot: Robot,
-    starts: list[list[float]],
-    goals: list[Goal],
+    starts: Sequence[Sequence[float]],
+    goals: Sequence[Goal | Sequence[float]],
     planner: str,
     seeds: list[int],
     params: dict[str, float | int | str] | None = None,
     preset: str = "default",
     workers: int = 1,
     keep_trees: bool = False,
+    goal_radius: float = 1.0,
 ) -> list[PlanOutcome]: ...
 def propagate(states: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def propagate_pose(

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from mtrrt import _core
-from mtrrt.maps import MapData, _is_number
+from mtrrt.maps import MapData
 from mtrrt.planning import PLANNERS, Result, check_seed, native_robot, native_world, planner_section, result_of
 from mtrrt.problem import DEFAULT_GOAL_RADIUS, Goal, Problem, ProblemError, Robot, load_problem
 
@@ -58,15 +58,6 @@ class Planner:
         """A Goal as given, or (x, y) within this planner's goal radius (the source's)."""
         return goal if isinstance(goal, Goal) else Goal(*_xy(goal), radius=self.goal_radius)
 
-    def _native_goal(self, goal: GoalLike) -> _core.Goal:
-        """As `goal(goal).native()`, without the dataclass for an (x, y) pair."""
-        if isinstance(goal, Goal):
-            return goal.native()
-        x, y = _xy(goal)
-        if not (_is_number(x) and _is_number(y)):
-            return self.goal(goal).native()  # the dataclass's error names the field and value
-        return _core.Goal(float(x), float(y), self.goal_radius)
-
     def plan(self, start: Sequence[float], goal: GoalLike, seed: int = 0, *, keep_trees: bool = True) -> Result:
         """One query: from `start` ((x, y, theta) at rest, or (x, y, theta, v, omega)) to
         `goal`. The same checks, budgets and Ctrl-C as `mtrrt.plan`."""
@@ -74,13 +65,14 @@ class Planner:
         raw = _core.plan(
             self._world,
             self._robot,
-            [float(v) for v in start],
-            self.goal(goal).native(),
+            start,
+            goal.native() if isinstance(goal, Goal) else goal,
             self.planner,
             seed,
             self.params,
             preset=self.preset,
             keep_trees=keep_trees,
+            goal_radius=self.goal_radius,
         )
         return result_of(raw, self.planner, seed, self.params, self.preset)
 
@@ -103,18 +95,18 @@ class Planner:
             check_seed(seed, f"seeds[{k}]")
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"workers must be a whole number >= 1, got {workers!r}")
-        native_goals = [self._native_goal(g) for g in goals]
         raws = _core.plan_many(
             self._world,
             self._robot,
-            [[float(v) for v in s] for s in starts],
-            native_goals,
+            starts,
+            [g.native() if isinstance(g, Goal) else g for g in goals],
             self.planner,
             seeds,
             self.params,
             preset=self.preset,
             workers=workers,
             keep_trees=keep_trees,
+            goal_radius=self.goal_radius,
         )
         return [
             result_of(raw, self.planner, seed, self.params, self.preset) for raw, seed in zip(raws, seeds, strict=True)

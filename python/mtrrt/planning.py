@@ -7,7 +7,7 @@ import math
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -16,6 +16,7 @@ from mtrrt.maps import MapData, MapError
 from mtrrt.problem import Problem, ProblemError, Robot
 
 PLANNERS: tuple[str, ...] = tuple(_core.PLANNERS)
+_Frozen = TypeVar("_Frozen", "Stats", "Result")
 
 # One native world per MapData object: building the BVH and clearance field is the
 # costly part of set-up, and a bench plans many times on one map.
@@ -186,21 +187,35 @@ def check_seed(seed: int, field: str = "seed") -> int:
 
 def result_of(raw: _core.PlanOutcome, planner: str, seed: int, params: dict[str, Any], preset: str) -> Result:
     """The typed Result of one native outcome."""
-    return Result(
-        solved=raw.solved,
-        status=raw.status,
-        planner=planner,
-        seed=seed,
-        path=raw.path,
-        controls=raw.controls,
-        trees=tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees),
-        stats=Stats(**raw.stats, extras=raw.extras),
-        params=params,
-        preset=preset,
-        approximate=raw.approximate,
-        invalid_log=raw.invalid_log,
-        cost_history=raw.cost_history,
+    stats = _filled(Stats, {**raw.stats, "extras": raw.extras})
+    trees = tuple(Tree(t.kind, t.nodes, t.parents, t.born) for t in raw.trees)
+    return _filled(
+        Result,
+        {
+            "solved": raw.solved,
+            "status": raw.status,
+            "planner": planner,
+            "seed": seed,
+            "path": raw.path,
+            "controls": raw.controls,
+            "trees": trees,
+            "stats": stats,
+            "params": params,
+            "preset": preset,
+            "approximate": raw.approximate,
+            "invalid_log": raw.invalid_log,
+            "cost_history": raw.cost_history,
+        },
     )
+
+
+def _filled(cls: type[_Frozen], values: dict[str, Any]) -> _Frozen:
+    """A frozen dataclass with every field in `values`, built without its `__init__`, which
+    sets each field through `object.__setattr__` (~0.16 us a field, the larger part of a
+    query's cost beyond its solve in `plan_many`). The core's outcome is already checked."""
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
 
 
 def plan(

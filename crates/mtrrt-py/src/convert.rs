@@ -1,13 +1,16 @@
 //! Conversions between Python values and the core's: arrays, parameters, the goal and
 //! a run's outcome.
 
-use crate::errors::{guarded, value_error};
+use crate::errors::{guarded, problem_error, value_error};
 use mtrrt_core::{GoalRegion, Outcome, ParamValue, Params, Preset, StatValue, State};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict};
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyBool, PyDict, PyString};
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// The rows of an (n, N) array, or none for `None`.
 pub fn rows<const N: usize>(
@@ -142,6 +145,19 @@ impl PyGoal {
     }
 }
 
+/// A `Goal`'s region, or that of an (x, y) pair within `radius`.
+pub fn goal_region(goal: &Bound<'_, PyAny>, radius: f64) -> PyResult<GoalRegion> {
+    if let Ok(g) = goal.downcast::<PyGoal>() {
+        return Ok(g.get().inner);
+    }
+    match goal.extract::<Vec<f64>>().as_deref() {
+        Ok(&[x, y]) => GoalRegion::new([x, y], radius, None, None, None, None).map_err(value_error),
+        _ => Err(problem_error(format!(
+            "goal must be a Goal or (x, y) numbers, got {goal}"
+        ))),
+    }
+}
+
 /// One search tree: `nodes` (M, 5), `parents` (M,) with -1 for a root, `born` (M,)
 /// the iteration each node was added at.
 #[pyclass(name = "TreeData", module = "mtrrt._core", frozen, get_all)]
@@ -168,14 +184,28 @@ pub struct PyOutcome {
     cost_history: Py<PyArray2<f64>>,
 }
 
+/// The Python string of a statistic's name, made once: making a dict key anew for every
+/// outcome costs more than the rest of its entry.
+fn key<'py>(py: Python<'py>, name: &'static str) -> Bound<'py, PyString> {
+    static KEYS: GILOnceCell<Mutex<HashMap<&'static str, Py<PyString>>>> = GILOnceCell::new();
+    let mut keys = KEYS
+        .get_or_init(py, Default::default)
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    keys.entry(name)
+        .or_insert_with(|| PyString::intern(py, name).unbind())
+        .bind(py)
+        .clone()
+}
+
 /// The outcome's scalar statistics by name.
 fn stats_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (name, value) in o.stats.scalars() {
         match value {
-            StatValue::Count(n) => d.set_item(name, n)?,
-            StatValue::Real(x) => d.set_item(name, x)?,
-            StatValue::Missing => d.set_item(name, py.None())?,
+            StatValue::Count(n) => d.set_item(key(py, name), n)?,
+            StatValue::Real(x) => d.set_item(key(py, name), x)?,
+            StatValue::Missing => d.set_item(key(py, name), py.None())?,
         }
     }
     Ok(d)
@@ -186,9 +216,9 @@ fn extras_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>
     let d = PyDict::new(py);
     for &(name, value) in &o.stats.extras {
         if value.fract() == 0.0 && value.abs() < 9_007_199_254_740_992.0 {
-            d.set_item(name, value as i64)?;
+            d.set_item(key(py, name), value as i64)?;
         } else {
-            d.set_item(name, value)?;
+            d.set_item(key(py, name), value)?;
         }
     }
     Ok(d)

@@ -39,6 +39,20 @@ pub fn value_error(e: Error) -> PyErr {
     PyValueError::new_err(message)
 }
 
+/// An `mtrrt.ProblemError` (a ValueError) with `message`: bad start or goal values.
+pub fn problem_error(message: String) -> PyErr {
+    Python::with_gil(|py| {
+        let made = py
+            .import("mtrrt.problem")
+            .and_then(|m| m.getattr("ProblemError"))
+            .and_then(|cls| cls.call1((message,)));
+        match made {
+            Ok(exc) => PyErr::from_value(exc),
+            Err(import_error) => import_error,
+        }
+    })
+}
+
 /// Runs `f`, turning a Rust panic into `InternalError`: the one place the bindings
 /// catch panics, so none reaches Python as a PanicException (or as bad input).
 pub fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {

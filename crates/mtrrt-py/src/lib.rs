@@ -5,7 +5,9 @@ mod errors;
 mod many;
 mod world;
 
-use convert::{outcome_object, params_from, rows_array, states_array, value_object, PyGoal};
+use convert::{
+    goal_region, outcome_object, params_from, rows_array, states_array, value_object, PyGoal,
+};
 use convert::{PyOutcome, PyTree};
 use errors::{guarded, interruptible, value_error, InternalError};
 use mtrrt_core::model::Model;
@@ -17,42 +19,44 @@ use pyo3::types::{PyDict, PyList};
 use world::{PyRobot, PyWorld};
 
 /// A start state: (x, y, theta) at rest (or creeping at the slowest allowed speed), or
-/// the full (x, y, theta, v, omega).
-pub(crate) fn start_state(start: &[f64], robot: &PyRobot) -> PyResult<State> {
+/// the full (x, y, theta, v, omega), from any sequence of numbers.
+pub(crate) fn start_state(start: &Bound<'_, PyAny>, robot: &PyRobot) -> PyResult<State> {
     let l = robot.inner.limits;
-    match start {
-        [x, y, th] => Ok(State::new(*x, *y, *th, 0.0f64.clamp(l.v_min, l.v_max), 0.0)),
-        [x, y, th, v, w] => Ok(State::new(*x, *y, *th, *v, *w)),
-        _ => Err(PyValueError::new_err(format!(
-            "start must be [x, y, theta] or [x, y, theta, v, omega], got {start:?}"
+    match start.extract::<Vec<f64>>().as_deref() {
+        Ok(&[x, y, th]) => Ok(State::new(x, y, th, 0.0f64.clamp(l.v_min, l.v_max), 0.0)),
+        Ok(&[x, y, th, v, w]) => Ok(State::new(x, y, th, v, w)),
+        _ => Err(errors::problem_error(format!(
+            "start must be [x, y, theta] or [x, y, theta, v, omega] numbers, got {start}"
         ))),
     }
 }
 
 /// Plans with `planner` (one of `PLANNERS`) from its `preset` with `params` on top; the
-/// GIL is released while planning and Ctrl-C stops the search within ~50 ms with
-/// KeyboardInterrupt.
+/// goal is a `Goal` or an (x, y) pair within `goal_radius`. The GIL is released while
+/// planning and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (world, robot, start, goal, planner, seed, params=None, preset="default", keep_trees=true, record_invalid=false))]
+#[pyo3(signature = (world, robot, start, goal, planner, seed, params=None, preset="default", keep_trees=true, record_invalid=false, goal_radius=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan(
     py: Python<'_>,
     world: &PyWorld,
     robot: &PyRobot,
-    start: Vec<f64>,
-    goal: &PyGoal,
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
     planner: &str,
     seed: u64,
     params: Option<&Bound<'_, PyDict>>,
     preset: &str,
     keep_trees: bool,
     record_invalid: bool,
+    goal_radius: f64,
 ) -> PyResult<PyOutcome> {
     let params = params_from(planner, preset, params)?;
-    let start = start_state(&start, robot)?;
+    let start = start_state(start, robot)?;
+    let goal = goal_region(goal, goal_radius)?;
     let w = world.inner.clone();
-    let problem = guarded("plan", || Problem::new(&w, &robot.inner, start, goal.inner))?
-        .map_err(value_error)?;
+    let problem =
+        guarded("plan", || Problem::new(&w, &robot.inner, start, goal))?.map_err(value_error)?;
     let options = Options {
         seed,
         keep_trees,

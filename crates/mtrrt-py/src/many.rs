@@ -2,7 +2,8 @@
 //! own budgets, run on a pool of threads without the GIL. A query's result depends on
 //! its seed alone, so any number of threads gives the same results, in query order.
 
-use crate::convert::{outcome_object, params_from, PyGoal, PyOutcome};
+use crate::convert::goal_region;
+use crate::convert::{outcome_object, params_from, PyOutcome};
 use crate::errors::{guarded, interruptible, value_error};
 use crate::start_state;
 use crate::world::{PyRobot, PyWorld};
@@ -20,23 +21,25 @@ struct Query<'a> {
 }
 
 /// Plans `starts[i]` to `goals[i]` with `seeds[i]` for every i, on `workers` threads;
-/// returns the outcomes in query order. Every query is checked before any runs (an error
-/// names the query); Ctrl-C stops every running query within ~50 ms with KeyboardInterrupt.
+/// returns the outcomes in query order. A goal is a `Goal` or an (x, y) pair within
+/// `goal_radius`. Every query is checked before any runs (an error names the query);
+/// Ctrl-C stops every running query within ~50 ms with KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (world, robot, starts, goals, planner, seeds, params=None, preset="default", workers=1, keep_trees=false))]
+#[pyo3(signature = (world, robot, starts, goals, planner, seeds, params=None, preset="default", workers=1, keep_trees=false, goal_radius=1.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_many(
     py: Python<'_>,
     world: &PyWorld,
     robot: &PyRobot,
-    starts: Vec<Vec<f64>>,
-    goals: Vec<PyRef<'_, PyGoal>>,
+    starts: Vec<Bound<'_, PyAny>>,
+    goals: Vec<Bound<'_, PyAny>>,
     planner: &str,
     seeds: Vec<u64>,
     params: Option<&Bound<'_, PyDict>>,
     preset: &str,
     workers: usize,
     keep_trees: bool,
+    goal_radius: f64,
 ) -> PyResult<Vec<PyOutcome>> {
     if goals.len() != starts.len() || seeds.len() != starts.len() {
         return Err(PyValueError::new_err(format!(
@@ -50,26 +53,29 @@ pub fn plan_many(
         return Err(PyValueError::new_err("workers must be at least 1, got 0"));
     }
     let params = params_from(planner, preset, params)?;
-    let queries = checked_queries(world, robot, &starts, &goals, &seeds)?;
+    let queries = checked_queries(world, robot, &starts, &goals, goal_radius, &seeds)?;
     let options = |seed| Options {
         seed,
         keep_trees,
         record_invalid: false,
     };
     let outcomes = interruptible(py, "plan_many", |cancel| {
-        let stop = AtomicBool::new(false);
-        let solve = |q: &Query| {
-            mtrrt_core::solve(&q.problem, &params, options(q.seed), &mut || {
-                stop.load(Relaxed)
+        let solve = |q: &Query, cancel: &mut dyn FnMut() -> bool| {
+            guarded("plan_many", || {
+                mtrrt_core::solve(&q.problem, &params, options(q.seed), cancel)
             })
         };
-        on_pool(
-            &queries,
-            workers.min(queries.len().max(1)),
-            &stop,
-            cancel,
-            solve,
-        )
+        let threads = workers.min(queries.len());
+        if threads > 1 {
+            return on_pool(&queries, threads, cancel, solve);
+        }
+        // One thread: this one, which polls Ctrl-C itself; once it has, every query stops.
+        let mut stopped = false;
+        let mut hook = || {
+            stopped = stopped || cancel();
+            stopped
+        };
+        queries.iter().map(|q| solve(q, &mut hook)).collect()
     })?;
     let mut out = Vec::with_capacity(outcomes.len());
     for (k, outcome) in outcomes.into_iter().enumerate() {
@@ -94,14 +100,16 @@ fn query_error(k: usize, e: PyErr) -> PyErr {
 fn checked_queries<'a>(
     world: &'a PyWorld,
     robot: &'a PyRobot,
-    starts: &[Vec<f64>],
-    goals: &[PyRef<'_, PyGoal>],
+    starts: &[Bound<'_, PyAny>],
+    goals: &[Bound<'_, PyAny>],
+    goal_radius: f64,
     seeds: &[u64],
 ) -> PyResult<Vec<Query<'a>>> {
     let mut queries = Vec::with_capacity(starts.len());
     for (k, ((start, goal), &seed)) in starts.iter().zip(goals).zip(seeds).enumerate() {
         let start = start_state(start, robot).map_err(|e| query_error(k, e))?;
-        let problem = Problem::new(&world.inner, &robot.inner, start, goal.inner)
+        let goal = goal_region(goal, goal_radius).map_err(|e| query_error(k, e))?;
+        let problem = Problem::new(&world.inner, &robot.inner, start, goal)
             .map_err(|e| query_error(k, value_error(e)))?;
         queries.push(Query { problem, seed });
     }
@@ -111,14 +119,14 @@ fn checked_queries<'a>(
 type Solved = PyResult<mtrrt_core::Result<Outcome>>;
 
 /// Runs `solve` over `queries` on `threads` scoped threads, taking the next query as each
-/// finishes, while this thread polls `cancel` and raises `stop` for every query.
+/// finishes, while this thread polls `cancel` and raises a stop flag every query reads.
 fn on_pool(
     queries: &[Query],
     threads: usize,
-    stop: &AtomicBool,
     cancel: &mut dyn FnMut() -> bool,
-    solve: impl Fn(&Query) -> mtrrt_core::Result<Outcome> + Sync,
+    solve: impl Fn(&Query, &mut dyn FnMut() -> bool) -> Solved + Sync,
 ) -> Vec<Solved> {
+    let stop = AtomicBool::new(false);
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     let mut slots: Vec<Option<Solved>> = (0..queries.len()).map(|_| None).collect();
@@ -130,7 +138,7 @@ fn on_pool(
                     loop {
                         let k = next.fetch_add(1, Relaxed);
                         let Some(q) = queries.get(k) else { break };
-                        done.push((k, guarded("plan_many", || solve(q))));
+                        done.push((k, solve(q, &mut || stop.load(Relaxed))));
                         finished.fetch_add(1, Relaxed);
                     }
                     done
