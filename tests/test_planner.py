@@ -15,6 +15,7 @@ import pytest
 
 import mtrrt
 from mtrrt import Goal, Planner, ProblemError
+from mtrrt.queries import random_queries
 
 from checker import check_path
 from conftest import MAPS, interrupt
@@ -24,27 +25,20 @@ BUDGET = {"max_iterations": 20000, "time_limit": 60.0}
 
 
 def _queries(n: int, seed: int = 0) -> tuple[list[tuple[float, float, float]], list[tuple[float, float]]]:
-    """n start-goal pairs of the maze at least 100 px apart, each accepted by the core's
-    checks of a start and a goal (a one-iteration plan raises otherwise)."""
+    """n start-goal pairs of the maze at least 100 px apart."""
+    queries = random_queries(mtrrt.load_problem(MAPS / "maze.png"), n, seed, min_distance=100)
+    return queries.starts, queries.goals
+
+
+def test_random_queries_are_reproducible_and_valid() -> None:
     maze = mtrrt.load_problem(MAPS / "maze.png")
-    x0, y0, x1, y1 = maze.map.bounds
-    rng = np.random.default_rng(seed)
-    starts: list[tuple[float, float, float]] = []
-    goals: list[tuple[float, float]] = []
-    while len(starts) < n:
-        sx, gx = rng.uniform(x0, x1, 2)
-        sy, gy = rng.uniform(y0, y1, 2)
-        if np.hypot(sx - gx, sy - gy) < 100:
-            continue
-        start, goal = (float(sx), float(sy), float(rng.uniform(-np.pi, np.pi))), (float(gx), float(gy))
+    a, b = random_queries(maze, 5, seed=4, min_distance=100), random_queries(maze, 5, seed=4, min_distance=100)
+    assert a == b and a.seeds == [0, 1, 2, 3, 4]
+    assert a != random_queries(maze, 5, seed=5, min_distance=100)
+    for start, goal in zip(a.starts, a.goals, strict=True):
+        assert np.hypot(start[0] - goal[0], start[1] - goal[1]) >= 100
         query = dataclasses.replace(maze, start=start, goal=Goal(*goal))
-        try:
-            mtrrt.plan(query, "rrt", max_iterations=1, keep_trees=False)
-        except ValueError:
-            continue
-        starts.append(start)
-        goals.append(goal)
-    return starts, goals
+        mtrrt.plan(query, "rrt", max_iterations=1)  # raises for a start or goal in collision
 
 
 @pytest.mark.parametrize("planner", ["mt-rrt", "rrt"])

@@ -1,6 +1,6 @@
-"""Files of many queries on one map: a CSV with a header (start_x, start_y, start_theta,
-goal_x, goal_y, and optionally seed), or a MovingAI .scen (its cell centres in world
-coordinates; start heading 0; seed = the line's index)."""
+"""Many queries on one map: from a CSV with a header (start_x, start_y, start_theta,
+goal_x, goal_y, and optionally seed), from a MovingAI .scen (its cell centres in world
+coordinates; start heading 0; seed = the line's index), or drawn at random."""
 
 from __future__ import annotations
 
@@ -10,7 +10,11 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from mtrrt.maps import MapData, MapError, load_scen, scenario_to_world
+from mtrrt.planner import Planner
+from mtrrt.problem import Problem
 
 CSV_COLUMNS = ("start_x", "start_y", "start_theta", "goal_x", "goal_y")
 
@@ -67,3 +71,27 @@ def _csv(p: Path) -> Queries:
     if not starts:
         raise MapError(f"{p} holds no query")
     return Queries(starts, goals, seeds)
+
+
+def random_queries(problem: Problem, n: int, seed: int = 0, min_distance: float = 0.0) -> Queries:
+    """`n` queries drawn uniformly over `problem`'s map (headings too), each at least
+    `min_distance` from start to goal and accepted by the core's checks of a start and a
+    goal (the robot fits at both); seeds 0..n-1. The same `seed` draws the same queries."""
+    probe = Planner(problem, planner="rrt", max_iterations=1)
+    x0, y0, x1, y1 = problem.map.bounds
+    rng = np.random.default_rng(seed)
+    starts: list[tuple[float, float, float]] = []
+    goals: list[tuple[float, float]] = []
+    while len(starts) < n:
+        sx, gx = rng.uniform(x0, x1, 2)
+        sy, gy = rng.uniform(y0, y1, 2)
+        start, goal = (float(sx), float(sy), float(rng.uniform(-np.pi, np.pi))), (float(gx), float(gy))
+        if math.hypot(sx - gx, sy - gy) < min_distance:
+            continue
+        try:
+            probe.plan(start, goal, keep_trees=False)
+        except ValueError:
+            continue
+        starts.append(start)
+        goals.append(goal)
+    return Queries(starts, goals, list(range(n)))
