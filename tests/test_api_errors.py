@@ -126,7 +126,7 @@ def test_a_planner_parameter_error_names_field_value_and_planner(bundled: dict) 
     assert isinstance(e.value, ValueError) and "gmm_nodes" in str(e.value)
     with pytest.raises(mtrrt.ParameterError) as e:
         mtrrt.plan(bundled["room"], "mt-rrt", n_v=0)
-    assert (e.value.field, e.value.planner) == ("n_v", "mt-rrt") and "[1, 1000]" in str(e.value)
+    assert (e.value.field, e.value.planner) == ("n_v", "mt-rrt") and "[1, 100]" in str(e.value)
     with pytest.raises(mtrrt.ParameterError) as e:
         mtrrt.plan(bundled["room"], "sst", preset="fast")
     assert (e.value.field, e.value.value) == ("preset", '"fast"')

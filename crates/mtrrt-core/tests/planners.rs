@@ -542,3 +542,78 @@ fn mt_rrt_grows_its_goal_tree_toward_far_samples() {
         "(rooted nodes, goal steers) with the goal tree {on:?}, without {off:?}"
     );
 }
+
+/// A cancel hook that says stop from its `n`-th call on.
+fn stop_at_call(n: u32) -> impl FnMut() -> bool {
+    let mut calls = 0;
+    move || {
+        calls += 1;
+        calls >= n
+    }
+}
+
+#[test]
+fn a_stop_is_seen_within_a_step_whatever_the_parameters_allow() {
+    // The heaviest iteration the ranges allow: the largest control grid, the most steps
+    // an Extend may take, the longest Monte-Carlo motion. The clock and the cancel hook
+    // must be read between steps, not every 64 samples.
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    for info in PLANNERS {
+        let name = info.name;
+        let reads = |k: &str| info.all_params().any(|spec| spec.name == k);
+        let heavy = [
+            ("n_v", 100),
+            ("n_omega", 100),
+            ("extend_steps", 100_000),
+            ("max_steps", 100_000),
+        ];
+        let pairs = heavy
+            .into_iter()
+            .filter(|(k, _)| reads(k))
+            .map(|(k, v)| (k, ParamValue::Whole(v)));
+        let params = params_for(name, Preset::Default, pairs).unwrap();
+        let out = solve(&p, &params, Options::seed(1), &mut stop_at_call(2)).unwrap();
+        assert_eq!(out.status, mtrrt_core::Status::Cancelled, "{name}");
+        assert!(
+            out.stats.iterations <= 2,
+            "{name}: {}",
+            out.stats.iterations
+        );
+        assert!(
+            out.stats.collision_checks <= 200,
+            "{name}: {} checks after the stop",
+            out.stats.collision_checks
+        );
+    }
+}
+
+#[test]
+fn the_node_budget_holds_while_trees_are_planted_and_counts_every_root() {
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    let pairs = [
+        ("initial_trees", ParamValue::Whole(1 << 20)),
+        ("max_nodes", ParamValue::Whole(1000)),
+    ];
+    let params = params_for("mt-rrt", Preset::Default, pairs).unwrap();
+    let out = solve(&p, &params, Options::seed(1), &mut || false).unwrap();
+    assert_eq!(out.status, mtrrt_core::Status::NodeLimit);
+    assert!(out.stats.nodes <= 1000, "{}", out.stats.nodes);
+    // Two trees from the start (B2U-RRT's goal tree has a root too): one node is no budget.
+    let one = params_for(
+        "b2u-rrt",
+        Preset::Default,
+        [("max_nodes", ParamValue::Whole(1))],
+    );
+    assert!(one.unwrap_err().to_string().contains("max_nodes"));
+    let two = params_for(
+        "b2u-rrt",
+        Preset::Default,
+        [("max_nodes", ParamValue::Whole(2))],
+    );
+    let out = solve(&p, &two.unwrap(), Options::seed(1), &mut || false).unwrap();
+    assert!(out.stats.nodes <= 2, "{}", out.stats.nodes);
+}

@@ -5,6 +5,12 @@ use super::groups::Budgets;
 use crate::outcome::{Stats, Status};
 use std::time::{Duration, Instant};
 
+/// How often the clock and the cancel hook are read: about every `POLL_EVERY` of work,
+/// whatever one unit of work costs (a parameter can make one iteration cost a thousand
+/// times another), and at least every `MAX_STRIDE` units.
+const POLL_EVERY: Duration = Duration::from_micros(250);
+const MAX_STRIDE: u32 = 64;
+
 /// Counts a run against its budgets and remembers which one ended it.
 pub struct Budget<'a> {
     limits: Budgets,
@@ -12,6 +18,10 @@ pub struct Budget<'a> {
     deadline: Instant,
     cancel: &'a mut dyn FnMut() -> bool,
     stopped: Option<Status>,
+    /// Units of work (`tick`) since the last poll, the units between polls, and its time.
+    ticks: u32,
+    stride: u32,
+    polled: Instant,
 }
 
 impl<'a> Budget<'a> {
@@ -24,6 +34,9 @@ impl<'a> Budget<'a> {
             deadline: started + Duration::from_secs_f64(limits.time_limit),
             cancel,
             stopped: None,
+            ticks: 0,
+            stride: 1,
+            polled: started,
         }
     }
 
@@ -37,17 +50,42 @@ impl<'a> Budget<'a> {
         self.stopped
     }
 
-    /// Polls the clock and the cancel hook: for set-up work outside the sample loop.
+    /// Polls the clock and the cancel hook now: for set-up work outside the sample loop.
     pub fn within(&mut self) -> bool {
         if self.stopped.is_some() {
             return false;
         }
-        if Instant::now() >= self.deadline {
+        let now = Instant::now();
+        self.polled = now;
+        if now >= self.deadline {
             self.stopped = Some(Status::TimeLimit);
         } else if (self.cancel)() {
             self.stopped = Some(Status::Cancelled);
         }
         self.stopped.is_none()
+    }
+
+    /// Counts one unit of work (a sample, a step of an Extend or a motion); polls once
+    /// enough work has passed that about `POLL_EVERY` may have gone by. False once a
+    /// budget has ended the run.
+    pub fn tick(&mut self) -> bool {
+        if self.stopped.is_some() {
+            return false;
+        }
+        self.ticks += 1;
+        if self.ticks < self.stride {
+            return true;
+        }
+        self.ticks = 0;
+        // The stride follows the cost of the work: halved when the units since the last
+        // poll took longer than `POLL_EVERY`, doubled when they took under a quarter.
+        let took = self.polled.elapsed();
+        if took > POLL_EVERY {
+            self.stride = (self.stride / 2).max(1);
+        } else if took < POLL_EVERY / 4 {
+            self.stride = (self.stride * 2).min(MAX_STRIDE);
+        }
+        self.within()
     }
 
     /// Counts one sample in `stats`; false once any budget is spent.
@@ -63,9 +101,7 @@ impl<'a> Budget<'a> {
             self.stopped = Some(Status::NodeLimit);
             return false;
         }
-        // The clock and the cancel hook are polled every 64 samples: cheap enough
-        // to be invisible, frequent enough to stop within microseconds.
-        if stats.iterations.is_multiple_of(64) && !self.within() {
+        if !self.tick() {
             return false;
         }
         stats.iterations += 1;

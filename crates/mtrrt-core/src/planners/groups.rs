@@ -23,9 +23,9 @@ pub static BUDGETS: GroupSpec = GroupSpec {
         ),
         ParamSpec::whole(
             "max_nodes",
-            "budget of nodes over all trees (memory: ~100 bytes a node)",
+            "budget of nodes over all trees, the roots included (memory: ~100 bytes a node)",
             5_000_000,
-            1,
+            2,
             1 << 32,
         ),
     ],
@@ -98,8 +98,10 @@ const OFF: Fixed = Fixed::Text("off");
 pub static EXTEND: GroupSpec = GroupSpec {
     name: "extend",
     specs: &[
-        ParamSpec::whole("n_v", "delta_nv: linear-velocity candidates of the control grid", 5, 1, 1000),
-        ParamSpec::whole("n_omega", "delta_nomega: angular-velocity candidates of the control grid", 5, 1, 1000),
+        // Bounded so that one Extend step (n_v n_omega candidates, ~0.1 us each) stays
+        // near 1 ms: the budget's clock is read between steps, not inside one.
+        ParamSpec::whole("n_v", "delta_nv: linear-velocity candidates of the control grid", 5, 1, 100),
+        ParamSpec::whole("n_omega", "delta_nomega: angular-velocity candidates of the control grid", 5, 1, 100),
         ParamSpec::real("w1", "weight of the normalised distance in the Extend cost", 1.0, 0.0, 1e12),
         ParamSpec::real("w2", "weight of the bearing error in the Extend cost", 0.3, 0.0, 1e12),
         ParamSpec::switch(

@@ -27,7 +27,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             self.goal.plant(g, goal);
         }
         for _ in 0..self.set.initial_trees {
-            if !self.search.within_budget() {
+            if !self.search.within_budget() || !self.search.has_node_room() {
                 return;
             }
             for _ in 0..PLANT_TRIES {

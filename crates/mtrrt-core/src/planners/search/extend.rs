@@ -164,6 +164,9 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         }
         let gap = |p: &State| (p.x - target[0]).hypot(p.y - target[1]);
         for _ in 1..self.extender.steps {
+            if !self.step_within_budget() {
+                break;
+            }
             let s = tree.state(at);
             let next = self.cheapest_from(&s, target);
             if gap(&next) >= gap(&s) || self.node_room() == 0 {

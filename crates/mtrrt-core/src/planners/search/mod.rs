@@ -187,6 +187,13 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         self.budget.within()
     }
 
+    /// Counts one step of work inside an iteration (a step of an Extend or of a motion),
+    /// so that the clock is read however many steps a parameter allows; false once a
+    /// budget has ended the run.
+    pub fn step_within_budget(&mut self) -> bool {
+        self.budget.tick()
+    }
+
     /// Counts one sample against the budgets; false once any budget is spent.
     pub fn next_iteration(&mut self) -> bool {
         self.budget.next_iteration(&mut self.stats)

@@ -83,6 +83,9 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         let steps = steps.min(room);
         let mut at = *from;
         for _ in 0..steps {
+            if !self.step_within_budget() {
+                break; // the valid prefix so far stands
+            }
             let w = self.model.window(&at);
             let v = (at.v + accel.0).clamp(w.v[0], w.v[1]);
             let omega = (at.omega + accel.1).clamp(w.omega[0], w.omega[1]);
