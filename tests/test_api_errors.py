@@ -46,7 +46,7 @@ def test_start_and_goal(bundled: dict) -> None:
     with pytest.raises(ValueError, match=r"start.*collision"):
         mtrrt.plan(room.replace(start=(*wall, 0.0)), "rrt")
     with pytest.raises(ValueError, match=r"goal.*collision"):
-        mtrrt.plan(room.replace(goal=room.goal.replace(x=wall[0], y=wall[1])), "rrt")
+        mtrrt.plan(room.replace(goal=room.goal.replace(x=wall[0], y=wall[1], radius=0.5)), "rrt")
     with pytest.raises(ValueError, match=r"start .*outside"):
         room.replace(start=(-5.0, 10.0, 0.0))
     with pytest.raises(ValueError, match="goal_radius"):

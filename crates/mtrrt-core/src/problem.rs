@@ -62,6 +62,9 @@ pub struct Problem<'a> {
     pub robot: &'a Robot,
     pub start: State,
     pub goal: GoalRegion,
+    /// A pose (x, y, theta) in the goal region at which the footprint fits: the centre
+    /// when it fits there. Goal trees grow from it and runs for the goal aim at it.
+    pub goal_pose: [f64; 3],
 }
 
 fn state_error(field: &str, value: String, reason: &str) -> Error {
@@ -174,15 +177,15 @@ fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
 }
 
 /// The goal against the map and the robot: inside the map, a speed tolerance the robot can
-/// meet, and a heading at which the footprint fits on the centre.
-fn check_goal(world: &World, robot: &Robot, goal: &GoalRegion) -> Result<()> {
+/// meet, and a pose in the region at which the footprint fits (`fitting_goal_pose`).
+fn check_goal(world: &World, robot: &Robot, goal: &GoalRegion) -> Result<[f64; 3]> {
     goal.check()?;
     let g = goal.centre;
-    let gv = format!("[{}, {}]", g[0], g[1]);
+    let gv = || format!("[{}, {}]", g[0], g[1]);
     if !world.contains(g[0], g[1]) {
         return Err(state_error(
             "goal",
-            gv,
+            gv(),
             &format!("lies outside the map bounds {:?}", world.bounds()),
         ));
     }
@@ -203,21 +206,59 @@ fn check_goal(world: &World, robot: &Robot, goal: &GoalRegion) -> Result<()> {
             ));
         }
     }
-    let headings = goal.heading.map_or(16, |_| 1);
-    let fits = (0..headings).any(|k| {
-        let th = goal
-            .heading
-            .map_or(k as f64 * std::f64::consts::TAU / 16.0, |(h, _)| h);
-        world.pose_free(robot, &State::new(g[0], g[1], th, 0.0, 0.0))
-    });
-    if !fits {
-        return Err(state_error(
+    fitting_goal_pose(world, robot, goal).ok_or_else(|| {
+        state_error(
             "goal",
-            gv,
-            "puts the robot's footprint in collision",
-        ));
+            gv(),
+            "puts the robot's footprint in collision everywhere in the goal region",
+        )
+    })
+}
+
+/// Rings of candidate positions in the goal disk, after its centre: a footprint that does
+/// not fit on the centre (by a wall, a border) often fits elsewhere in the region.
+const GOAL_RINGS: usize = 4;
+/// Headings tried at each position: 16 around without a goal heading, else this many
+/// spread over its tolerance.
+const GOAL_HEADINGS: usize = 9;
+
+/// The first pose in the goal region at which the footprint fits, trying the centre
+/// first, then rings outward; at each position every heading the region admits.
+fn fitting_goal_pose(world: &World, robot: &Robot, goal: &GoalRegion) -> Option<[f64; 3]> {
+    use std::f64::consts::TAU;
+    let headings: Vec<f64> = match goal.heading {
+        None => (0..16).map(|k| k as f64 * TAU / 16.0).collect(),
+        // The goal heading first, then outward to either side of it.
+        Some((h, tol)) => (0..GOAL_HEADINGS)
+            .map(|k| {
+                let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+                let share = k.div_ceil(2) as f64 / (GOAL_HEADINGS / 2) as f64;
+                h + side * share * tol * 0.999
+            })
+            .collect(),
+    };
+    let [cx, cy] = goal.centre;
+    let positions = std::iter::once((cx, cy)).chain((1..=GOAL_RINGS).flat_map(|ring| {
+        // Just inside the disk on the outer ring, so the pose is in the region.
+        let r = goal.radius * 0.999 * ring as f64 / GOAL_RINGS as f64;
+        let around = 8 * ring;
+        (0..around).map(move |k| {
+            let a = k as f64 * TAU / around as f64;
+            (cx + r * a.cos(), cy + r * a.sin())
+        })
+    }));
+    for (x, y) in positions {
+        if !world.contains(x, y) {
+            continue;
+        }
+        for &th in &headings {
+            let s = State::new(x, y, th, 0.0, 0.0);
+            if goal.contains(&s) && world.pose_free(robot, &s) {
+                return Some([x, y, crate::robot::wrap_angle(th)]);
+            }
+        }
     }
-    Ok(())
+    None
 }
 
 impl<'a> Problem<'a> {
@@ -225,12 +266,13 @@ impl<'a> Problem<'a> {
     /// the start's (v, omega) lie within the robot's limits and that the goal can be met.
     pub fn new(world: &'a World, robot: &'a Robot, start: State, goal: GoalRegion) -> Result<Self> {
         check_start(world, robot, &start)?;
-        check_goal(world, robot, &goal)?;
+        let goal_pose = check_goal(world, robot, &goal)?;
         Ok(Problem {
             world,
             robot,
             start,
             goal,
+            goal_pose,
         })
     }
 

@@ -179,8 +179,10 @@ fn bad_problems_are_rejected_with_the_field_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("start") && e.contains("outside"), "{e}");
+    // Inside the wall, the whole goal disk with it.
     let g = GoalRegion {
         centre: [100.0, 50.0],
+        radius: 2.0,
         ..goal
     };
     let e = Problem::new(&w, &r, START, g).unwrap_err().to_string();
@@ -616,4 +618,44 @@ fn the_node_budget_holds_while_trees_are_planted_and_counts_every_root() {
     );
     let out = solve(&p, &two.unwrap(), Options::seed(1), &mut || false).unwrap();
     assert!(out.stats.nodes <= 2, "{}", out.stats.nodes);
+}
+
+#[test]
+fn a_goal_is_accepted_wherever_the_footprint_fits_in_its_region() {
+    // The centre by the border: a disk of radius 2 does not fit on (99.5, 50), but does
+    // at (90, 50), inside the goal disk of radius 10. Every planner reaches the region.
+    let open = World::new([0.0, 0.0, 100.0, 100.0], None, &Shapes::default()).unwrap();
+    let disk = Robot::new(Footprint::Disk { radius: 2.0 }, BUNDLED_LIMITS).unwrap();
+    let goal = GoalRegion::new([99.5, 50.0], 10.0, None, None, None, None).unwrap();
+    let start = State::new(20.0, 50.0, 0.0, 0.0, 0.0);
+    let p = Problem::new(&open, &disk, start, goal).unwrap();
+    let [x, y, _] = p.goal_pose;
+    assert!(goal.contains(&State::new(x, y, 0.0, 0.0, 0.0)) && x < 98.0);
+    for info in PLANNERS {
+        let params = params_for(info.name, Preset::Default, []).unwrap();
+        let out = solve(&p, &params, Options::seed(2), &mut || false).unwrap();
+        assert!(out.solved(), "{}", info.name);
+        assert!(goal.contains(out.path.last().unwrap()), "{}", info.name);
+    }
+    // A 20 x 2 box in a corridor 10 wide: the goal heading (0.6 rad) does not fit, but a
+    // heading its tolerance (0.7) admits, near 0, does.
+    let shapes = Shapes {
+        rectangles: vec![[0.0, 0.0, 100.0, 45.0], [0.0, 55.0, 100.0, 100.0]],
+        ..Default::default()
+    };
+    let corridor = World::new([0.0, 0.0, 100.0, 100.0], None, &shapes).unwrap();
+    let boxy = Footprint::Rectangle {
+        length: 20.0,
+        width: 2.0,
+    };
+    let boxy = Robot::new(boxy, BUNDLED_LIMITS).unwrap();
+    let goal = GoalRegion::new([50.0, 50.0], 1.0, Some(0.6), Some(0.7), None, None).unwrap();
+    let p = Problem::new(&corridor, &boxy, start, goal).unwrap();
+    assert!(goal.contains(&State::new(50.0, 50.0, p.goal_pose[2], 0.0, 0.0)));
+    let nowhere = GoalRegion::new([50.0, 50.0], 1.0, Some(1.5), Some(0.2), None, None).unwrap();
+    let e = Problem::new(&corridor, &boxy, start, nowhere).unwrap_err();
+    assert!(
+        e.to_string().contains("everywhere in the goal region"),
+        "{e}"
+    );
 }

@@ -66,10 +66,9 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let share = p.real("heuristic_probability");
     let step = p.real("goal_tree_step");
     let mut goal_tree = Forest::new();
-    let (gt, root) = goal_tree.new_tree(search.problem.goal.centre, 0);
-    // The root's pose: one at which the footprint fits on the goal centre.
-    let heading = search.goal_pose_heading().or(search.problem.goal.heading.map(|(h, _)| h));
-    goal_tree.set_root_heading(root, heading.unwrap_or(0.0));
+    let (at, heading) = search.goal_pose();
+    let (gt, root) = goal_tree.new_tree(at, 0);
+    goal_tree.set_root_heading(root, heading);
     search.stats.nodes += 1; // the goal tree's root
     let mut t = Trees {
         start: search.rooted_tree(search.problem.start),

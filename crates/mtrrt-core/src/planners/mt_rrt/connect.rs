@@ -14,13 +14,8 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
     /// at random free states. Set-up honours the time limit and Ctrl-C like the search.
     pub(super) fn random_generate(&mut self) {
         let bounds = self.search.problem.world.bounds();
-        let goal = self.search.problem.goal.centre;
-        let heading = self
-            .set
-            .goal_tree
-            .then(|| self.search.goal_pose_heading())
-            .flatten();
-        if let Some(heading) = heading {
+        if self.set.goal_tree {
+            let (goal, heading) = self.search.goal_pose();
             let root_near = self.nearest_rooted_if_near(goal);
             let g = self.plant(goal, root_near);
             self.forest.set_root_heading(g, heading);

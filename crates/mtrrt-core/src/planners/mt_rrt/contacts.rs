@@ -41,7 +41,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         if !(self.set.goal_tree && self.set.sight) {
             return;
         }
-        let q = self.search.problem.goal.centre;
+        let q = self.search.goal_pose().0;
         let d = (p[0] - q[0]).hypot(p[1] - q[1]);
         if d >= self.goal.best {
             return;
@@ -92,7 +92,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
                 // Guided Extends toward samples around the goal, all from the node that
                 // sees it (moved along as the run gets nearer). New records during the
                 // run queue no further runs.
-                let t = self.search.problem.goal.centre;
+                let t = self.search.goal_pose().0;
                 let reach = self.reach_target(t, rooted, &mut 0, false);
                 self.goal.run_queued = false;
                 match reach {

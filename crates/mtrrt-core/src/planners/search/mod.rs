@@ -262,17 +262,11 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         }
     }
 
-    /// A heading at which the footprint fits on the goal centre: the goal heading if there
-    /// is one, else the first of 16 that fits (Problem::new proved one does); None when
-    /// none fits (the goal heading is then tested by the goal region alone).
-    pub fn goal_pose_heading(&mut self) -> Option<f64> {
-        let centre = self.problem.goal.centre;
-        if let Some((h, _)) = self.problem.goal.heading {
-            return self.position_free(centre, h).then_some(h);
-        }
-        (0..16)
-            .map(|k| crate::robot::wrap_angle(f64::from(k) * std::f64::consts::TAU / 16.0))
-            .find(|&th| self.position_free(centre, th))
+    /// Where a goal tree grows from and a run for the goal aims: a pose in the goal
+    /// region at which the footprint fits (the centre when it fits there).
+    pub fn goal_pose(&self) -> ([f64; 2], f64) {
+        let [x, y, theta] = self.problem.goal_pose;
+        ([x, y], theta)
     }
 
     /// The states closest to the goal (KPIECE1 expands from them).
