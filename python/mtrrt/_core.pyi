@@ -163,6 +163,7 @@ def check_parameters(
 def smooth(
     world: World,
     robot: Robot,
+    start: Sequence[float],
     path: npt.NDArray[np.float64],
     goal: Goal,
     attempts: int = 60,

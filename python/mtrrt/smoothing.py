@@ -5,13 +5,17 @@ every step checked)."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 
 import numpy as np
 
 from mtrrt import _core
-from mtrrt.planning import Result, native_robot, native_world
+from mtrrt.planning import Result, check_seed, native_robot, native_world
 from mtrrt.problem import Problem
+
+# Each attempt is one pursuit (bounded by the time limit too): a million is far past use.
+MAX_ATTEMPTS = 1_000_000
 
 
 def turn_variation(path: np.ndarray) -> float:
@@ -23,18 +27,28 @@ def turn_variation(path: np.ndarray) -> float:
 def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: float = 1.0, seed: int = 0) -> Result:
     """A copy of `result` with a shorter path that keeps every limit and stays collision-free.
 
-    Unsolved results come back unchanged. `stats.extras` gains `raw_length`,
-    `raw_turn_variation`, `turn_variation` and `smoothing_time_s`; `stats.trajectory_length`
-    is the new length.
+    Unsolved results come back unchanged. A solved result whose path is not feasible for
+    `problem` (another start or goal, another robot's limits, a broken or colliding step)
+    is a ValueError saying why: the smoother returns only what it can certify.
+    `stats.extras` gains `raw_length`, `raw_turn_variation`, `turn_variation` and
+    `smoothing_time_s`; `stats.trajectory_length` is the new length.
     """
-    if not result.solved or problem.goal is None:
+    if not isinstance(problem, Problem):
+        raise ValueError(f"problem must be an mtrrt.Problem, got {type(problem).__name__}")
+    if not isinstance(result, Result):
+        raise ValueError(f"result must be an mtrrt.Result, got {type(result).__name__}")
+    if isinstance(attempts, bool) or not isinstance(attempts, int) or not 0 <= attempts <= MAX_ATTEMPTS:
+        raise ValueError(f"attempts must be a whole number in [0, {MAX_ATTEMPTS}], got {attempts!r}")
+    if isinstance(time_limit, bool) or not isinstance(time_limit, int | float) or not 0 <= time_limit < math.inf:
+        raise ValueError(f"time_limit must be a finite number >= 0, got {time_limit!r}")
+    check_seed(seed)
+    if not result.solved or problem.goal is None or problem.start is None:
         return result
-    if isinstance(attempts, bool) or not isinstance(attempts, int) or attempts < 0:
-        raise ValueError(f"attempts must be a whole number >= 0, got {attempts!r}")
     t0 = time.perf_counter()
     path = _core.smooth(
         native_world(problem.map),
         native_robot(problem.robot),
+        problem.start,
         np.ascontiguousarray(result.path, dtype=np.float64),
         problem.goal.native(),
         attempts=attempts,

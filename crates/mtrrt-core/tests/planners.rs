@@ -659,3 +659,25 @@ fn a_goal_is_accepted_wherever_the_footprint_fits_in_its_region() {
         "{e}"
     );
 }
+
+#[test]
+fn every_planners_path_is_certified_as_the_smoother_checks_its_input() {
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    let model = mtrrt_core::model::Unicycle { limits: r.limits };
+    let valid = mtrrt_core::validity::WorldValidity {
+        world: &w,
+        robot: &r,
+    };
+    for info in PLANNERS {
+        let params = params_for(info.name, Preset::Default, []).unwrap();
+        let out = solve(&p, &params, Options::seed(3), &mut || false).unwrap();
+        assert!(out.solved(), "{}", info.name);
+        let certified = mtrrt_core::smooth::certify(&model, &valid, &START, &GOAL, &out.path);
+        assert_eq!(certified, Ok(()), "{}", info.name);
+        let mut broken = out.path.clone();
+        broken.remove(broken.len() / 2);
+        assert!(mtrrt_core::smooth::certify(&model, &valid, &START, &GOAL, &broken).is_err());
+    }
+}

@@ -68,15 +68,18 @@ fn plan(
     outcome_object(py, result.map_err(value_error)?)
 }
 
-/// Shortcuts a solved path (N, 5) by re-running the control grid as a pursuit of it
-/// (`mtrrt_core::smooth`); returns the new path (M, 5), never longer, still ending in the goal.
+/// Shortcuts a solved path (N, 5) from `start` by re-running the control grid as a
+/// pursuit of it (`mtrrt_core::smooth`); returns the new path (M, 5), never longer, still
+/// ending in the goal. A path that is not feasible for this robot and map (its start, its
+/// steps, its collisions, its end) is a ValueError saying why.
 #[pyfunction]
-#[pyo3(signature = (world, robot, path, goal, attempts=60, time_limit=1.0, seed=0))]
+#[pyo3(signature = (world, robot, start, path, goal, attempts=60, time_limit=1.0, seed=0))]
 #[allow(clippy::too_many_arguments)]
 fn smooth<'py>(
     py: Python<'py>,
     world: &PyWorld,
     robot: &PyRobot,
+    start: &Bound<'py, PyAny>,
     path: PyReadonlyArray2<'py, f64>,
     goal: &PyGoal,
     attempts: usize,
@@ -95,6 +98,7 @@ fn smooth<'py>(
             "time_limit must be a finite number >= 0, got {time_limit}"
         )));
     }
+    let start = start_state(start, robot)?;
     let states: Vec<State> = a
         .rows()
         .into_iter()
@@ -115,11 +119,31 @@ fn smooth<'py>(
     let out = py.allow_threads(|| {
         guarded("smooth", || match Model::of(&robot.inner) {
             Model::Unicycle(model) => {
-                mtrrt_core::smooth::shortcut(&model, &valid, &region, &states, &options)
+                let certify =
+                    |p: &[State]| mtrrt_core::smooth::certify(&model, &valid, &start, &region, p);
+                certify(&states).map_err(Refused::Input)?;
+                let out = mtrrt_core::smooth::shortcut(&model, &valid, &region, &states, &options);
+                certify(&out).map_err(Refused::Output)?;
+                Ok(out)
             }
         })
     })?;
-    Ok(states_array(py, &out))
+    match out {
+        Ok(out) => Ok(states_array(py, &out)),
+        Err(Refused::Input(why)) => Err(PyValueError::new_err(format!(
+            "path cannot be smoothed: it {why}"
+        ))),
+        Err(Refused::Output(why)) => Err(InternalError::new_err(format!(
+            "the smoothed path {why} (a bug in mtrrt, please report it)"
+        ))),
+    }
+}
+
+/// Why `smooth` gives no path: its input fails the check (bad input), or its own output
+/// does (a bug).
+enum Refused {
+    Input(String),
+    Output(String),
 }
 
 /// Holds each (v, omega) for its duration from each (x, y, theta): the exact arc of

@@ -15,7 +15,10 @@
 //! speed and turn-rate tolerances are honoured: the pursuit must end inside the region,
 //! which a goal at rest it reaches by braking into it (`braking::braking_into`).
 
+mod certify;
 mod route;
+
+pub use certify::certify;
 
 use crate::braking::{brakes_safely, braking_into};
 use crate::controls::GridControls;

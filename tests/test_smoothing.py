@@ -1,0 +1,81 @@
+"""`mtrrt.smooth` smooths only what it can certify: a path that is not feasible for the
+problem it is given is refused with the reason, and bad arguments name themselves."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import mtrrt
+
+from checker import check_path
+
+BUDGET = {"max_iterations": 20000, "time_limit": 60.0}
+
+
+@pytest.fixture(scope="module")
+def solved(bundled: dict) -> tuple[mtrrt.Problem, mtrrt.Result]:
+    room = bundled["room"]
+    result = mtrrt.plan(room, "rrt", seed=1, **BUDGET)
+    assert result.solved and len(result.path) > 3
+    return room, result
+
+
+def test_a_feasible_path_is_smoothed_and_checks_out(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:
+    room, result = solved
+    smoothed = mtrrt.smooth(room, result, seed=2)
+    assert smoothed.stats.trajectory_length is not None and result.stats.trajectory_length is not None
+    assert smoothed.stats.trajectory_length <= result.stats.trajectory_length + 1e-9
+    assert check_path(room.map, room.robot, smoothed.path, smoothed.controls, room.start, room.goal) == []
+
+
+def test_a_path_of_another_problem_is_refused(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:
+    room, result = solved
+    assert room.start is not None and room.goal is not None
+    moved = room.replace(start=(room.start[0] + 3.0, room.start[1], room.start[2]))
+    with pytest.raises(ValueError, match="path cannot be smoothed: it starts at"):
+        mtrrt.smooth(moved, result)
+    far = room.replace(goal=room.goal.replace(x=room.start[0], y=room.start[1] + 5.0))
+    with pytest.raises(ValueError, match="outside the goal region"):
+        mtrrt.smooth(far, result)
+    slow = room.replace(robot=dataclasses.replace(room.robot, v_max=5.0, a_v=2.0))
+    with pytest.raises(ValueError, match="breaks the robot's limits"):
+        mtrrt.smooth(slow, result)
+
+
+def test_a_cut_or_broken_path_is_refused(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:
+    room, result = solved
+    one_state = dataclasses.replace(result, path=result.path[:1], controls=result.controls[:0])
+    with pytest.raises(ValueError, match="outside the goal region"):
+        mtrrt.smooth(room, one_state)
+    gap = np.delete(result.path, len(result.path) // 2, axis=0)
+    with pytest.raises(ValueError, match="is not one control step|breaks the robot's limits"):
+        mtrrt.smooth(room, dataclasses.replace(result, path=gap))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"seed": -1}, "seed"),
+        ({"seed": 2**70}, "seed"),
+        ({"seed": 1.5}, "seed"),
+        ({"attempts": 2**70}, "attempts"),
+        ({"attempts": -1}, "attempts"),
+        ({"time_limit": "x"}, "time_limit"),
+        ({"time_limit": float("nan")}, "time_limit"),
+    ],
+)
+def test_bad_arguments_name_themselves(solved: tuple[mtrrt.Problem, mtrrt.Result], kwargs: dict, field: str) -> None:
+    room, result = solved
+    with pytest.raises(ValueError, match=f"^{field} must be"):
+        mtrrt.smooth(room, result, **kwargs)
+
+
+def test_what_is_not_a_result_or_problem_is_named(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:
+    room, result = solved
+    with pytest.raises(ValueError, match="result must be an mtrrt.Result, got NoneType"):
+        mtrrt.smooth(room, None)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="problem must be an mtrrt.Problem, got str"):
+        mtrrt.smooth("room", result)  # type: ignore[arg-type]
