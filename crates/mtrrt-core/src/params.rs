@@ -82,7 +82,7 @@ impl Preset {
             .ok_or_else(|| Error::Parameter {
                 planner: planner.to_string(),
                 field: "preset".to_string(),
-                value: format!("{name:?}"),
+                value: crate::error::clipped(format!("{name:?}")),
                 expected: "must be default or paper".to_string(),
             })
     }
@@ -322,7 +322,7 @@ impl Params {
         let error = |expected: String| Error::Parameter {
             planner: planner.to_string(),
             field: name.to_string(),
-            value: value.to_string(),
+            value: crate::error::clipped(value.to_string()),
             expected,
         };
         match self.values.iter_mut().find(|(s, _)| s.name == name) {

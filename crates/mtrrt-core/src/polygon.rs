@@ -138,7 +138,7 @@ pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
                 field,
                 listed(),
                 &format!(
-                    "is degenerate: the turn at a vertex is {turn:.3e} rad from straight or from                      folding back, less than {MIN_TURN:e} (collinear or repeated vertices, or a spike)"
+                    "is degenerate: the turn at a vertex is {turn:.3e} rad from straight or from folding back, less than {MIN_TURN:e} (collinear or repeated vertices, or a spike)"
                 ),
             ));
         }
@@ -180,6 +180,43 @@ fn segments_meet(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>, d: Point2<f64>)
         || (d4 == 0.0 && on(a, b, d))
 }
 
+/// Most vertices of one convex piece: a query against a convex shape costs its vertex
+/// count, so a polygon of thousands is split into pieces a BVH can pass over.
+const PIECE_VERTICES: usize = 16;
+
+/// A convex counter-clockwise polygon as convex pieces of at most `PIECE_VERTICES`
+/// vertices whose union is the polygon: each piece a run of consecutive vertices, with
+/// the triangles between the runs' ends filling the middle. Pieces stay local to their
+/// stretch of boundary.
+pub fn convex_pieces(pts: &[Point2<f64>]) -> Vec<Vec<Point2<f64>>> {
+    let n = pts.len();
+    if n <= PIECE_VERTICES {
+        return vec![pts.to_vec()];
+    }
+    // Three runs around the polygon and the triangle of their ends, then each run
+    // halved (with the triangle of its ends and middle) until it is small.
+    let (a, b) = (n / 3, 2 * n / 3);
+    let mut out = vec![vec![pts[0], pts[a], pts[b]]];
+    for (from, to) in [(0, a), (a, b), (b, n)] {
+        split_run(pts, from, to, &mut out);
+    }
+    out
+}
+
+/// Pieces of the convex polygon pts[from..=to] (indices mod n), closed by the chord
+/// from `to` back to `from`.
+fn split_run(pts: &[Point2<f64>], from: usize, to: usize, out: &mut Vec<Vec<Point2<f64>>>) {
+    let at = |k: usize| pts[k % pts.len()];
+    if to - from < PIECE_VERTICES {
+        out.push((from..=to).map(at).collect());
+        return;
+    }
+    let mid = (from + to) / 2;
+    out.push(vec![at(from), at(mid), at(to)]);
+    split_run(pts, from, mid, out);
+    split_run(pts, mid, to, out);
+}
+
 /// Splits a simple counter-clockwise polygon into triangles whose union is the polygon
 /// (ear clipping); None if rounding leaves no ear, which `simple_ccw`'s checks make rare.
 pub fn triangulate(pts: &[Point2<f64>]) -> Option<Vec<[Point2<f64>; 3]>> {
@@ -218,6 +255,35 @@ pub fn triangulate(pts: &[Point2<f64>]) -> Option<Vec<[Point2<f64>; 3]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn area(p: &[Point2<f64>]) -> f64 {
+        (0..p.len())
+            .map(|k| p[k].coords.perp(&p[(k + 1) % p.len()].coords))
+            .sum::<f64>()
+            / 2.0
+    }
+
+    #[test]
+    fn a_large_convex_polygon_splits_into_small_convex_pieces_that_cover_it() {
+        for n in [17, 100, 2000, 20_001] {
+            let ring: Vec<[f64; 2]> = (0..n)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / n as f64;
+                    [50.0 + 30.0 * a.cos(), 50.0 + 30.0 * a.sin()]
+                })
+                .collect();
+            let pts = convex_ccw("p", &ring).unwrap();
+            let pieces = convex_pieces(&pts);
+            let total: f64 = pieces.iter().map(|p| area(p)).sum();
+            assert!((total - area(&pts)).abs() < 1e-9 * area(&pts), "n = {n}");
+            for p in &pieces {
+                assert!((3..=PIECE_VERTICES).contains(&p.len()), "{}", p.len());
+                assert!(area(p) > 0.0);
+                let coords: Vec<[f64; 2]> = p.iter().map(|q| [q.x, q.y]).collect();
+                assert!(convex_ccw("piece", &coords).is_ok() || p.len() == 3);
+            }
+        }
+    }
 
     #[test]
     fn accepts_convex_either_orientation() {

@@ -70,7 +70,7 @@ pub struct Problem<'a> {
 fn state_error(field: &str, value: String, reason: &str) -> Error {
     Error::InvalidState {
         field: field.to_string(),
-        value,
+        value: crate::error::clipped(value),
         reason: reason.to_string(),
     }
 }

@@ -5,7 +5,8 @@ use super::boxes::{BoxIndex, BUCKET_CELLS};
 use super::field::build_field;
 use super::{poll, Raster, Shapes, World, MAX_CELLS, MAX_SIDE, MIN_EXTENT};
 use crate::error::{check_positive, invalid, Result};
-use crate::polygon::{check_magnitude, convex_ccw, simple_ccw, triangulate, MAX_COORDINATE};
+use crate::polygon::MAX_COORDINATE;
+use crate::polygon::{check_magnitude, convex_ccw, convex_pieces, simple_ccw, triangulate};
 use nalgebra::Isometry2;
 use parry2d::shape::{Compound, SharedShape};
 
@@ -143,8 +144,12 @@ fn push_polygon_parts(
     for (k, poly) in polygons.iter().enumerate() {
         let field = format!("polygons[{k}]");
         if let Ok(pts) = convex_ccw(&field, poly) {
-            if let Some(shape) = SharedShape::convex_polyline(pts) {
-                parts.push((Isometry2::identity(), shape));
+            let pieces: Option<Vec<SharedShape>> = convex_pieces(&pts)
+                .into_iter()
+                .map(SharedShape::convex_polyline)
+                .collect();
+            if let Some(pieces) = pieces {
+                parts.extend(pieces.into_iter().map(|s| (Isometry2::identity(), s)));
                 continue;
             }
         }
