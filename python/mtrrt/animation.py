@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from mtrrt.planning import Result
-from mtrrt.plotting import PATH_COLOUR, _pyplot, arc_points, draw_map, draw_query, tree_colour
+from mtrrt.plotting import PATH_COLOUR, _pyplot, arc_points, draw_map, draw_query, figure_size, tree_colour
 from mtrrt.problem import Problem
 
 __all__ = ["animate"]
@@ -74,9 +74,7 @@ def animate(
     last = float(max(born.max(initial=0.0), invalid[:, 0].max(initial=0.0), 1.0))
     grow = frames - max(2, frames // 10)  # the last tenth holds the final picture
     cuts = np.linspace(0.0, last, grow + 1)[1:]
-    xmin, ymin, xmax, ymax = problem.map.bounds
-    aspect = (ymax - ymin) / (xmax - xmin)
-    fig, ax = plt.subplots(figsize=(6.0, 6.0 * aspect + 0.4))
+    fig, ax = plt.subplots(figsize=figure_size(problem.map.bounds))
     draw_map(ax, problem.map)
     draw_query(ax, problem)
     title = ax.set_title("", fontsize=9)

@@ -30,22 +30,58 @@ def _pyplot() -> Any:
     return plt
 
 
+# A figure's longest side in inches, and its shortest: however tall or wide the map, a
+# figure stays under ~1000 x 1500 pixels at the 150 dpi it is saved at.
+LONGEST_INCHES = 9.0
+SHORTEST_INCHES = 2.0
+# A raster is drawn at most this many cells a side (obstacles kept by max-pooling): more
+# than the figure has pixels, and a 16384-cell square would otherwise cost gigabytes.
+MAX_DRAWN_CELLS = 2048
+
+
+def figure_size(bounds: tuple[float, float, float, float] | list[float]) -> tuple[float, float]:
+    """(width, height) in inches of a figure of a map with these bounds: 6 wide with the
+    map's aspect, clamped to [SHORTEST_INCHES, LONGEST_INCHES] a side, plus a title line."""
+    xmin, ymin, xmax, ymax = bounds
+    aspect = (ymax - ymin) / (xmax - xmin)
+    width, height = 6.0, 6.0 * aspect
+    if height > LONGEST_INCHES:
+        width, height = max(LONGEST_INCHES / aspect, SHORTEST_INCHES), LONGEST_INCHES
+    return width, max(height, SHORTEST_INCHES) + 0.4
+
+
+def drawn_occupancy(occupancy: np.ndarray, max_cells: int = MAX_DRAWN_CELLS) -> tuple[np.ndarray, int]:
+    """The raster as drawn, and the cells a side of one drawn block: blocks max-pooled (a
+    block with any obstacle is an obstacle) so that neither side exceeds `max_cells`. The
+    last rows and columns are padded with free cells to whole blocks."""
+    rows, cols = occupancy.shape
+    step = max(1, -(-max(rows, cols) // max_cells))
+    if step == 1:
+        return occupancy, 1
+    grid = np.pad(np.asarray(occupancy, dtype=bool), ((0, -rows % step), (0, -cols % step)))
+    blocks = grid.reshape(grid.shape[0] // step, step, grid.shape[1] // step, step)
+    return np.asarray(blocks.any(axis=(1, 3))), step
+
+
 def draw_map(ax: Any, map_data: MapData) -> None:
     """Obstacles black on white, in world coordinates (y up)."""
     from matplotlib.patches import Circle, Polygon, Rectangle
 
     xmin, ymin, xmax, ymax = map_data.bounds
     if map_data.occupancy is not None:
-        rows, cols = map_data.occupancy.shape
+        rows = map_data.occupancy.shape[0]
         ox, oy = map_data.origin
         res = map_data.resolution
+        drawn, step = drawn_occupancy(map_data.occupancy)
+        # Row 0 is the top: padded rows and columns extend the image down and right.
+        width, height = drawn.shape[1] * step * res, drawn.shape[0] * step * res
         ax.imshow(
-            map_data.occupancy,
+            drawn,
             cmap="gray_r",
             vmin=0,
             vmax=1,
             origin="upper",
-            extent=(ox, ox + cols * res, oy, oy + rows * res),
+            extent=(ox, ox + width, oy + rows * res - height, oy + rows * res),
             interpolation="nearest",
         )
     for x0, y0, x1, y1 in map_data.rectangles:
@@ -130,9 +166,7 @@ def draw_result(ax: Any, problem: Any, result: Any, title: str | None = None) ->
 def plot_result(problem: Any, result: Any, file: str | os.PathLike[str] | None = None, title: str | None = None) -> Any:
     """A Fig. 2-style figure of one result; saved to `file` when given. Returns the figure."""
     plt = _pyplot()
-    xmin, ymin, xmax, ymax = problem.map.bounds
-    aspect = (ymax - ymin) / (xmax - xmin)
-    fig, ax = plt.subplots(figsize=(6.0, 6.0 * aspect + 0.4))
+    fig, ax = plt.subplots(figsize=figure_size(problem.map.bounds))
     if title is None:
         s = result.stats
         title = (
