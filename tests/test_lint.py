@@ -13,9 +13,9 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_ruff() -> None:
-    out = _run("ruff", "check", "python", "tests", "maps")
+    out = _run("ruff", "check", "python", "tests", "maps", "tools", "benches")
     assert out.returncode == 0, out.stdout + out.stderr
-    out = _run("ruff", "format", "--check", "python", "tests", "maps")
+    out = _run("ruff", "format", "--check", "python", "tests", "maps", "tools", "benches")
     assert out.returncode == 0, out.stdout + out.stderr
 
 

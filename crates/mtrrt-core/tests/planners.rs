@@ -681,3 +681,20 @@ fn every_planners_path_is_certified_as_the_smoother_checks_its_input() {
         assert!(mtrrt_core::smooth::certify(&model, &valid, &START, &GOAL, &broken).is_err());
     }
 }
+
+#[test]
+fn contacts_queued_while_planting_wait_for_the_budget() {
+    // Planting many trees queues a contact for each tree met; once the budget ends during
+    // planting, none of them may still be worked through (merges, segment checks).
+    let w = world();
+    let r = robot();
+    let p = Problem::new(&w, &r, START, GOAL).unwrap();
+    let pairs = [("initial_trees", ParamValue::Whole(100_000))];
+    let params = params_for("mt-rrt", Preset::Default, pairs).unwrap();
+    let out = solve(&p, &params, Options::seed(1), &mut stop_at_call(400)).unwrap();
+    assert_eq!(out.status, mtrrt_core::Status::Cancelled);
+    let extra = |name: &str| out.stats.extras.iter().find(|e| e.0 == name).unwrap().1;
+    assert!(extra("heuristic_trees_created") > 100.0);
+    assert_eq!(extra("heuristic_trees_merged"), 0.0);
+    assert_eq!(extra("invalid_heuristic_connections"), 0.0);
+}

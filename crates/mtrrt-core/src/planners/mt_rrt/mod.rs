@@ -266,6 +266,10 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         self.random_generate();
         loop {
             if let Some(c) = self.contacts.pop_front() {
+                // Planting queues a contact per tree met, tens of thousands at times.
+                if !self.search.step_within_budget() {
+                    return None;
+                }
                 if let Some(goal) = self.connect_trees(c) {
                     return Some(goal);
                 }
