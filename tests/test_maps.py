@@ -372,3 +372,16 @@ def test_mapdata_validates_in_memory() -> None:
         MapData("", 1.0, (0, 0), 4.0, 2.0, np.zeros((2, 3), dtype=bool), np.empty((0, 4)), np.empty((0, 3)), (), "")
     m = MapData.from_occupancy(np.zeros((2, 3), dtype=bool), resolution=0.5, origin=(1, 1))
     assert (m.width, m.height, m.bounds) == (1.5, 1.0, (1.0, 1.0, 2.5, 2.0))
+
+
+@pytest.mark.parametrize("name", ["deep.yaml", "deep.json"])
+def test_deeply_nested_maps_are_map_errors(tmp_path: Path, name: str) -> None:
+    path = write(tmp_path / name, '{"bounds": ' + "[" * 100_000 + "]" * 100_000 + ', "shapes": []}')
+    with pytest.raises(MapError, match="nested deeper than 100 levels") as info:
+        load_map(path)
+    assert str(path) in str(info.value)
+
+
+def test_a_map_may_nest_as_deep_as_its_polygons_need(tmp_path: Path) -> None:
+    scene = {"bounds": [0, 0, 5, 5], "shapes": [{"type": "polygon", "vertices": [[0, 0], [1, 0], [0, 1]]}]}
+    assert len(load_map(write(tmp_path / "ok.json", json.dumps(scene))).polygons) == 1

@@ -180,3 +180,30 @@ def test_problem_validates_in_memory(field: Path) -> None:
         Problem(p.map, (1, 1, 0), ("a", 2))
     with pytest.raises(ProblemError, match="robot must be a Robot"):
         Problem(p.map, None, None, robot={"v_max": 1})  # type: ignore[arg-type]
+
+
+def _laughs(levels: int) -> str:
+    """A billion-laughs `start:` of `levels` nested aliases (10**levels ones once expanded)."""
+    items = ["&a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    for k in range(1, levels):
+        items.append(f"&a{k} [" + ", ".join([f"*a{k - 1}"] * 10) + "]")
+    return "start: [" + ", ".join(items) + "]\n"
+
+
+def test_yaml_aliases_are_refused_naming_the_file(tmp_path: Path, field: Path) -> None:
+    path = write(tmp_path / "laughs.problem.yaml", "map: maps/field.png\n" + _laughs(4))
+    with pytest.raises(ProblemError) as info:
+        load_problem(path)
+    message = str(info.value)
+    assert "alias *a0" in message and str(path) in message
+    assert len(message) < 300
+
+
+@pytest.mark.parametrize("suffix", [".yaml", ".json"])
+def test_deeply_nested_problem_files_are_problem_errors(tmp_path: Path, field: Path, suffix: str) -> None:
+    deep = "[" * 50_000 + "]" * 50_000
+    text = f'{{"map": "maps/field.png", "start": {deep}}}'
+    path = write(tmp_path / f"deep.problem{suffix}", text)
+    with pytest.raises(ProblemError, match="nested deeper than 100 levels") as info:
+        load_problem(path)
+    assert str(path) in str(info.value)

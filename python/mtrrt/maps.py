@@ -7,7 +7,6 @@ y points up, and occupancy row 0 is the TOP line of the image.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -18,10 +17,10 @@ from pathlib import Path
 from typing import Any, SupportsFloat, TypeGuard
 
 import numpy as np
-import yaml
 from PIL import Image
 
 from mtrrt import _core
+from mtrrt.documents import DocumentError, parse_json, parse_yaml
 
 __all__ = [
     "MapData",
@@ -53,17 +52,6 @@ class MapError(ValueError):
     """A map or scenario file is missing, malformed or has a bad value (the message names both)."""
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads `1e-3` as a float (YAML 1.2), as ROS's yaml-cpp does."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)[eE][-+]?\d+$"),
-    list("-+0123456789."),
-)
-
-
 def _exists(path: Path) -> bool:
     """Path.exists() that answers False for a name the OS cannot even look up (too long, NUL)."""
     try:
@@ -81,8 +69,8 @@ def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
     except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: a NUL in the name
         raise error(f"cannot read {path}: {exc}") from None
     try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, Loader=_Loader)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
+        data = parse_json(text) if path.suffix.lower() == ".json" else parse_yaml(text)
+    except DocumentError as exc:
         raise error(f"invalid {path.suffix[1:].upper()} in {path}: {exc}") from None
     if not isinstance(data, dict):
         raise error(f"top level must be a mapping, got {type(data).__name__} in {path}")

@@ -32,9 +32,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mtrrt import _core
+from mtrrt.documents import DocumentError, parse_yaml
 
 __all__ = [
     "DEFAULT_SUITE",
@@ -269,9 +268,9 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
 def _load_document(text: str, source: Path | None) -> Mapping[str, Any]:
     """The suite's YAML as a mapping with only known fields (else a SuiteError)."""
     try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise SuiteError(f"{source or 'suite'}: invalid YAML: {exc}") from exc
+        doc = parse_yaml(text)
+    except DocumentError as exc:
+        raise SuiteError(f"{source or 'suite'}: invalid YAML: {exc}") from None
     if not isinstance(doc, Mapping):
         raise SuiteError(f"{source or 'suite'}: a suite must be a YAML mapping")
     unknown = sorted(set(doc) - SUITE_FIELDS)
