@@ -207,3 +207,10 @@ def test_deeply_nested_problem_files_are_problem_errors(tmp_path: Path, field: P
     with pytest.raises(ProblemError, match="nested deeper than 100 levels") as info:
         load_problem(path)
     assert str(path) in str(info.value)
+
+
+def test_a_huge_value_is_shown_truncated(tmp_path: Path, field: Path) -> None:
+    path = write(tmp_path / "big.problem.yaml", "map: maps/field.png\nstart: [" + "1, " * 100_000 + "1]\n")
+    with pytest.raises(ProblemError, match="start must be") as info:
+        load_problem(path)
+    assert len(str(info.value)) < 400 and str(info.value).endswith(f"in {path}")

@@ -4,7 +4,9 @@ parameter. A bug in the native core is `InternalError`, a `RuntimeError`."""
 
 from __future__ import annotations
 
-__all__ = ["ParameterError"]
+import reprlib
+
+__all__ = ["SHOWN_CHARS", "ParameterError", "shown"]
 
 
 class ParameterError(ValueError):
@@ -16,3 +18,16 @@ class ParameterError(ValueError):
         self.field = field
         self.value = value
         self.planner = planner
+
+
+# How much of a value an error message shows: enough to recognise it, never a whole file.
+SHOWN_CHARS = 200
+
+
+def shown(value: object, limit: int = SHOWN_CHARS) -> str:
+    """`repr(value)` for an error message, cut to `limit` characters."""
+    try:
+        text = repr(value)
+    except RecursionError:
+        text = reprlib.repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 4]} ..."

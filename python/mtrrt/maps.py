@@ -21,6 +21,7 @@ from PIL import Image
 
 from mtrrt import _core
 from mtrrt.documents import DocumentError, parse_json, parse_yaml
+from mtrrt.errors import shown
 
 __all__ = [
     "MapData",
@@ -93,7 +94,7 @@ def _finite_number(value: object, field: str, where: str, *, positive: bool = Fa
     if _is_number(value) and math.isfinite(float(value)) and (not positive or float(value) > 0):
         return float(value)
     need = "a finite number > 0" if positive else "a finite number"
-    raise MapError(f"{field} must be {need}, got {value!r}{where}")
+    raise MapError(f"{field} must be {need}, got {shown(value)}{where}")
 
 
 def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float, ...]:
@@ -103,7 +104,7 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
         and all(_is_number(v) and math.isfinite(float(v)) for v in value)
     ):
         return tuple(float(v) for v in value)
-    raise MapError(f"{field} must be a list of {n} finite numbers, got {value!r}{where}")
+    raise MapError(f"{field} must be a list of {n} finite numbers, got {shown(value)}{where}")
 
 
 def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
@@ -130,7 +131,7 @@ def _native_polygon(
     except (TypeError, ValueError, OverflowError):
         poly = np.empty((0,))
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
-        raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
+        raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {shown(vertices)}{where}")
     try:
         ccw = check(poly.tolist(), field)
     except ValueError as exc:
@@ -310,7 +311,7 @@ def load_map(path: PathLike) -> MapData:
     if not _exists(p):
         raise MapError(f"file not found: {p}")
     raise MapError(
-        f"unknown map extension {p.suffix!r} of {p}; expected one of "
+        f"unknown map extension {shown(p.suffix)} of {p}; expected one of "
         f"{', '.join(IMAGE_SUFFIXES)}, .yaml, .yml, .json, .map"
     )
 
@@ -319,36 +320,36 @@ def _load_ros_yaml(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
     unknown_keys = sorted(set(data) - ROS_KEYS)
     if unknown_keys:
-        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
+        raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
     for key in ("image", "resolution", "origin"):
         if key not in data:
-            raise MapError(f"missing required key {key!r}{where}")
+            raise MapError(f"missing required key {shown(key)}{where}")
     image = data["image"]
     if not isinstance(image, str) or not image:
-        raise MapError(f"image must be a file name, got {image!r}{where}")
+        raise MapError(f"image must be a file name, got {shown(image)}{where}")
     resolution = _finite_number(data["resolution"], "resolution", where, positive=True)
     origin = data["origin"]
     if not isinstance(origin, (list, tuple)) or len(origin) not in (2, 3):
-        raise MapError(f"origin must be [x, y, yaw] of finite numbers, got {origin!r}{where}")
+        raise MapError(f"origin must be [x, y, yaw] of finite numbers, got {shown(origin)}{where}")
     ox, oy, *yaw = _finite_vector(origin, len(origin), "origin", where)
     if yaw and yaw[0] != 0.0:
-        raise MapError(f"origin yaw must be 0 (rotated map origins are unsupported), got {yaw[0]!r}{where}")
+        raise MapError(f"origin yaw must be 0 (rotated map origins are unsupported), got {shown(yaw[0])}{where}")
     negate = data.get("negate", 0)
     if negate not in (0, 1) or not isinstance(negate, (int, bool)):
-        raise MapError(f"negate must be 0 or 1, got {negate!r}{where}")
+        raise MapError(f"negate must be 0 or 1, got {shown(negate)}{where}")
     occ_th = data.get("occupied_thresh", ROS_OCCUPIED_THRESH)
     free_th = data.get("free_thresh", ROS_FREE_THRESH)
     for key, value in (("occupied_thresh", occ_th), ("free_thresh", free_th)):
         if not (_is_number(value) and 0.0 <= float(value) <= 1.0):
-            raise MapError(f"{key} must be a number in [0, 1], got {value!r}{where}")
+            raise MapError(f"{key} must be a number in [0, 1], got {shown(value)}{where}")
     if float(free_th) > float(occ_th):
-        raise MapError(f"free_thresh must be <= occupied_thresh, got {free_th!r} > {occ_th!r}{where}")
+        raise MapError(f"free_thresh must be <= occupied_thresh, got {shown(free_th)} > {shown(occ_th)}{where}")
     mode = data.get("mode", "trinary")
     if mode not in ("trinary", "scale", "raw"):
-        raise MapError(f"mode must be trinary, scale or raw, got {mode!r}{where}")
+        raise MapError(f"mode must be trinary, scale or raw, got {shown(mode)}{where}")
     unknown = data.get("unknown", "obstacle")
     if unknown not in ("obstacle", "free"):
-        raise MapError(f"unknown must be obstacle or free, got {unknown!r}{where}")
+        raise MapError(f"unknown must be obstacle or free, got {shown(unknown)}{where}")
     image_path = Path(image) if Path(image).is_absolute() else path.parent / image
     return _load_image_map(
         image_path,
@@ -452,14 +453,14 @@ def _load_movingai(path: Path) -> MapData:
         line = lines[number - 1].strip() if number <= len(lines) else ""
         key, _, value = line.partition(" ")
         if key not in expected.split("|") or key in header:
-            raise MapError(f"MovingAI header line {number} must start with {expected!r}, got {line!r}{where}")
+            raise MapError(f"MovingAI header line {number} must start with {shown(expected)}, got {shown(line)}{where}")
         header[key] = value.strip()
     if header["type"] != "octile":
-        raise MapError(f"MovingAI type must be 'octile', got {header['type']!r}{where}")
+        raise MapError(f"MovingAI type must be 'octile', got {shown(header['type'])}{where}")
     size = {}
     for key in ("height", "width"):
         if not re.fullmatch(r"\d+", header[key]):
-            raise MapError(f"MovingAI {key} must be a non-negative integer, got {header[key]!r}{where}")
+            raise MapError(f"MovingAI {key} must be a non-negative integer, got {shown(header[key])}{where}")
         size[key] = int(header[key])
     rows, cols = size["height"], size["width"]
     if rows == 0 or cols == 0:
@@ -476,7 +477,7 @@ def _load_movingai(path: Path) -> MapData:
         bad = set(line) - MOVINGAI_FREE - MOVINGAI_BLOCKED
         if bad:
             c = min(line.index(ch) for ch in bad)
-            raise MapError(f"unknown MovingAI character {line[c]!r} at row {r}, column {c}{where}")
+            raise MapError(f"unknown MovingAI character {shown(line[c])} at row {r}, column {c}{where}")
         grid[r] = [ch in MOVINGAI_BLOCKED for ch in line]
     rule = "MovingAI: '.', 'G', 'S' free; '@', 'O', 'T', 'W' (water) obstacle"
     return MapData.from_occupancy(grid, 1.0, (0.0, 0.0), str(path), rule)
@@ -486,26 +487,26 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
     unknown_keys = sorted(set(data) - VECTOR_KEYS)
     if unknown_keys:
-        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: bounds, shapes")
+        raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: bounds, shapes")
     if "bounds" not in data:
         raise MapError(f"missing required key 'bounds'{where}")
     xmin, ymin, xmax, ymax = _finite_vector(data["bounds"], 4, "bounds", where)
     if xmax <= xmin or ymax <= ymin:
-        raise MapError(f"empty map: bounds must have xmax > xmin and ymax > ymin, got {data['bounds']!r}{where}")
+        raise MapError(f"empty map: bounds must have xmax > xmin and ymax > ymin, got {shown(data['bounds'])}{where}")
     shapes = data["shapes"]
     if not isinstance(shapes, list):
-        raise MapError(f"shapes must be a list, got {shapes!r}{where}")
+        raise MapError(f"shapes must be a list, got {shown(shapes)}{where}")
     rects: list[tuple[float, ...]] = []
     circles: list[tuple[float, ...]] = []
     polys: list[np.ndarray] = []
     for i, shape in enumerate(shapes):
         field = f"shapes[{i}]"
         if not isinstance(shape, dict) or "type" not in shape:
-            raise MapError(f"{field} must be a mapping with a 'type', got {shape!r}{where}")
+            raise MapError(f"{field} must be a mapping with a 'type', got {shown(shape)}{where}")
         kind = shape["type"]
         keys = {"rectangle": {"min", "max"}, "circle": {"center", "radius"}, "polygon": {"vertices"}}.get(kind)
         if keys is None:
-            raise MapError(f"{field}.type must be rectangle, circle or polygon, got {kind!r}{where}")
+            raise MapError(f"{field}.type must be rectangle, circle or polygon, got {shown(kind)}{where}")
         if set(shape) - {"type"} != keys:
             raise MapError(f"{field} ({kind}) needs exactly the keys {sorted(keys)}, got {sorted(shape)}{where}")
         if kind == "rectangle":
@@ -530,7 +531,7 @@ def load_scen(path: PathLike) -> list[Scenario]:
     where = f" in {p}"
     lines = _read_lines(p, "utf-8")
     if not lines or not re.fullmatch(r"version\s+1(\.0)?", lines[0].strip()):
-        raise MapError(f"first line must be 'version 1', got {lines[0] if lines else ''!r}{where}")
+        raise MapError(f"first line must be 'version 1', got {shown(lines[0] if lines else '')}{where}")
     scenarios = []
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -539,14 +540,16 @@ def load_scen(path: PathLike) -> list[Scenario]:
         if len(fields) != 9:
             fields = line.split()  # some generators separate with spaces
         if len(fields) != 9:
-            raise MapError(f"line {number} must have 9 fields, got {len(fields)}: {line!r}{where}")
+            raise MapError(f"line {number} must have 9 fields, got {len(fields)}: {shown(line)}{where}")
         try:
             bucket, width, height, sx, sy, gx, gy = (int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7))
             optimal = float(fields[8])
         except ValueError:
-            raise MapError(f"line {number} has a non-numeric field: {line!r}{where}") from None
+            raise MapError(f"line {number} has a non-numeric field: {shown(line)}{where}") from None
         if not math.isfinite(optimal) or optimal < 0:
-            raise MapError(f"optimal length must be a finite number >= 0, got {fields[8]!r} on line {number}{where}")
+            raise MapError(
+                f"optimal length must be a finite number >= 0, got {shown(fields[8])} on line {number}{where}"
+            )
         for name, value, limit in (
             ("start x", sx, width),
             ("start y", sy, height),

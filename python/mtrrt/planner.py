@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from mtrrt import _core
+from mtrrt.errors import shown
 from mtrrt.maps import MapData
 from mtrrt.planning import PLANNERS, Result, check_seed, native_robot, native_world, planner_section, result_of
 from mtrrt.problem import DEFAULT_GOAL_RADIUS, Goal, Problem, ProblemError, Robot, load_problem
@@ -37,7 +38,7 @@ class Planner:
         **params: float | int | str,
     ) -> None:
         if planner not in PLANNERS:
-            raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
+            raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
         if isinstance(source, MapData):
             problem = Problem(map=source, start=None, goal=None)
         elif isinstance(source, Problem):
@@ -94,7 +95,7 @@ class Planner:
         for k, seed in enumerate(seeds):
             check_seed(seed, f"seeds[{k}]")
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ValueError(f"workers must be a whole number >= 1, got {workers!r}")
+            raise ValueError(f"workers must be a whole number >= 1, got {shown(workers)}")
         raws = _core.plan_many(
             self._world,
             self._robot,
@@ -116,5 +117,5 @@ class Planner:
 def _xy(goal: Sequence[float]) -> tuple[float, float]:
     """An (x, y) goal's two values, as given (the Goal dataclass checks them)."""
     if len(goal) != 2:
-        raise ProblemError(f"goal must be a Goal or (x, y), got {goal!r}")
+        raise ProblemError(f"goal must be a Goal or (x, y), got {shown(goal)}")
     return goal[0], goal[1]

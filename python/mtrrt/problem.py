@@ -18,6 +18,7 @@ from typing import Any, Literal
 import numpy as np
 
 from mtrrt import _core
+from mtrrt.errors import shown
 from mtrrt.maps import MapData, _convex_ccw, _exists, _is_number, _read_mapping, load_map
 
 __all__ = [
@@ -66,7 +67,7 @@ class ProblemError(ValueError):
 def _finite(value: object, field: str, *, positive: bool = False) -> float:
     if _is_number(value) and math.isfinite(float(value)) and (not positive or float(value) > 0):
         return float(value)
-    raise ProblemError(f"{field} must be a finite number{' > 0' if positive else ''}, got {value!r}")
+    raise ProblemError(f"{field} must be a finite number{' > 0' if positive else ''}, got {shown(value)}")
 
 
 def _vector(value: object, names: str, field: str) -> tuple[float, ...]:
@@ -77,8 +78,8 @@ def _vector(value: object, names: str, field: str) -> tuple[float, ...]:
         and all(_is_number(v) and math.isfinite(float(v)) for v in value)
     ):
         return tuple(float(v) for v in value)
-    shown = list(value) if isinstance(value, (tuple, np.ndarray)) else value
-    raise ProblemError(f"{field} must be [{names}] of finite numbers, got {shown!r}")
+    given = list(value) if isinstance(value, (tuple, np.ndarray)) else value
+    raise ProblemError(f"{field} must be [{names}] of finite numbers, got {shown(given)}")
 
 
 @dataclass(frozen=True)
@@ -99,7 +100,7 @@ class Footprint:
         given = {k for k in ("radius", "length", "width", "vertices") if getattr(self, k) is not None}
         needs = {"disk": {"radius"}, "rectangle": {"length", "width"}, "polygon": {"vertices"}}.get(self.kind)
         if needs is None:
-            raise ProblemError(f"footprint type must be disk, rectangle or polygon, got {self.kind!r}")
+            raise ProblemError(f"footprint type must be disk, rectangle or polygon, got {shown(self.kind)}")
         if given != needs:
             raise ProblemError(f"footprint {self.kind} needs exactly {sorted(needs)}, got {sorted(given)}")
         for key in ("radius", "length", "width"):
@@ -125,11 +126,11 @@ class Footprint:
     def from_dict(cls, data: object) -> Footprint:
         """Parse `{type: disk, radius: r}` / `{type: rectangle, length, width}` / `{type: polygon, vertices}`."""
         if not isinstance(data, Mapping) or "type" not in data:
-            raise ProblemError(f"footprint must be a mapping with a 'type', got {data!r}")
+            raise ProblemError(f"footprint must be a mapping with a 'type', got {shown(data)}")
         fields = {k: v for k, v in data.items() if k != "type"}
         unknown = sorted(set(fields) - {"radius", "length", "width", "vertices"})
         if unknown:
-            raise ProblemError(f"unknown footprint key {unknown[0]!r}")
+            raise ProblemError(f"unknown footprint key {shown(unknown[0])}")
         return cls(data["type"], **fields)
 
     def to_dict(self) -> dict[str, Any]:
@@ -155,7 +156,7 @@ class Robot:
 
     def __post_init__(self) -> None:
         if not isinstance(self.footprint, Footprint):
-            raise ProblemError(f"robot footprint must be a Footprint, got {self.footprint!r}")
+            raise ProblemError(f"robot footprint must be a Footprint, got {shown(self.footprint)}")
         for key in ROBOT_LIMITS:
             object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
 
@@ -164,10 +165,10 @@ class Robot:
         """Parse a `robot:` mapping; keys it omits come from `base` (default DEFAULT_ROBOT)."""
         base = base or DEFAULT_ROBOT
         if not isinstance(data, Mapping):
-            raise ProblemError(f"robot must be a mapping, got {data!r}")
+            raise ProblemError(f"robot must be a mapping, got {shown(data)}")
         unknown = sorted(set(data) - {"footprint", *ROBOT_LIMITS})
         if unknown:
-            raise ProblemError(f"unknown robot key {unknown[0]!r}; allowed: footprint, {', '.join(ROBOT_LIMITS)}")
+            raise ProblemError(f"unknown robot key {shown(unknown[0])}; allowed: footprint, {', '.join(ROBOT_LIMITS)}")
         footprint = Footprint.from_dict(data["footprint"]) if "footprint" in data else base.footprint
         limits = {key: data.get(key, getattr(base, key)) for key in ROBOT_LIMITS}
         return cls(footprint, **limits)
@@ -189,7 +190,7 @@ def _optional_number(value: object, field: str) -> float | None:
         return None
     if _is_number(value):
         return float(value)  # type: ignore[arg-type]
-    raise ProblemError(f"{field} must be a number or None, got {value!r}")
+    raise ProblemError(f"{field} must be a number or None, got {shown(value)}")
 
 
 @dataclass(frozen=True)
@@ -211,7 +212,7 @@ class Goal:
         for name in ("x", "y", "radius"):
             value = getattr(self, name)
             if not _is_number(value):
-                raise ProblemError(f"{_FIELD[name]} must be a number, got {value!r}")
+                raise ProblemError(f"{_FIELD[name]} must be a number, got {shown(value)}")
             object.__setattr__(self, name, float(value))
         for name in ("heading", "heading_tolerance", "speed_tolerance", "turn_rate_tolerance"):
             object.__setattr__(self, name, _optional_number(getattr(self, name), _FIELD[name]))
@@ -279,18 +280,18 @@ class Problem:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         if not isinstance(self.map, MapData):
-            raise ProblemError(f"map must be a MapData, got {self.map!r}")
+            raise ProblemError(f"map must be a MapData, got {shown(self.map)}")
         if not isinstance(self.robot, Robot):
-            raise ProblemError(f"robot must be a Robot, got {self.robot!r}")
+            raise ProblemError(f"robot must be a Robot, got {shown(self.robot)}")
         if self.start is not None:
             full = isinstance(self.start, (list, tuple, np.ndarray)) and len(self.start) == 5
             set_(self, "start", _vector(self.start, "x, y, theta, v, omega" if full else "x, y, theta", "start"))
         if self.goal is not None and not isinstance(self.goal, Goal):
-            raise ProblemError(f"goal must be a mtrrt.Goal (e.g. Goal(x, y, radius=10)), got {self.goal!r}")
+            raise ProblemError(f"goal must be a mtrrt.Goal (e.g. Goal(x, y, radius=10)), got {shown(self.goal)}")
         if self.preset not in _core.PRESETS:
-            raise ProblemError(f"preset must be one of {', '.join(_core.PRESETS)}, got {self.preset!r}")
+            raise ProblemError(f"preset must be one of {', '.join(_core.PRESETS)}, got {shown(self.preset)}")
         if not isinstance(self.params, Mapping) or not all(isinstance(k, str) for k in self.params):
-            raise ProblemError(f"planner must be a mapping of parameter names to values, got {self.params!r}")
+            raise ProblemError(f"planner must be a mapping of parameter names to values, got {shown(self.params)}")
         set_(self, "params", dict(self.params))
         xmin, ymin, xmax, ymax = self.map.bounds
         goal = self.goal.centre if self.goal is not None else None
@@ -322,10 +323,10 @@ def _parse_problem(path: Path, map_data: MapData | None) -> Problem:
     try:
         unknown = sorted(set(data) - PROBLEM_KEYS)
         if unknown:
-            raise ProblemError(f"unknown key {unknown[0]!r}; allowed: {', '.join(sorted(PROBLEM_KEYS))}")
+            raise ProblemError(f"unknown key {shown(unknown[0])}; allowed: {', '.join(sorted(PROBLEM_KEYS))}")
         if map_data is None:
             if not isinstance(data.get("map"), str):
-                raise ProblemError(f"map must be a map file name, got {data.get('map')!r}")
+                raise ProblemError(f"map must be a map file name, got {shown(data.get('map'))}")
             map_path = Path(data["map"])
             map_data = load_map(map_path if map_path.is_absolute() else path.parent / map_path)
         robot = Robot.from_dict(data["robot"]) if "robot" in data else DEFAULT_ROBOT

@@ -34,6 +34,7 @@ from typing import Any
 
 from mtrrt import _core
 from mtrrt.documents import DocumentError, parse_yaml
+from mtrrt.errors import shown
 
 __all__ = [
     "DEFAULT_SUITE",
@@ -146,7 +147,7 @@ def find_suite(spec: str | Path | None) -> Path:
         if _exists(candidate) and candidate.is_file():
             return candidate.resolve()
     tried = ", ".join(str(c) for c in [path, *candidates])
-    raise SuiteError(f"suite {str(spec)!r} not found (tried {tried})")
+    raise SuiteError(f"suite {shown(str(spec))} not found (tried {tried})")
 
 
 def load_suite(spec: str | Path | None = None) -> Suite:
@@ -175,7 +176,7 @@ def _resolve_map(entry: str, source: Path | None) -> Path:
     try:
         return _resolve_map_path(entry, source)
     except (OSError, ValueError, RuntimeError) as exc:  # a NUL byte, ~nosuchuser, a loop
-        raise SuiteError(f"map {entry!r} is not a usable path: {exc}") from None
+        raise SuiteError(f"map {shown(entry)} is not a usable path: {exc}") from None
 
 
 def _resolve_map_path(entry: str, source: Path | None) -> Path:
@@ -195,26 +196,26 @@ def _check_params(where: str, params: Any) -> dict[str, Any]:
     if params is None:
         return {}
     if not isinstance(params, Mapping):
-        raise SuiteError(f"{where} must be a mapping of parameter names to values, got {params!r}")
+        raise SuiteError(f"{where} must be a mapping of parameter names to values, got {shown(params)}")
     out: dict[str, Any] = {}
     for k, v in params.items():
         if not isinstance(k, str):
-            raise SuiteError(f"{where}: parameter name {k!r} is not a string")
+            raise SuiteError(f"{where}: parameter name {shown(k)} is not a string")
         if not isinstance(v, (int, float, str, bool)):
-            raise SuiteError(f"{where}.{k} must be a number, string or bool, got {v!r}")
+            raise SuiteError(f"{where}.{k} must be a number, string or bool, got {shown(v)}")
         out[k] = v
     return out
 
 
 def _check_int(where: str, value: Any, minimum: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise SuiteError(f"{where} must be an integer >= {minimum}, got {value!r}")
+        raise SuiteError(f"{where} must be an integer >= {minimum}, got {shown(value)}")
     return value
 
 
 def _check_name(where: str, name: Any) -> str:
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise SuiteError(f"{where} must be a name of letters, digits and _ . + - (no spaces), got {name!r}")
+        raise SuiteError(f"{where} must be a name of letters, digits and _ . + - (no spaces), got {shown(name)}")
     return name
 
 
@@ -297,10 +298,10 @@ def _parse_map(i: int, entry: Any, source: Path | None, check_maps: bool) -> Map
     else:
         key, mname = entry, None
     if not isinstance(key, str) or not key:
-        raise SuiteError(f"maps[{i}] must be a path or {{path: ..., name: ...}}, got {entry!r}")
+        raise SuiteError(f"maps[{i}] must be a path or {{path: ..., name: ...}}, got {shown(entry)}")
     path = _resolve_map(key, source)
     if check_maps and not _exists(path):
-        raise SuiteError(f"maps[{i}]: {key!r} not found (resolved to {path})")
+        raise SuiteError(f"maps[{i}]: {shown(key)} not found (resolved to {path})")
     if mname is None:
         mname = Path(key).name.split(".")[0]
     return MapSpec(_check_name(f"maps[{i}].name", mname), key, path)
@@ -323,13 +324,15 @@ def _parse_planners(
             preset = entry.get("preset", preset)
             unknown = sorted(set(entry) - {"planner", "label", "params", "preset"})
             if unknown:
-                raise SuiteError(f"planners[{i}]: unknown key {unknown[0]!r}; allowed: planner, label, params, preset")
+                raise SuiteError(
+                    f"planners[{i}]: unknown key {shown(unknown[0])}; allowed: planner, label, params, preset"
+                )
         else:
             planner, label, extra = entry, entry, {}
         if not isinstance(planner, str):
-            raise SuiteError(f"planners[{i}] must name a planner, got {entry!r}")
+            raise SuiteError(f"planners[{i}] must name a planner, got {shown(entry)}")
         if preset not in _core.PRESETS:
-            raise SuiteError(f"planners[{i}].preset must be one of {', '.join(_core.PRESETS)}, got {preset!r}")
+            raise SuiteError(f"planners[{i}].preset must be one of {', '.join(_core.PRESETS)}, got {shown(preset)}")
         label = _check_name(f"planners[{i}].label", label)
         params = {**common, **_check_params(f"planner_params.{label}", per_planner.get(label)), **extra}
         planners.append(PlannerSpec(label, planner, params, peer=False, runs=runs, preset=preset))
@@ -351,7 +354,7 @@ def _parse_peers(peers: Any, common: Mapping[str, Any], runs: int) -> list[Plann
     out: list[PlannerSpec] = []
     for i, p in enumerate(raw):
         if p not in PEER_PLANNERS:
-            raise SuiteError(f"peers.planners[{i}]: {p!r} is not one of {list(PEER_PLANNERS)}")
+            raise SuiteError(f"peers.planners[{i}]: {shown(p)} is not one of {list(PEER_PLANNERS)}")
         out.append(PlannerSpec(p, p, dict(peer_params), peer=True, runs=peer_runs))
     return out
 
@@ -361,5 +364,5 @@ def _reference(doc: Mapping[str, Any], planners: list[PlannerSpec]) -> str:
     when benched, else the first planner; it must be one of ours (peers may not run)."""
     reference = doc.get("reference", "rrt" if any(p.label == "rrt" for p in planners) else planners[0].label)
     if reference not in {p.label for p in planners if not p.peer}:
-        raise SuiteError(f"reference {reference!r} is not one of the suite's planners")
+        raise SuiteError(f"reference {shown(reference)} is not one of the suite's planners")
     return reference
