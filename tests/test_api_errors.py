@@ -6,6 +6,7 @@ import dataclasses
 import math
 import threading
 import time
+from typing import Any
 
 import numpy as np
 import pytest
@@ -80,6 +81,35 @@ def test_planner_and_seed(bundled: dict) -> None:
         mtrrt.plan(bundled["room"], "prm")
     with pytest.raises(ValueError, match="seed"):
         mtrrt.plan(bundled["room"], "rrt", seed=-1)
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "needle"),
+    [
+        (lambda room: mtrrt.plan(None), mtrrt.ProblemError, "problem must be a mtrrt.Problem (from"),
+        (lambda room: mtrrt.plan("maze"), mtrrt.ProblemError, "mtrrt.load_problem('maze')), got 'maze'"),
+        (lambda room: mtrrt.load_problem(None), mtrrt.ProblemError, "path must be a file name"),
+        (lambda room: mtrrt.load_problem(5), mtrrt.ProblemError, "(a str or os.PathLike), got 5"),
+        (lambda room: mtrrt.load_problem(b"maze"), mtrrt.ProblemError, "got b'maze'"),
+        (lambda room: mtrrt.load_map(None), mtrrt.MapError, "path must be a file name"),
+        (lambda room: mtrrt.plan(room, keep_trees="no"), ValueError, "keep_trees must be True or False, got 'no'"),
+        (lambda room: mtrrt.plan(room, record_invalid=1), ValueError, "record_invalid must be True or False, got 1"),
+        (lambda room: mtrrt.plan(room, preset=5), ValueError, "preset must be one of"),
+        (lambda room: mtrrt.Planner(None), mtrrt.ProblemError, "source must be a Problem"),
+        (lambda room: mtrrt.Planner(room).plan_many(None, None), mtrrt.ProblemError, "starts must be a sequence"),
+        (
+            lambda room: mtrrt.Planner(room).plan((20, 20, 0), (280, 280), keep_trees="x"),
+            ValueError,
+            "keep_trees must be True or False, got 'x'",
+        ),
+    ],
+)
+def test_arguments_of_the_wrong_type_are_value_errors_naming_them(
+    bundled: dict, call: Any, error: type[ValueError], needle: str
+) -> None:
+    with pytest.raises(error) as info:
+        call(bundled["room"])
+    assert needle in str(info.value)
 
 
 def test_world_shapes() -> None:

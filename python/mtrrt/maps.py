@@ -53,6 +53,13 @@ class MapError(ValueError):
     """A map or scenario file is missing, malformed or has a bad value (the message names both)."""
 
 
+def file_path(path: object, argument: str, error: type[ValueError]) -> Path:
+    """`path` as a Path when it names a file (a str or a str os.PathLike), else `error`."""
+    if isinstance(path, str) or (isinstance(path, os.PathLike) and isinstance(os.fspath(path), str)):
+        return Path(path)
+    raise error(f"{argument} must be a file name (a str or os.PathLike), got {shown(path)}")
+
+
 def _exists(path: Path) -> bool:
     """Path.exists() that answers False for a name the OS cannot even look up (too long, NUL)."""
     try:
@@ -283,7 +290,7 @@ class Scenario:
 
 def load_map(path: PathLike) -> MapData:
     """Load a map by its extension (.png .pgm .ppm .bmp .jpg, ROS/vector .yaml, .json, .map)."""
-    p = Path(path)
+    p = file_path(path, "path", MapError)
     suffix = p.suffix.lower()
     if suffix in IMAGE_SUFFIXES:
         return _load_image_map(
@@ -527,7 +534,7 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
 
 def load_scen(path: PathLike) -> list[Scenario]:
     """Read a MovingAI .scen file (`version 1` header, nine tab-separated fields a line)."""
-    p = Path(path)
+    p = file_path(path, "path", MapError)
     where = f" in {p}"
     lines = _read_lines(p, "utf-8")
     if not lines or not re.fullmatch(r"version\s+1(\.0)?", lines[0].strip()):

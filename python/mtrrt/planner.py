@@ -10,7 +10,16 @@ from typing import Any
 from mtrrt import _core
 from mtrrt.errors import shown
 from mtrrt.maps import MapData
-from mtrrt.planning import PLANNERS, Result, check_seed, native_robot, native_world, planner_section, result_of
+from mtrrt.planning import (
+    PLANNERS,
+    Result,
+    check_options,
+    check_seed,
+    native_robot,
+    native_world,
+    planner_section,
+    result_of,
+)
 from mtrrt.problem import DEFAULT_GOAL_RADIUS, Goal, Problem, ProblemError, Robot, load_problem
 
 GoalLike = Goal | Sequence[float]
@@ -43,8 +52,11 @@ class Planner:
             problem = Problem(map=source, start=None, goal=None)
         elif isinstance(source, Problem):
             problem = source
-        else:
+        elif isinstance(source, (str, os.PathLike)):
             problem = load_problem(source)
+        else:
+            raise ProblemError(f"source must be a Problem, a MapData or a file name, got {shown(source)}")
+        check_options(preset)
         self.problem = problem
         self.planner = planner
         self.robot = robot or problem.robot
@@ -63,6 +75,7 @@ class Planner:
         """One query: from `start` ((x, y, theta) at rest, or (x, y, theta, v, omega)) to
         `goal`. The same checks, budgets and Ctrl-C as `mtrrt.plan`."""
         check_seed(seed)
+        check_options(None, keep_trees=keep_trees)
         raw = _core.plan(
             self._world,
             self._robot,
@@ -91,7 +104,10 @@ class Planner:
         budgets. A query's result depends on its seed alone, whatever `workers` is (runs
         that stop on `time_limit` excepted). Every query is checked before any runs; an
         error names the query."""
-        seeds = list(range(len(starts))) if seeds is None else list(seeds)
+        check_options(None, keep_trees=keep_trees)
+        count = _count(starts, "starts")
+        _count(goals, "goals")  # the core checks that the counts agree
+        seeds = list(range(count)) if seeds is None else _listed(seeds, "seeds")
         for k, seed in enumerate(seeds):
             check_seed(seed, f"seeds[{k}]")
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -119,3 +135,18 @@ def _xy(goal: Sequence[float]) -> tuple[float, float]:
     if len(goal) != 2:
         raise ProblemError(f"goal must be a Goal or (x, y), got {shown(goal)}")
     return goal[0], goal[1]
+
+
+def _count(values: object, argument: str) -> int:
+    """How many queries `values` (a sequence or an array) holds."""
+    try:
+        return len(values)  # type: ignore[arg-type]
+    except TypeError:
+        raise ProblemError(f"{argument} must be a sequence with one entry a query, got {shown(values)}") from None
+
+
+def _listed(values: object, argument: str) -> list[Any]:
+    try:
+        return list(values)  # type: ignore[call-overload]
+    except TypeError:
+        raise ProblemError(f"{argument} must be a sequence, got {shown(values)}") from None

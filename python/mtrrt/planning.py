@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
@@ -12,6 +13,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from mtrrt import _core, provenance
+from mtrrt.errors import shown
 from mtrrt.maps import MapData, MapError
 from mtrrt.problem import Problem, ProblemError, Robot
 
@@ -179,9 +181,29 @@ def planner_section(params: Mapping[str, Any], planner: str) -> dict[str, Any]:
     return out
 
 
+def check_problem(problem: object) -> Problem:
+    """`problem` when it is a Problem; a ProblemError naming what it is instead."""
+    if isinstance(problem, Problem):
+        return problem
+    hint = "from mtrrt.load_problem or mtrrt.Problem(...)"
+    if isinstance(problem, (str, os.PathLike)):
+        hint = f"load it first: mtrrt.load_problem({shown(problem)})"
+    raise ProblemError(f"problem must be a mtrrt.Problem ({hint}), got {shown(problem)}")
+
+
+def check_options(preset: object, **flags: object) -> None:
+    """The preset is a name or None and each flag (keep_trees, record_invalid) a bool;
+    the preset's value is the core's to check."""
+    if preset is not None and not isinstance(preset, str):
+        raise ValueError(f"preset must be one of {', '.join(PRESETS)} or None, got {shown(preset)}")
+    for name, value in flags.items():
+        if not isinstance(value, bool):
+            raise ValueError(f"{name} must be True or False, got {shown(value)}")
+
+
 def check_seed(seed: int, field: str = "seed") -> int:
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
-        raise ValueError(f"{field} must be a whole number in [0, 2**64), got {seed!r}")
+        raise ValueError(f"{field} must be a whole number in [0, 2**64), got {shown(seed)}")
     return seed
 
 
@@ -238,9 +260,11 @@ def plan(
     Raises ValueError (naming the field and the value) for bad input and
     KeyboardInterrupt on Ctrl-C; the GIL is released while planning.
     """
+    problem = check_problem(problem)
     if planner not in PLANNERS:
-        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
+        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
     check_seed(seed)
+    check_options(preset, keep_trees=keep_trees, record_invalid=record_invalid)
     if problem.start is None:
         raise ProblemError("start is not set: give it in the problem file or as --start X Y THETA")
     if problem.goal is None:

@@ -19,7 +19,7 @@ import numpy as np
 
 from mtrrt import _core
 from mtrrt.errors import shown
-from mtrrt.maps import MapData, _convex_ccw, _exists, _is_number, _read_mapping, load_map
+from mtrrt.maps import MapData, _convex_ccw, _exists, _is_number, _read_mapping, file_path, load_map
 
 __all__ = [
     "DEFAULT_GOAL_RADIUS",
@@ -361,7 +361,7 @@ def load_problem(path: str | os.PathLike[str]) -> Problem:
     A bare name of a bundled map (`room`, `clutter`, `maze`) that is not a file here loads the
     copy shipped inside the package, so an installed wheel needs no checkout.
     """
-    p = Path(path)
+    p = file_path(path, "path", ProblemError)
     if not _exists(p) and not p.suffix and p.parent == Path(".") and (BUNDLED_MAPS / f"{p.name}.png").exists():
         p = BUNDLED_MAPS / f"{p.name}.png"  # a bare bundled name: room, clutter, maze
     if _is_problem_file(p):
