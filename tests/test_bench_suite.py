@@ -74,6 +74,7 @@ planner_params: {rrt: {max_iterations: 50}}
         ("maps: [maps/open.png]\npeers: {planners: [control_SST]}", "peers.planners[0]"),
         ("maps: [maps/open.png]\nplanners: [{planner: rrt, label: 'a b'}]", "label"),
         ("maps: [maps/open.png]\nparams: &p {time_limit: 1}\nplanner_params: {rrt: *p}", "alias"),
+        ("maps: [maps/open.png]\nplanner_params: {prm: {time_limit: 1}}", "planner_params.prm: 'prm' is not one"),
         ("maps: [maps/open.png]\ndescription: " + "[" * 20_000 + "]" * 20_000, "nested deeper"),
     ],
 )

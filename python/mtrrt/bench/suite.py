@@ -248,6 +248,12 @@ def parse_suite(text: str, source: Path | None = None, *, check_maps: bool = Tru
         raise SuiteError("planner_params must map planner labels to parameter mappings")
     maps = _parse_maps(doc.get("maps"), source, check_maps)
     planners = _parse_planners(doc.get("planners", list(PAPER_PLANNERS)), common, per_planner, runs)
+    labels = [p.label for p in planners]
+    stray = [key for key in per_planner if key not in labels]
+    if stray:
+        raise SuiteError(
+            f"planner_params.{stray[0]}: {shown(stray[0])} is not one of the suite's planners ({', '.join(labels)})"
+        )
     peers = doc.get("peers")
     if peers is not None:
         planners += _parse_peers(peers, common, runs)
