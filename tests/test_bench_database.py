@@ -7,7 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from mtrrt.bench.database import STATUS_ENUM, BenchDatabase, duplicate_keys, read_runs, settings_string
+from mtrrt.bench.database import (
+    STATUS_ENUM,
+    BenchDatabase,
+    BenchDatabaseError,
+    duplicate_keys,
+    read_runs,
+    settings_string,
+)
 from mtrrt.bench.suite import load_suite
 
 import bench_fake
@@ -122,3 +129,33 @@ def test_rerun_without_resume_replaces_the_suite(tmp_path: Path) -> None:
         fresh = db.begin_suite(suite, resume=False)
         assert db.finished(fresh) == set()
         assert db.conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0] == 2
+
+
+def test_resume_refuses_another_definition_of_the_suite(tmp_path: Path) -> None:
+    path = bench_fake.make_suite(tmp_path, runs=2)
+    suite = load_suite(path)
+    with BenchDatabase(tmp_path / "b.db") as db:
+        db.begin_suite(suite, resume=False)
+    path.write_text(path.read_text().replace("seed: 3", "seed: 4"))
+    reseeded = load_suite(path)
+    with BenchDatabase(tmp_path / "b.db") as db, pytest.raises(BenchDatabaseError) as info:
+        db.begin_suite(reseeded, resume=True)
+    assert "seed: the database has 3, the suite has 4" in str(info.value) and "b.db" in str(info.value)
+    slower = suite.with_params(time_limit=9.0)
+    with BenchDatabase(tmp_path / "b.db") as db, pytest.raises(BenchDatabaseError, match="'rrt' time_limit"):
+        db.begin_suite(slower, resume=True)
+    with BenchDatabase(tmp_path / "b.db") as db:
+        db.conn.execute("UPDATE experiments SET definition = NULL")  # a database made before the column
+        db.conn.commit()
+        with pytest.raises(BenchDatabaseError, match="seed: the database has 3"):
+            db.begin_suite(reseeded, resume=True)
+        assert db.begin_suite(suite, resume=True).experiments  # the same suite resumes
+        assert db.begin_suite(suite.with_runs(5), resume=True).experiments  # more runs are no other suite
+
+
+def test_a_directory_is_no_database(tmp_path: Path) -> None:
+    with pytest.raises(BenchDatabaseError, match=f"{tmp_path} is a directory"):
+        BenchDatabase(tmp_path)
+    (tmp_path / "text.db").write_text("not a database, but long enough to be read as one's header" * 10)
+    with pytest.raises(BenchDatabaseError, match="text.db"):
+        BenchDatabase(tmp_path / "text.db")

@@ -211,3 +211,22 @@ def test_add_parser_registers_bench() -> None:
     assert (args.suite, args.runs, args.workers, args.resume, args.db) == ("paper", 5, 2, True, Path("x.db"))
     assert args.func is cli.run
     assert Backend().plan == "mtrrt:plan"
+
+
+def test_bench_cli_refuses_a_directory_as_database(tmp_path: Path, capsys) -> None:
+    suite = bench_fake.make_suite(tmp_path, runs=1)
+    args = [str(suite), "--backend", "bench_fake", "--out", str(tmp_path / "o"), "--no-figures", "--quiet"]
+    assert cli.main([*args, "--db", str(tmp_path)]) == 2
+    assert f"{tmp_path} is a directory" in capsys.readouterr().err
+
+
+def test_bench_cli_refuses_to_resume_another_seed(tmp_path: Path, capsys) -> None:
+    suite = bench_fake.make_suite(tmp_path, runs=1)
+    args = [str(suite), "--backend", "bench_fake", "--out", str(tmp_path / "o"), "--no-figures", "--quiet"]
+    assert cli.main([*args, "--no-peers"]) == 0
+    suite.write_text(suite.read_text().replace("seed: 3", "seed: 5"))
+    capsys.readouterr()
+    assert cli.main([*args, "--no-peers", "--resume"]) == 2
+    assert "seed: the database has 3, the suite has 5" in capsys.readouterr().err
+    with sqlite3.connect(tmp_path / "o" / "tiny.db") as conn:
+        assert {row[0] for row in conn.execute("SELECT seed FROM experiments")} == {"3"}

@@ -134,6 +134,15 @@ def run(args: argparse.Namespace) -> int:
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
+    from .database import BenchDatabase, BenchDatabaseError
+
+    try:
+        with BenchDatabase(_db_path(args, suite)) as db:  # before any executor starts
+            if args.resume:
+                db.check_resume(suite)
+    except BenchDatabaseError as exc:
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
     if args.workers is not None and args.workers < 1:
         print(f"mtrrt bench: --workers must be >= 1, got {args.workers}", file=err)
         return 2
@@ -153,8 +162,8 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     for warning in getattr(executor, "warnings", ()):
         print(f"mtrrt bench: warning: {warning}", file=err)
 
-    out = args.out or Path("out") / "bench" / suite.name
-    db_path = args.db or out / f"{suite.name}.db"
+    out = _out(args, suite)
+    db_path = _db_path(args, suite)
     outcome = _run_jobs(args, suite, executor, backend, db_path)
     if isinstance(outcome, int):
         return outcome
@@ -169,11 +178,20 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     return 1 if outcome.errors else 0
 
 
+def _out(args: argparse.Namespace, suite: Suite) -> Path:
+    return Path(args.out or Path("out") / "bench" / suite.name)
+
+
+def _db_path(args: argparse.Namespace, suite: Suite) -> Path:
+    return Path(args.db or _out(args, suite) / f"{suite.name}.db")
+
+
 def _run_jobs(
     args: argparse.Namespace, suite: Suite, executor: Executor, backend: Backend, db_path: Path
 ) -> BenchOutcome | int:
     """Announce and run the suite's jobs: the outcome, or the exit code when the bench
     stopped early (every finished run is already committed, so --resume picks it up)."""
+    from .database import BenchDatabaseError
     from .executors import ExecutorError
     from .runner import run_suite
 
@@ -200,6 +218,9 @@ def _run_jobs(
             file=err,
         )
         return 1
+    except BenchDatabaseError as exc:
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
 
 
 def _report_outcome(suite: Suite, outcome: BenchOutcome) -> Suite:

@@ -18,6 +18,7 @@ resumed one neither repeats nor doubles any.
 
 from __future__ import annotations
 
+import json
 import math
 import platform
 import re
@@ -30,10 +31,11 @@ from pathlib import Path
 from typing import Any, Self
 
 from .status import Status
-from .suite import PlannerSpec, Suite
+from .suite import MapSpec, PlannerSpec, Suite
 
 __all__ = [
     "OMPL_SCHEMA",
+    "BenchDatabaseError",
     "RUN_COLUMNS",
     "STATUS_ENUM",
     "BenchDatabase",
@@ -94,7 +96,8 @@ RUN_COLUMNS: dict[str, str] = {
     "peak_memory": "REAL",
     "time_limit_reached": "BOOLEAN",
 }
-EXPERIMENT_EXTRA = {"suite": "TEXT", "map": "TEXT", "problem": "TEXT"}
+# `definition`: what the experiment's runs depend on (JSON), compared on resume.
+EXPERIMENT_EXTRA = {"suite": "TEXT", "map": "TEXT", "problem": "TEXT", "definition": "TEXT"}
 RESERVED = {"id", "experimentid", "plannerid"}
 _COLUMN_RE = re.compile(r"[^a-z0-9]+")
 
@@ -147,6 +150,41 @@ def _version() -> str:
     return provenance.label()
 
 
+class BenchDatabaseError(ValueError):
+    """The database cannot be opened, or cannot be resumed with this suite (the message
+    names the file and what differs)."""
+
+
+def definition(suite: Suite, m: MapSpec) -> dict[str, Any]:
+    """What the runs of map `m` depend on besides their index: the suite's seed, the map
+    entry and each planner's settings (how many runs there are is not part of it)."""
+    return {"seed": suite.seed, "map": m.key, "planners": {p.label: _settings(p) for p in suite.planners}}
+
+
+def _settings(spec: PlannerSpec) -> dict[str, Any]:
+    preset = {} if spec.peer or spec.preset == "default" else {"preset": spec.preset}
+    return {"planner": spec.planner, **preset, **spec.params}
+
+
+def _difference(stored: Mapping[str, Any], current: Mapping[str, Any]) -> str | None:
+    """The first field that differs, as 'FIELD: the database has A, the suite has B'.
+    Planners only one of them has are no difference (a resume may add or drop one)."""
+    for key in ("seed", "map"):
+        if stored.get(key) != current.get(key):
+            return f"{key}: the database has {stored.get(key)!r}, the suite has {current.get(key)!r}"
+    theirs = stored.get("planners", {})
+    for label, now in current.get("planners", {}).items():  # in the suite's order
+        before = theirs.get(label)
+        if before is None:
+            continue
+        for name in sorted({*before, *now}):
+            if before.get(name) != now.get(name):
+                return (
+                    f"planner {label!r} {name}: the database has {before.get(name)!r}, the suite has {now.get(name)!r}"
+                )
+    return None
+
+
 @dataclass(frozen=True)
 class SuiteIds:
     """Row ids of a suite in the database: experiment per map, config per planner label."""
@@ -160,10 +198,15 @@ class BenchDatabase:
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
+        if self.path.is_dir():
+            raise BenchDatabaseError(f"the bench database {self.path} is a directory; name a file")
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.conn = sqlite3.connect(str(self.path), timeout=60.0)
-        self.conn.execute("PRAGMA foreign_keys = ON")
-        self.conn.executescript(OMPL_SCHEMA)
+        try:
+            self.conn = sqlite3.connect(str(self.path), timeout=60.0)
+            self.conn.execute("PRAGMA foreign_keys = ON")
+            self.conn.executescript(OMPL_SCHEMA)
+        except sqlite3.Error as exc:  # not a database, read-only, locked
+            raise BenchDatabaseError(f"cannot open the bench database {self.path}: {exc}") from None
         self._runs_columns = self._columns("runs")
         self._add_columns("experiments", EXPERIMENT_EXTRA)
         self._add_columns("runs", RUN_COLUMNS)
@@ -205,7 +248,9 @@ class BenchDatabase:
         """
         c = self.conn
         names = {m.name: f"{suite.name}/{m.name}" for m in suite.maps}
-        if not resume:
+        if resume:
+            self.check_resume(suite)
+        else:
             c.execute(
                 f"DELETE FROM experiments WHERE name IN ({','.join('?' * len(names))})",
                 list(names.values()),
@@ -232,8 +277,8 @@ class BenchDatabase:
             setup = suite.text if suite.text.endswith("\n") else suite.text + "\n"
             cur = c.execute(
                 "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, "
-                "version, hostname, cpuinfo, date, seed, setup, suite, map, problem) "
-                "VALUES (?, 0.0, ?, 0.0, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "version, hostname, cpuinfo, date, seed, setup, suite, map, problem, definition) "
+                "VALUES (?, 0.0, ?, 0.0, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (
                     names[m.name],
                     time_limit,
@@ -247,6 +292,7 @@ class BenchDatabase:
                     suite.name,
                     m.key,
                     str(m.path),
+                    json.dumps(definition(suite, m), sort_keys=True),
                 ),
             )
             experiments[m.name] = int(cur.lastrowid or 0)
@@ -254,10 +300,29 @@ class BenchDatabase:
         c.commit()
         return SuiteIds(experiments, planners)
 
+    def check_resume(self, suite: Suite) -> None:
+        """Refuse to resume runs made with another definition of the suite: they would be
+        kept as if made with this one. A database older than the `definition` column is
+        checked on the seed and the map entry it has."""
+        for m in suite.maps:
+            row = self.conn.execute(
+                "SELECT seed, map, definition FROM experiments WHERE name = ? ORDER BY id LIMIT 1",
+                (f"{suite.name}/{m.name}",),
+            ).fetchone()
+            if row is None:
+                continue
+            seed, key, stored = row
+            before = json.loads(stored) if stored else {"seed": _int_or_text(seed), "map": key}
+            differs = _difference(before, definition(suite, m))
+            if differs is not None:
+                raise BenchDatabaseError(
+                    f"cannot resume {self.path}: map {m.name!r} was benched with another definition of the suite, "
+                    f"{differs} (run without --resume to start over, or give another --db)"
+                )
+
     def planner_config(self, spec: PlannerSpec) -> int:
         """The plannerConfigs id for ``spec`` (looked up by name and settings, like OMPL)."""
-        preset = {} if spec.peer or spec.preset == "default" else {"preset": spec.preset}
-        settings = settings_string({"planner": spec.planner, **preset, **spec.params})
+        settings = settings_string(_settings(spec))
         row = self.conn.execute(
             "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?", (spec.label, settings)
         ).fetchone()
@@ -353,6 +418,13 @@ class BenchDatabase:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _int_or_text(value: Any) -> Any:
+    try:
+        return int(value)
+    except (TypeError, ValueError):
+        return value
 
 
 def _q(name: str) -> str:
