@@ -129,3 +129,83 @@ def test_ctrl_c_stops_a_long_plan() -> None:
     _, err = conftest.interrupt(proc, timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err
+
+
+# The `mtrrt` command as its console script starts it: mtrrt/__main__.py, run with the
+# handler a terminal gives (conftest.DEFAULT_SIGINT); `-c SCRIPT ARGS` makes ARGS sys.argv[1:].
+AS_THE_COMMAND = "import runpy; runpy.run_module('mtrrt', run_name='__main__')"
+
+
+def test_ctrl_c_during_the_imports_exits_130_quietly() -> None:
+    # Ctrl-C while numpy is being imported (the ~0.2 s before main() used to be called).
+    interrupt_numpy = (
+        "import sys\n"
+        "class Interrupt:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'numpy':\n"
+        "            raise KeyboardInterrupt\n"
+        "sys.meta_path.insert(0, Interrupt())\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", interrupt_numpy + AS_THE_COMMAND, "params"], capture_output=True, text=True
+    )
+    assert out.returncode == 130, out.stderr
+    assert out.stderr == "mtrrt: interrupted\n"
+
+
+def test_ctrl_c_at_any_moment_of_start_up_prints_no_traceback() -> None:
+    # From the moment the entry module is loaded (what the console script imports first).
+    start = "import sys, mtrrt.entry; print('ready', flush=True); sys.exit(mtrrt.entry.main(['params']))"
+    for delay in (0.0, 0.03, 0.08, 0.15):
+        proc = subprocess.Popen(
+            [sys.executable, "-c", f"{conftest.DEFAULT_SIGINT}; {start}"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "ready"
+        time.sleep(delay)
+        _, err = conftest.interrupt(proc, timeout=60)
+        assert proc.returncode in (0, 130), err
+        assert "Traceback" not in err and len(err.splitlines()) <= 1, err
+
+
+def test_a_closed_stdout_is_quiet_for_every_command() -> None:
+    for argv in (["params"], ["--help"], ["params", "rrt"], ["--version"]):
+        proc = subprocess.Popen([*CLI, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()  # before anything is read: every write fails
+        err = proc.stderr.read().decode()
+        assert proc.wait(timeout=60) == 0, err
+        assert err == "", argv
+
+
+def test_a_bug_is_one_line_with_status_3(monkeypatch, capsys) -> None:
+    from mtrrt import cli
+
+    def broken(args: object) -> int:
+        raise TypeError("simulated bug")
+
+    monkeypatch.setattr(cli, "_run_params", broken)
+    monkeypatch.delenv("MTRRT_DEBUG", raising=False)
+    assert cli.main(["params"]) == 3
+    err = capsys.readouterr().err
+    assert "internal error" in err and "TypeError: simulated bug" in err and "MTRRT_DEBUG=1" in err
+    assert "Traceback" not in err and len(err.splitlines()) == 1
+    monkeypatch.setenv("MTRRT_DEBUG", "1")
+    assert cli.main(["params"]) == 3
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_the_bench_module_has_the_same_statuses(tmp_path: Path) -> None:
+    suite = tmp_path / "s.yaml"
+    suite.write_text(f"maps: [{MAPS / 'maze.png'}]\nplanners: [rrt]\nruns: 1\n")
+    (tmp_path / "file").write_text("")
+    out = subprocess.run(
+        [sys.executable, "-m", "mtrrt.bench", str(suite), "--out", str(tmp_path / "file"), "--no-figures", "--quiet"],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr and str(tmp_path / "file") in out.stderr

@@ -1,5 +1,5 @@
 import sys
 
-from mtrrt.cli import main
+from mtrrt.entry import main
 
 sys.exit(main())

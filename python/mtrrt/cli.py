@@ -5,22 +5,14 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import os
 import sys
-import traceback
 from collections.abc import Sequence
 from typing import Any
 
-from mtrrt import _core, provenance
+from mtrrt import provenance
+from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, guarded, quiet_stdout
 from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
-
-# Exit statuses (docs/RELIABILITY.md): argparse exits 2 on a bad command line itself.
-EXIT_SOLVED = 0
-EXIT_NOT_SOLVED = 1
-EXIT_BAD_INPUT = 2
-EXIT_INTERNAL = 3
-EXIT_INTERRUPTED = 130
 
 
 def parse_param(text: str) -> tuple[str, float | int | str]:
@@ -183,7 +175,7 @@ def _run_plan(args: argparse.Namespace) -> int:
         _report(args, problem, result)
         sys.stdout.flush()  # a broken pipe shows here, not at exit
     except BrokenPipeError:
-        _quiet_stdout()  # the reader went away (| head): the run's status stands
+        quiet_stdout()  # the reader went away (| head): the run's status stands
     return status
 
 
@@ -251,55 +243,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _quiet_stdout() -> None:
-    """After a broken pipe (`mtrrt plan maze | head -1`): point stdout at devnull, so the
-    interpreter's final flush does not fail again (the standard Python idiom)."""
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):
-        pass
+def run(argv: Sequence[str] | None = None) -> int:
+    """Parse the command line and run its command; errors are `main`'s to answer."""
+    args = build_parser().parse_args(argv)
+    if args.command == "plan":
+        return _run_plan(args)
+    if args.command == "params":
+        return _run_params(args)
+    if args.command == "plan-many":
+        from mtrrt import cli_many
+
+        return cli_many.run(args)
+    from mtrrt.bench import cli as bench_cli
+
+    return int(bench_cli.run(args))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Exit status: 0 solved, 1 not solved, 2 bad input, 3 internal error, 130 interrupted."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        if args.command == "plan":
-            status = _run_plan(args)
-        elif args.command == "params":
-            status = _run_params(args)
-        elif args.command == "plan-many":
-            from mtrrt import cli_many
-
-            status = cli_many.run(args)
-        else:
-            from mtrrt.bench import cli as bench_cli
-
-            status = int(bench_cli.run(args))
-        sys.stdout.flush()  # a broken pipe shows here, not at exit
-        return status
-    except BrokenPipeError:
-        # The reader went away (| head of `params` or the bench table): not an error.
-        _quiet_stdout()
-        return EXIT_SOLVED
-    except KeyboardInterrupt:
-        print("mtrrt: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except _core.InternalError as exc:  # a Rust panic, caught at the binding
-        print(f"mtrrt: {exc}", file=sys.stderr)
-        return EXIT_INTERNAL
-    except ValueError as exc:  # MapError, ProblemError, SuiteError and the native checks
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as exc:  # a file that cannot be read or written
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except Exception:  # noqa: BLE001  (any other exception is a bug of ours, not bad input)
-        print("mtrrt: internal error (a bug in mtrrt, please report it):", file=sys.stderr)
-        traceback.print_exc()
-        return EXIT_INTERNAL
+    return guarded(lambda: run(argv))
 
 
 if __name__ == "__main__":

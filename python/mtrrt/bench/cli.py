@@ -321,4 +321,6 @@ def main(argv: list[str] | None = None) -> int:
         prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     _arguments(p)
-    return run(p.parse_args(argv))
+    from mtrrt.entry import guarded
+
+    return guarded(lambda: run(p.parse_args(argv)), "mtrrt bench")
