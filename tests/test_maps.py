@@ -385,3 +385,19 @@ def test_deeply_nested_maps_are_map_errors(tmp_path: Path, name: str) -> None:
 def test_a_map_may_nest_as_deep_as_its_polygons_need(tmp_path: Path) -> None:
     scene = {"bounds": [0, 0, 5, 5], "shapes": [{"type": "polygon", "vertices": [[0, 0], [1, 0], [0, 1]]}]}
     assert len(load_map(write(tmp_path / "ok.json", json.dumps(scene))).polygons) == 1
+
+
+def test_a_shape_the_core_refuses_is_named_as_the_file_names_it(tmp_path: Path) -> None:
+    from mtrrt.planning import native_world
+
+    scene = {
+        "bounds": [0, 0, 100, 100],
+        "shapes": [
+            {"type": "rectangle", "min": [1, 1], "max": [2, 2]},
+            {"type": "circle", "center": [50, 50], "radius": 1e200},
+        ],
+    }
+    path = write(tmp_path / "scene.json", json.dumps(scene))
+    with pytest.raises(MapError, match=r"^shapes\[1\] must be \[cx, cy, r\]") as info:
+        native_world(load_map(path))
+    assert "circles[" not in str(info.value) and str(path) in str(info.value)

@@ -10,8 +10,9 @@ from __future__ import annotations
 import math
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from numbers import Real
 from pathlib import Path
 from typing import Any, SupportsFloat, TypeGuard
@@ -156,6 +157,9 @@ def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field
     return arr
 
 
+_SHAPE_NAME = re.compile(r"\b(?:rectangles|circles|polygons)\[\d+\]")
+
+
 @dataclass(frozen=True, eq=False)
 class MapData:
     """A map in world units (see module docstring). Arrays are read-only; equality is identity."""
@@ -170,6 +174,8 @@ class MapData:
     circles: np.ndarray
     polygons: tuple[np.ndarray, ...]
     rule: str
+    # The file's name of each shape the core names by kind ("circles[0]" -> "shapes[3]").
+    shape_fields: Mapping[str, str] = dataclass_field(default_factory=dict)
 
     def __post_init__(self) -> None:
         where = f" in {self.source}" if self.source else ""
@@ -204,6 +210,13 @@ class MapData:
         set_(self, "rectangles", rects)
         set_(self, "circles", circles)
         set_(self, "polygons", polys)
+        set_(self, "shape_fields", dict(self.shape_fields))
+
+    def as_written(self, message: str) -> str:
+        """`message` (the core's) with its shape names replaced by the file's."""
+        if not self.shape_fields:
+            return message
+        return _SHAPE_NAME.sub(lambda m: self.shape_fields.get(m.group(0), m.group(0)), message)
 
     @classmethod
     def from_occupancy(
@@ -240,8 +253,10 @@ class MapData:
         circles: object = (),
         polygons: tuple[object, ...] = (),
         source: str = "",
+        shape_fields: Mapping[str, str] | None = None,
     ) -> MapData:
-        """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax)."""
+        """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax); `shape_fields` names
+        the shapes as the file does (see `as_written`)."""
         xmin, ymin, xmax, ymax = bounds
         return cls(
             source,
@@ -254,6 +269,7 @@ class MapData:
             np.asarray(circles, dtype=np.float64),
             tuple(np.asarray(p, dtype=np.float64) for p in polygons),
             "vector shapes (rectangles, circles, simple polygons) are obstacles",
+            shape_fields or {},
         )
 
     @property
@@ -506,6 +522,7 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
     rects: list[tuple[float, ...]] = []
     circles: list[tuple[float, ...]] = []
     polys: list[np.ndarray] = []
+    fields: dict[str, str] = {}
     for i, shape in enumerate(shapes):
         field = f"shapes[{i}]"
         if not isinstance(shape, dict) or "type" not in shape:
@@ -521,14 +538,18 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
             hi = _finite_vector(shape["max"], 2, f"{field}.max", where)
             if hi[0] <= lo[0] or hi[1] <= lo[1]:
                 raise MapError(f"{field} (rectangle) needs max > min on both axes, got {lo} and {hi}{where}")
+            fields[f"rectangles[{len(rects)}]"] = field
             rects.append(lo + hi)
         elif kind == "circle":
             centre = _finite_vector(shape["center"], 2, f"{field}.center", where)
+            fields[f"circles[{len(circles)}]"] = field
             circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
         else:
+            fields[f"polygons[{len(polys)}]"] = field
             polys.append(_simple_ccw(shape["vertices"], f"{field} (polygon)", where))
+    bounds = (xmin, ymin, xmax, ymax)
     return MapData.from_shapes(
-        (xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path)
+        bounds, np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path), fields
     )
 
 

@@ -125,7 +125,8 @@ def native_world(map_data: MapData) -> _core.World:
         try:
             world = _build_world(map_data)
         except ValueError as exc:  # the core's checks (bounds, magnitudes, shapes)
-            raise MapError(f"{exc}{f' in {map_data.source}' if map_data.source else ''}") from None
+            where = f" in {map_data.source}" if map_data.source else ""
+            raise MapError(f"{map_data.as_written(str(exc))}{where}") from None
         _worlds[key] = world
         weakref.finalize(map_data, _worlds.pop, key, None)
     return world
