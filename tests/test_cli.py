@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Goal, Robot
 
@@ -209,3 +211,26 @@ def test_the_bench_module_has_the_same_statuses(tmp_path: Path) -> None:
     )
     assert out.returncode == 2, out.stderr
     assert "Traceback" not in out.stderr and str(tmp_path / "file") in out.stderr
+
+
+def _refused(capsys, argv: list[str]) -> str:
+    """The one line `mtrrt ARGV` answers with status 2 (the search must not start)."""
+    from mtrrt import cli
+
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_params_that_are_no_planner_parameters_or_come_twice_are_refused(monkeypatch, capsys) -> None:
+    from mtrrt import cli
+
+    monkeypatch.setattr(cli, "plan", lambda *a, **k: pytest.fail("planned"))
+    assert "seed is not a planner parameter" in _refused(capsys, ["plan", "maze", "--param", "seed=5"])
+    assert "give it with --seed" in _refused(capsys, ["plan", "maze", "--param", "seed=5"])
+    err = _refused(capsys, ["plan", "maze", "--param", "time_limit=abc", "--time-limit", "5"])
+    assert "time_limit is given twice" in err and "abc" in err
+    assert "connect_radius is given twice" in _refused(
+        capsys, ["plan", "maze", "--param", "connect_radius=1", "--param", "connect_radius=2"]
+    )

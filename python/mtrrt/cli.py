@@ -132,13 +132,32 @@ def _goal_from_args(args: argparse.Namespace, goal: Goal | None) -> Goal | None:
     return dataclasses.replace(goal, **changes) if goal and changes else goal
 
 
+# Arguments of `plan` and `Planner` beside the planner parameters: a `--param` of one of
+# these names would reach them twice.
+NOT_PARAMETERS = ("seed", "planner", "preset", "keep_trees", "record_invalid", "problem", "source", "robot")
+
+
 def planner_params(args: argparse.Namespace) -> dict[str, Any]:
-    """The planner parameters the flags give: every `--param`, then the budgets."""
-    params: dict[str, Any] = dict(args.param)
-    if args.time_limit is not None:
-        params["time_limit"] = args.time_limit
-    if args.max_iterations is not None:
-        params["max_iterations"] = args.max_iterations
+    """The planner parameters the flags give: every `--param`, and the budgets' flags.
+    A name given twice is an error, so no value is dropped unseen."""
+    params: dict[str, Any] = {}
+    for name, value in args.param:
+        if name in NOT_PARAMETERS:
+            flag = f"; give it with --{name}" if name in vars(args) else ""
+            raise ValueError(f"--param {name}={value}: {name} is not a planner parameter (see `mtrrt params`){flag}")
+        if name in params:
+            raise ValueError(f"--param {name} is given twice ({params[name]} and {value}): give it once")
+        params[name] = value
+    for name in ("time_limit", "max_iterations"):
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if name in params:
+            raise ValueError(
+                f"{name} is given twice, as --param {name}={params[name]} and --{name.replace('_', '-')} {value}: "
+                "give it once"
+            )
+        params[name] = value
     return params
 
 
