@@ -234,3 +234,16 @@ def test_params_that_are_no_planner_parameters_or_come_twice_are_refused(monkeyp
     assert "connect_radius is given twice" in _refused(
         capsys, ["plan", "maze", "--param", "connect_radius=1", "--param", "connect_radius=2"]
     )
+
+
+def test_output_paths_are_checked_before_the_search(monkeypatch, capsys, tmp_path: Path) -> None:
+    from mtrrt import cli
+
+    monkeypatch.setattr(cli, "plan", lambda *a, **k: pytest.fail("planned"))
+    missing = tmp_path / "none"
+    for flag, name in (("--trajectory", "t.csv"), ("--plot", "p.png"), ("--animate", "a.gif")):
+        err = _refused(capsys, ["plan", "maze", flag, str(missing / name)])
+        assert f"{flag} {missing / name}: the directory {missing} does not exist" in err
+    assert "is a directory" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path)])
+    assert "--plot must end in one of" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path / "p.nope")])
+    assert "--trajectory must end in" in _refused(capsys, ["plan", "maze", "--trajectory", str(tmp_path / "t.txt")])

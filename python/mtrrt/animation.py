@@ -46,6 +46,18 @@ def _edges(result: Result, max_edges: int) -> tuple[np.ndarray, np.ndarray, list
     return s[order], b[order], [colours[i] for i in order]
 
 
+def check_file(file: str | os.PathLike[str]) -> Path:
+    """The animation file as a Path; a ValueError unless it is a .gif, or an .mp4 with
+    ffmpeg on PATH."""
+    path = Path(file)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"animation file must end in .gif or .mp4, got {str(file)!r}")
+    if suffix == ".mp4" and shutil.which("ffmpeg") is None:
+        raise ValueError("writing .mp4 needs ffmpeg on PATH (apt-get install ffmpeg); write a .gif instead")
+    return path
+
+
 def animate(
     problem: Problem,
     result: Result,
@@ -60,12 +72,8 @@ def animate(
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
     from matplotlib.collections import LineCollection
 
-    path = Path(file)
+    path = check_file(file)
     suffix = path.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"animation file must end in .gif or .mp4, got {str(file)!r}")
-    if suffix == ".mp4" and shutil.which("ffmpeg") is None:
-        raise ValueError("writing .mp4 needs ffmpeg on PATH (apt-get install ffmpeg); write a .gif instead")
     if isinstance(frames, bool) or not isinstance(frames, int) or not 2 <= frames <= 2000:
         raise ValueError(f"frames must be a whole number in [2, 2000], got {frames!r}")
     plt = _pyplot()

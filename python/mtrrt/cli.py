@@ -11,6 +11,7 @@ from typing import Any
 
 from mtrrt import provenance
 from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, guarded, quiet_stdout
+from mtrrt.outputs import check_plan_outputs
 from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
 
@@ -162,6 +163,7 @@ def planner_params(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _run_plan(args: argparse.Namespace) -> int:
+    check_plan_outputs(args)
     problem = robot_from_args(args, load_problem(args.map))
     updates: dict[str, Any] = {"goal": _goal_from_args(args, problem.goal)}
     if args.start is not None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -125,6 +126,21 @@ def draw_result(ax: Any, problem: Any, result: Any, title: str | None = None) ->
     draw_query(ax, problem)
     if title:
         ax.set_title(title, fontsize=9)
+
+
+def check_file(file: str | os.PathLike[str]) -> Path:
+    """The figure file as a Path; a ValueError unless matplotlib writes its format (a name
+    without a suffix gets savefig's default, .png)."""
+    path = Path(file)
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        formats = FigureCanvasBase.get_supported_filetypes()
+        if suffix not in formats:
+            shown = ", ".join(f".{f}" for f in sorted(formats))
+            raise ValueError(f"--plot must end in one of {shown}, got {str(file)!r}")
+    return path
 
 
 def plot_result(problem: Any, result: Any, file: str | os.PathLike[str] | None = None, title: str | None = None) -> Any:

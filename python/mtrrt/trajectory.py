@@ -10,12 +10,21 @@ from pathlib import Path
 from mtrrt.planning import Result
 
 COLUMNS = ("t", "x", "y", "theta", "v", "omega")
+SUFFIXES = (".csv", ".json")
+
+
+def check_file(path: str | os.PathLike[str]) -> Path:
+    """The trajectory file as a Path; a ValueError unless it ends in .csv or .json."""
+    p = Path(path)
+    if p.suffix.lower() not in SUFFIXES:
+        raise ValueError(f"--trajectory must end in .csv or .json, got {str(path)!r}")
+    return p
 
 
 def write_trajectory(result: Result, path: str | os.PathLike[str]) -> None:
     """Writes `result.trajectory()` as CSV (a header row, then one row a state) or as JSON
     (`{"columns": [...], "rows": [[...], ...], "approximate": bool}`), by the file's suffix."""
-    p = Path(path)
+    p = check_file(path)
     rows = result.trajectory().tolist()
     suffix = p.suffix.lower()
     if suffix == ".csv":
@@ -23,7 +32,5 @@ def write_trajectory(result: Result, path: str | os.PathLike[str]) -> None:
             w = csv.writer(f)
             w.writerow(COLUMNS)
             w.writerows([[repr(v) for v in row] for row in rows])
-    elif suffix == ".json":
-        p.write_text(json.dumps({"columns": list(COLUMNS), "rows": rows, "approximate": result.approximate}))
     else:
-        raise ValueError(f"--trajectory must end in .csv or .json, got {str(path)!r}")
+        p.write_text(json.dumps({"columns": list(COLUMNS), "rows": rows, "approximate": result.approximate}))
