@@ -247,3 +247,12 @@ def test_output_paths_are_checked_before_the_search(monkeypatch, capsys, tmp_pat
     assert "is a directory" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path)])
     assert "--plot must end in one of" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path / "p.nope")])
     assert "--trajectory must end in" in _refused(capsys, ["plan", "maze", "--trajectory", str(tmp_path / "t.txt")])
+
+
+def test_negative_numbers_are_values_of_numeric_options() -> None:
+    from mtrrt import cli
+
+    args = cli.build_parser().parse_args(["plan", "maze", "--v-min", "-1e1", "--start", "-2.5E-1", "-1", "-.5"])
+    assert args.v_min == -10.0 and args.start == [-0.25, -1.0, -0.5]
+    bench = cli.build_parser().parse_args(["bench", "--time-limit", "-1e0"])
+    assert bench.time_limit == -1.0

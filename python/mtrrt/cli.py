@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -14,6 +15,15 @@ from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, guarded, quiet_stdout
 from mtrrt.outputs import check_plan_outputs
 from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that reads `-1e1` (as well as `-1` and `-.5`) as a negative number, so a
+    value, wherever an option takes one: `--v-min -1e1` as `--v-min=-1e1`."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-inf$")
 
 
 def parse_param(text: str) -> tuple[str, float | int | str]:
@@ -243,9 +253,7 @@ def _run_params(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + "."
-    )
+    parser = Parser(prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + ".")
     parser.add_argument(
         "--version", action="version", version=f"mtrrt {provenance.VERSION} (commit {provenance.COMMIT})"
     )

@@ -317,9 +317,9 @@ def _labels(suite: Suite) -> tuple[list[str], list[str], list[str]]:
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m mtrrt.bench``: the bench subcommand on its own."""
-    p = argparse.ArgumentParser(
-        prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    from mtrrt.cli import Parser
+
+    p = Parser(prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     _arguments(p)
     from mtrrt.entry import guarded
 
