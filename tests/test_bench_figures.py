@@ -230,3 +230,19 @@ def test_bench_cli_refuses_to_resume_another_seed(tmp_path: Path, capsys) -> Non
     assert "seed: the database has 3, the suite has 5" in capsys.readouterr().err
     with sqlite3.connect(tmp_path / "o" / "tiny.db") as conn:
         assert {row[0] for row in conn.execute("SELECT seed FROM experiments")} == {"3"}
+
+
+def test_bench_cli_checks_its_output_directories_before_the_runs(tmp_path: Path, capsys) -> None:
+    suite = bench_fake.make_suite(tmp_path, runs=1)
+    (tmp_path / "file").write_text("")
+    args = [str(suite), "--backend", "bench_fake", "--out", str(tmp_path / "o"), "--quiet", "--no-peers"]
+    assert cli.main([*args, "--figures", str(tmp_path / "file" / "figs")]) == 2
+    assert f"--figures {tmp_path / 'file' / 'figs'}: cannot be made a directory" in capsys.readouterr().err
+    assert cli.main([*args, "--log", str(tmp_path / "none" / "b.log")]) == 2
+    assert "--log" in capsys.readouterr().err
+    assert not (tmp_path / "o" / "tiny.db").exists() or _run_count(tmp_path / "o" / "tiny.db") == 0
+
+
+def _run_count(db: Path) -> int:
+    with sqlite3.connect(db) as conn:
+        return int(conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0])

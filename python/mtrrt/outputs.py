@@ -7,7 +7,7 @@ import argparse
 import os
 from pathlib import Path
 
-__all__ = ["check_plan_outputs", "writable"]
+__all__ = ["check_plan_outputs", "directory", "writable"]
 
 
 def check_plan_outputs(args: argparse.Namespace) -> None:
@@ -39,4 +39,17 @@ def writable(path: Path, flag: str) -> Path:
             raise ValueError(f"{flag} {path}: not writable")
     except OSError as exc:  # a name the OS cannot look up (too long)
         raise ValueError(f"{flag} {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def directory(path: Path, flag: str) -> Path:
+    """`path` as a directory files can be written to, made if need be; else a ValueError
+    naming the flag and the path."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or exc
+        raise ValueError(f"{flag} {path}: cannot be made a directory ({reason})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ValueError(f"{flag} {path}: not writable")
     return path

@@ -134,13 +134,14 @@ def run(args: argparse.Namespace) -> int:
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
-    from .database import BenchDatabase, BenchDatabaseError
+    from .database import BenchDatabase
 
     try:
+        _check_outputs(args, suite)
         with BenchDatabase(_db_path(args, suite)) as db:  # before any executor starts
             if args.resume:
                 db.check_resume(suite)
-    except BenchDatabaseError as exc:
+    except ValueError as exc:  # BenchDatabaseError, or an output directory that cannot be written
         print(f"mtrrt bench: {exc}", file=err)
         return 2
     if args.workers is not None and args.workers < 1:
@@ -176,6 +177,17 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     for w in written:
         print(f"wrote {w}", file=err)
     return 1 if outcome.errors else 0
+
+
+def _check_outputs(args: argparse.Namespace, suite: Suite) -> None:
+    """Where the tables, figures and logs go can be written: checked before the runs."""
+    from mtrrt.outputs import directory, writable
+
+    out = directory(_out(args, suite), "--out")
+    if not args.no_figures:
+        directory(Path(args.figures or out), "--figures")
+    if args.log is not None:
+        writable(Path(args.log), "--log")
 
 
 def _out(args: argparse.Namespace, suite: Suite) -> Path:
