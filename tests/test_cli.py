@@ -256,3 +256,23 @@ def test_negative_numbers_are_values_of_numeric_options() -> None:
     assert args.v_min == -10.0 and args.start == [-0.25, -1.0, -0.5]
     bench = cli.build_parser().parse_args(["bench", "--time-limit", "-1e0"])
     assert bench.time_limit == -1.0
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["plan", "maze", "--preset", "bogus"], "invalid choice: 'bogus'"),
+        (["plan", "maze", "--seed", "-1"], "seed must be a whole number"),
+        (["plan", "maze", "--dt", "0"], "dt"),
+        (["params", "nope"], "invalid choice: 'nope'"),
+        (["plan-many", "maze", "--queries", "none.csv"], "none.csv"),
+        (["plan-many", "maze", "--queries", "q.scen", "--workers", "0"], "q.scen"),
+        (["bench", "none.yaml"], "none.yaml"),
+        (["bench", "--runs", "0"], "runs must be >= 1, got 0"),
+        ([], "the following arguments are required: command"),
+    ],
+)
+def test_bad_input_to_every_command_is_status_2_in_one_line(tmp_path: Path, argv: list[str], needle: str) -> None:
+    out = subprocess.run([*CLI, *argv], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 2, out.stderr
+    assert needle in out.stderr and len(out.stderr.splitlines()) == 1, out.stderr

@@ -8,7 +8,7 @@ import json
 import re
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 from mtrrt import provenance
 from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, guarded, quiet_stdout
@@ -24,6 +24,10 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-inf$")
+
+    def error(self, message: str) -> NoReturn:
+        """A bad command line: one line, like every other bad input (the usage is --help's)."""
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def parse_param(text: str) -> tuple[str, float | int | str]:
