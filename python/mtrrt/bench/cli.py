@@ -134,13 +134,11 @@ def run(args: argparse.Namespace) -> int:
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
-    from .database import BenchDatabase
+    from .database import check_database
 
-    try:
+    try:  # before any executor starts
         _check_outputs(args, suite)
-        with BenchDatabase(_db_path(args, suite)) as db:  # before any executor starts
-            if args.resume:
-                db.check_resume(suite)
+        check_database(_db_path(args, suite), suite, resume=args.resume)
     except ValueError as exc:  # BenchDatabaseError, or an output directory that cannot be written
         print(f"mtrrt bench: {exc}", file=err)
         return 2

@@ -36,6 +36,7 @@ from .suite import MapSpec, PlannerSpec, Suite
 __all__ = [
     "OMPL_SCHEMA",
     "BenchDatabaseError",
+    "check_database",
     "RUN_COLUMNS",
     "STATUS_ENUM",
     "BenchDatabase",
@@ -183,6 +184,17 @@ def _difference(stored: Mapping[str, Any], current: Mapping[str, Any]) -> str | 
                     f"planner {label!r} {name}: the database has {before.get(name)!r}, the suite has {now.get(name)!r}"
                 )
     return None
+
+
+def check_database(path: Path, suite: Suite, *, resume: bool) -> None:
+    """Before a bench, without creating anything: `path` can be its database, and when
+    resuming, one of this suite (see `BenchDatabase.check_resume`)."""
+    if path.is_dir():
+        raise BenchDatabaseError(f"the bench database {path} is a directory; name a file")
+    if path.exists():
+        with BenchDatabase(path) as db:
+            if resume:
+                db.check_resume(suite)
 
 
 @dataclass(frozen=True)
