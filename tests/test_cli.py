@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Goal, Robot
 
@@ -129,3 +131,148 @@ def test_ctrl_c_stops_a_long_plan() -> None:
     _, err = conftest.interrupt(proc, timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err
+
+
+# The `mtrrt` command as its console script starts it: mtrrt/__main__.py, run with the
+# handler a terminal gives (conftest.DEFAULT_SIGINT); `-c SCRIPT ARGS` makes ARGS sys.argv[1:].
+AS_THE_COMMAND = "import runpy; runpy.run_module('mtrrt', run_name='__main__')"
+
+
+def test_ctrl_c_during_the_imports_exits_130_quietly() -> None:
+    # Ctrl-C while numpy is being imported (the ~0.2 s before main() used to be called).
+    interrupt_numpy = (
+        "import sys\n"
+        "class Interrupt:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'numpy':\n"
+        "            raise KeyboardInterrupt\n"
+        "sys.meta_path.insert(0, Interrupt())\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", interrupt_numpy + AS_THE_COMMAND, "params"], capture_output=True, text=True
+    )
+    assert out.returncode == 130, out.stderr
+    assert out.stderr == "mtrrt: interrupted\n"
+
+
+def test_ctrl_c_at_any_moment_of_start_up_prints_no_traceback() -> None:
+    # From the moment the entry module is loaded (what the console script imports first).
+    start = "import sys, mtrrt.entry; print('ready', flush=True); sys.exit(mtrrt.entry.main(['params']))"
+    for delay in (0.0, 0.03, 0.08, 0.15):
+        proc = subprocess.Popen(
+            [sys.executable, "-c", f"{conftest.DEFAULT_SIGINT}; {start}"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "ready"
+        time.sleep(delay)
+        _, err = conftest.interrupt(proc, timeout=60)
+        assert proc.returncode in (0, 130), err
+        assert "Traceback" not in err and len(err.splitlines()) <= 1, err
+
+
+def test_a_closed_stdout_is_quiet_for_every_command() -> None:
+    for argv in (["params"], ["--help"], ["params", "rrt"], ["--version"]):
+        proc = subprocess.Popen([*CLI, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()  # before anything is read: every write fails
+        err = proc.stderr.read().decode()
+        assert proc.wait(timeout=60) == 0, err
+        assert err == "", argv
+
+
+def test_a_bug_is_one_line_with_status_3(monkeypatch, capsys) -> None:
+    from mtrrt import cli
+
+    def broken(args: object) -> int:
+        raise TypeError("simulated bug")
+
+    monkeypatch.setattr(cli, "_run_params", broken)
+    monkeypatch.delenv("MTRRT_DEBUG", raising=False)
+    assert cli.main(["params"]) == 3
+    err = capsys.readouterr().err
+    assert "internal error" in err and "TypeError: simulated bug" in err and "MTRRT_DEBUG=1" in err
+    assert "Traceback" not in err and len(err.splitlines()) == 1
+    monkeypatch.setenv("MTRRT_DEBUG", "1")
+    assert cli.main(["params"]) == 3
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_the_bench_module_has_the_same_statuses(tmp_path: Path) -> None:
+    suite = tmp_path / "s.yaml"
+    suite.write_text(f"maps: [{MAPS / 'maze.png'}]\nplanners: [rrt]\nruns: 1\n")
+    (tmp_path / "file").write_text("")
+    out = subprocess.run(
+        [sys.executable, "-m", "mtrrt.bench", str(suite), "--out", str(tmp_path / "file"), "--no-figures", "--quiet"],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr and str(tmp_path / "file") in out.stderr
+
+
+def _refused(capsys, argv: list[str]) -> str:
+    """The one line `mtrrt ARGV` answers with status 2 (the search must not start)."""
+    from mtrrt import cli
+
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_params_that_are_no_planner_parameters_or_come_twice_are_refused(monkeypatch, capsys) -> None:
+    from mtrrt import cli
+
+    monkeypatch.setattr(cli, "plan", lambda *a, **k: pytest.fail("planned"))
+    assert "seed is not a planner parameter" in _refused(capsys, ["plan", "maze", "--param", "seed=5"])
+    assert "give it with --seed" in _refused(capsys, ["plan", "maze", "--param", "seed=5"])
+    err = _refused(capsys, ["plan", "maze", "--param", "time_limit=abc", "--time-limit", "5"])
+    assert "time_limit is given twice" in err and "abc" in err
+    assert "connect_radius is given twice" in _refused(
+        capsys, ["plan", "maze", "--param", "connect_radius=1", "--param", "connect_radius=2"]
+    )
+
+
+def test_output_paths_are_checked_before_the_search(monkeypatch, capsys, tmp_path: Path) -> None:
+    from mtrrt import cli
+
+    monkeypatch.setattr(cli, "plan", lambda *a, **k: pytest.fail("planned"))
+    missing = tmp_path / "none"
+    for flag, name in (("--trajectory", "t.csv"), ("--plot", "p.png"), ("--animate", "a.gif")):
+        err = _refused(capsys, ["plan", "maze", flag, str(missing / name)])
+        assert f"{flag} {missing / name}: the directory {missing} does not exist" in err
+    assert "is a directory" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path)])
+    assert "--plot must end in one of" in _refused(capsys, ["plan", "maze", "--plot", str(tmp_path / "p.nope")])
+    assert "--trajectory must end in" in _refused(capsys, ["plan", "maze", "--trajectory", str(tmp_path / "t.txt")])
+
+
+def test_negative_numbers_are_values_of_numeric_options() -> None:
+    from mtrrt import cli
+
+    args = cli.build_parser().parse_args(["plan", "maze", "--v-min", "-1e1", "--start", "-2.5E-1", "-1", "-.5"])
+    assert args.v_min == -10.0 and args.start == [-0.25, -1.0, -0.5]
+    bench = cli.build_parser().parse_args(["bench", "--time-limit", "-1e0"])
+    assert bench.time_limit == -1.0
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["plan", "maze", "--preset", "bogus"], "invalid choice: 'bogus'"),
+        (["plan", "maze", "--seed", "-1"], "seed must be a whole number"),
+        (["plan", "maze", "--dt", "0"], "dt"),
+        (["params", "nope"], "invalid choice: 'nope'"),
+        (["plan-many", "maze", "--queries", "none.csv"], "none.csv"),
+        (["plan-many", "maze", "--queries", "q.scen", "--workers", "0"], "q.scen"),
+        (["bench", "none.yaml"], "none.yaml"),
+        (["bench", "--runs", "0"], "runs must be >= 1, got 0"),
+        ([], "the following arguments are required: command"),
+    ],
+)
+def test_bad_input_to_every_command_is_status_2_in_one_line(tmp_path: Path, argv: list[str], needle: str) -> None:
+    out = subprocess.run([*CLI, *argv], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 2, out.stderr
+    assert needle in out.stderr and len(out.stderr.splitlines()) == 1, out.stderr

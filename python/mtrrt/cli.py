@@ -5,22 +5,29 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import os
+import re
 import sys
-import traceback
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
-from mtrrt import _core, provenance
+from mtrrt import provenance
+from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, guarded, quiet_stdout
+from mtrrt.outputs import check_plan_outputs
 from mtrrt.planning import PLANNERS, PRESETS, Result, plan, planner_info, result_to_json
 from mtrrt.problem import Footprint, Goal, Problem, ProblemError, load_problem
 
-# Exit statuses (docs/RELIABILITY.md): argparse exits 2 on a bad command line itself.
-EXIT_SOLVED = 0
-EXIT_NOT_SOLVED = 1
-EXIT_BAD_INPUT = 2
-EXIT_INTERNAL = 3
-EXIT_INTERRUPTED = 130
+
+class Parser(argparse.ArgumentParser):
+    """argparse that reads `-1e1` (as well as `-1` and `-.5`) as a negative number, so a
+    value, wherever an option takes one: `--v-min -1e1` as `--v-min=-1e1`."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-inf$")
+
+    def error(self, message: str) -> NoReturn:
+        """A bad command line: one line, like every other bad input (the usage is --help's)."""
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def parse_param(text: str) -> tuple[str, float | int | str]:
@@ -140,17 +147,37 @@ def _goal_from_args(args: argparse.Namespace, goal: Goal | None) -> Goal | None:
     return dataclasses.replace(goal, **changes) if goal and changes else goal
 
 
+# Arguments of `plan` and `Planner` beside the planner parameters: a `--param` of one of
+# these names would reach them twice.
+NOT_PARAMETERS = ("seed", "planner", "preset", "keep_trees", "record_invalid", "problem", "source", "robot")
+
+
 def planner_params(args: argparse.Namespace) -> dict[str, Any]:
-    """The planner parameters the flags give: every `--param`, then the budgets."""
-    params: dict[str, Any] = dict(args.param)
-    if args.time_limit is not None:
-        params["time_limit"] = args.time_limit
-    if args.max_iterations is not None:
-        params["max_iterations"] = args.max_iterations
+    """The planner parameters the flags give: every `--param`, and the budgets' flags.
+    A name given twice is an error, so no value is dropped unseen."""
+    params: dict[str, Any] = {}
+    for name, value in args.param:
+        if name in NOT_PARAMETERS:
+            flag = f"; give it with --{name}" if name in vars(args) else ""
+            raise ValueError(f"--param {name}={value}: {name} is not a planner parameter (see `mtrrt params`){flag}")
+        if name in params:
+            raise ValueError(f"--param {name} is given twice ({params[name]} and {value}): give it once")
+        params[name] = value
+    for name in ("time_limit", "max_iterations"):
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if name in params:
+            raise ValueError(
+                f"{name} is given twice, as --param {name}={params[name]} and --{name.replace('_', '-')} {value}: "
+                "give it once"
+            )
+        params[name] = value
     return params
 
 
 def _run_plan(args: argparse.Namespace) -> int:
+    check_plan_outputs(args)
     problem = robot_from_args(args, load_problem(args.map))
     updates: dict[str, Any] = {"goal": _goal_from_args(args, problem.goal)}
     if args.start is not None:
@@ -183,7 +210,7 @@ def _run_plan(args: argparse.Namespace) -> int:
         _report(args, problem, result)
         sys.stdout.flush()  # a broken pipe shows here, not at exit
     except BrokenPipeError:
-        _quiet_stdout()  # the reader went away (| head): the run's status stands
+        quiet_stdout()  # the reader went away (| head): the run's status stands
     return status
 
 
@@ -230,9 +257,7 @@ def _run_params(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + "."
-    )
+    parser = Parser(prog="mtrrt", description="Kinodynamic motion planning: " + ", ".join(PLANNERS) + ".")
     parser.add_argument(
         "--version", action="version", version=f"mtrrt {provenance.VERSION} (commit {provenance.COMMIT})"
     )
@@ -251,55 +276,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _quiet_stdout() -> None:
-    """After a broken pipe (`mtrrt plan maze | head -1`): point stdout at devnull, so the
-    interpreter's final flush does not fail again (the standard Python idiom)."""
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):
-        pass
+def run(argv: Sequence[str] | None = None) -> int:
+    """Parse the command line and run its command; errors are `main`'s to answer."""
+    args = build_parser().parse_args(argv)
+    if args.command == "plan":
+        return _run_plan(args)
+    if args.command == "params":
+        return _run_params(args)
+    if args.command == "plan-many":
+        from mtrrt import cli_many
+
+        return cli_many.run(args)
+    from mtrrt.bench import cli as bench_cli
+
+    return int(bench_cli.run(args))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Exit status: 0 solved, 1 not solved, 2 bad input, 3 internal error, 130 interrupted."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        if args.command == "plan":
-            status = _run_plan(args)
-        elif args.command == "params":
-            status = _run_params(args)
-        elif args.command == "plan-many":
-            from mtrrt import cli_many
-
-            status = cli_many.run(args)
-        else:
-            from mtrrt.bench import cli as bench_cli
-
-            status = int(bench_cli.run(args))
-        sys.stdout.flush()  # a broken pipe shows here, not at exit
-        return status
-    except BrokenPipeError:
-        # The reader went away (| head of `params` or the bench table): not an error.
-        _quiet_stdout()
-        return EXIT_SOLVED
-    except KeyboardInterrupt:
-        print("mtrrt: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except _core.InternalError as exc:  # a Rust panic, caught at the binding
-        print(f"mtrrt: {exc}", file=sys.stderr)
-        return EXIT_INTERNAL
-    except ValueError as exc:  # MapError, ProblemError, SuiteError and the native checks
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as exc:  # a file that cannot be read or written
-        print(f"mtrrt: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except Exception:  # noqa: BLE001  (any other exception is a bug of ours, not bad input)
-        print("mtrrt: internal error (a bug in mtrrt, please report it):", file=sys.stderr)
-        traceback.print_exc()
-        return EXIT_INTERNAL
+    return guarded(lambda: run(argv))
 
 
 if __name__ == "__main__":

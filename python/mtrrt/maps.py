@@ -7,21 +7,22 @@ y points up, and occupancy row 0 is the TOP line of the image.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from numbers import Real
 from pathlib import Path
 from typing import Any, SupportsFloat, TypeGuard
 
 import numpy as np
-import yaml
 from PIL import Image
 
 from mtrrt import _core
+from mtrrt.documents import DocumentError, parse_json, parse_yaml
+from mtrrt.errors import shown
 
 __all__ = [
     "MapData",
@@ -53,15 +54,11 @@ class MapError(ValueError):
     """A map or scenario file is missing, malformed or has a bad value (the message names both)."""
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads `1e-3` as a float (YAML 1.2), as ROS's yaml-cpp does."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)[eE][-+]?\d+$"),
-    list("-+0123456789."),
-)
+def file_path(path: object, argument: str, error: type[ValueError]) -> Path:
+    """`path` as a Path when it names a file (a str or a str os.PathLike), else `error`."""
+    if isinstance(path, str) or (isinstance(path, os.PathLike) and isinstance(os.fspath(path), str)):
+        return Path(path)
+    raise error(f"{argument} must be a file name (a str or os.PathLike), got {shown(path)}")
 
 
 def _exists(path: Path) -> bool:
@@ -81,8 +78,8 @@ def _read_mapping(path: Path, error: type[ValueError]) -> dict[str, Any]:
     except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: a NUL in the name
         raise error(f"cannot read {path}: {exc}") from None
     try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, Loader=_Loader)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
+        data = parse_json(text) if path.suffix.lower() == ".json" else parse_yaml(text)
+    except DocumentError as exc:
         raise error(f"invalid {path.suffix[1:].upper()} in {path}: {exc}") from None
     if not isinstance(data, dict):
         raise error(f"top level must be a mapping, got {type(data).__name__} in {path}")
@@ -105,7 +102,7 @@ def _finite_number(value: object, field: str, where: str, *, positive: bool = Fa
     if _is_number(value) and math.isfinite(float(value)) and (not positive or float(value) > 0):
         return float(value)
     need = "a finite number > 0" if positive else "a finite number"
-    raise MapError(f"{field} must be {need}, got {value!r}{where}")
+    raise MapError(f"{field} must be {need}, got {shown(value)}{where}")
 
 
 def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float, ...]:
@@ -115,7 +112,7 @@ def _finite_vector(value: object, n: int, field: str, where: str) -> tuple[float
         and all(_is_number(v) and math.isfinite(float(v)) for v in value)
     ):
         return tuple(float(v) for v in value)
-    raise MapError(f"{field} must be a list of {n} finite numbers, got {value!r}{where}")
+    raise MapError(f"{field} must be a list of {n} finite numbers, got {shown(value)}{where}")
 
 
 def _convex_ccw(vertices: object, field: str, where: str = "", error: type[ValueError] = MapError) -> np.ndarray:
@@ -142,7 +139,7 @@ def _native_polygon(
     except (TypeError, ValueError, OverflowError):
         poly = np.empty((0,))
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3 or not np.isfinite(poly).all():
-        raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {vertices!r}{where}")
+        raise error(f"{field} vertices must be a list of >= 3 [x, y] finite numbers, got {shown(vertices)}{where}")
     try:
         ccw = check(poly.tolist(), field)
     except ValueError as exc:
@@ -160,6 +157,9 @@ def _frozen_array(value: object, dtype: type, shape_tail: tuple[int, ...], field
     return arr
 
 
+_SHAPE_NAME = re.compile(r"\b(?:rectangles|circles|polygons)\[\d+\]")
+
+
 @dataclass(frozen=True, eq=False)
 class MapData:
     """A map in world units (see module docstring). Arrays are read-only; equality is identity."""
@@ -174,6 +174,8 @@ class MapData:
     circles: np.ndarray
     polygons: tuple[np.ndarray, ...]
     rule: str
+    # The file's name of each shape the core names by kind ("circles[0]" -> "shapes[3]").
+    shape_fields: Mapping[str, str] = dataclass_field(default_factory=dict)
 
     def __post_init__(self) -> None:
         where = f" in {self.source}" if self.source else ""
@@ -208,6 +210,13 @@ class MapData:
         set_(self, "rectangles", rects)
         set_(self, "circles", circles)
         set_(self, "polygons", polys)
+        set_(self, "shape_fields", dict(self.shape_fields))
+
+    def as_written(self, message: str) -> str:
+        """`message` (the core's) with its shape names replaced by the file's."""
+        if not self.shape_fields:
+            return message
+        return _SHAPE_NAME.sub(lambda m: self.shape_fields.get(m.group(0), m.group(0)), message)
 
     @classmethod
     def from_occupancy(
@@ -244,8 +253,10 @@ class MapData:
         circles: object = (),
         polygons: tuple[object, ...] = (),
         source: str = "",
+        shape_fields: Mapping[str, str] | None = None,
     ) -> MapData:
-        """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax)."""
+        """A vector scene inside `bounds` = (xmin, ymin, xmax, ymax); `shape_fields` names
+        the shapes as the file does (see `as_written`)."""
         xmin, ymin, xmax, ymax = bounds
         return cls(
             source,
@@ -258,6 +269,7 @@ class MapData:
             np.asarray(circles, dtype=np.float64),
             tuple(np.asarray(p, dtype=np.float64) for p in polygons),
             "vector shapes (rectangles, circles, simple polygons) are obstacles",
+            shape_fields or {},
         )
 
     @property
@@ -294,7 +306,7 @@ class Scenario:
 
 def load_map(path: PathLike) -> MapData:
     """Load a map by its extension (.png .pgm .ppm .bmp .jpg, ROS/vector .yaml, .json, .map)."""
-    p = Path(path)
+    p = file_path(path, "path", MapError)
     suffix = p.suffix.lower()
     if suffix in IMAGE_SUFFIXES:
         return _load_image_map(
@@ -322,7 +334,7 @@ def load_map(path: PathLike) -> MapData:
     if not _exists(p):
         raise MapError(f"file not found: {p}")
     raise MapError(
-        f"unknown map extension {p.suffix!r} of {p}; expected one of "
+        f"unknown map extension {shown(p.suffix)} of {p}; expected one of "
         f"{', '.join(IMAGE_SUFFIXES)}, .yaml, .yml, .json, .map"
     )
 
@@ -331,36 +343,36 @@ def _load_ros_yaml(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
     unknown_keys = sorted(set(data) - ROS_KEYS)
     if unknown_keys:
-        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
+        raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
     for key in ("image", "resolution", "origin"):
         if key not in data:
-            raise MapError(f"missing required key {key!r}{where}")
+            raise MapError(f"missing required key {shown(key)}{where}")
     image = data["image"]
     if not isinstance(image, str) or not image:
-        raise MapError(f"image must be a file name, got {image!r}{where}")
+        raise MapError(f"image must be a file name, got {shown(image)}{where}")
     resolution = _finite_number(data["resolution"], "resolution", where, positive=True)
     origin = data["origin"]
     if not isinstance(origin, (list, tuple)) or len(origin) not in (2, 3):
-        raise MapError(f"origin must be [x, y, yaw] of finite numbers, got {origin!r}{where}")
+        raise MapError(f"origin must be [x, y, yaw] of finite numbers, got {shown(origin)}{where}")
     ox, oy, *yaw = _finite_vector(origin, len(origin), "origin", where)
     if yaw and yaw[0] != 0.0:
-        raise MapError(f"origin yaw must be 0 (rotated map origins are unsupported), got {yaw[0]!r}{where}")
+        raise MapError(f"origin yaw must be 0 (rotated map origins are unsupported), got {shown(yaw[0])}{where}")
     negate = data.get("negate", 0)
     if negate not in (0, 1) or not isinstance(negate, (int, bool)):
-        raise MapError(f"negate must be 0 or 1, got {negate!r}{where}")
+        raise MapError(f"negate must be 0 or 1, got {shown(negate)}{where}")
     occ_th = data.get("occupied_thresh", ROS_OCCUPIED_THRESH)
     free_th = data.get("free_thresh", ROS_FREE_THRESH)
     for key, value in (("occupied_thresh", occ_th), ("free_thresh", free_th)):
         if not (_is_number(value) and 0.0 <= float(value) <= 1.0):
-            raise MapError(f"{key} must be a number in [0, 1], got {value!r}{where}")
+            raise MapError(f"{key} must be a number in [0, 1], got {shown(value)}{where}")
     if float(free_th) > float(occ_th):
-        raise MapError(f"free_thresh must be <= occupied_thresh, got {free_th!r} > {occ_th!r}{where}")
+        raise MapError(f"free_thresh must be <= occupied_thresh, got {shown(free_th)} > {shown(occ_th)}{where}")
     mode = data.get("mode", "trinary")
     if mode not in ("trinary", "scale", "raw"):
-        raise MapError(f"mode must be trinary, scale or raw, got {mode!r}{where}")
+        raise MapError(f"mode must be trinary, scale or raw, got {shown(mode)}{where}")
     unknown = data.get("unknown", "obstacle")
     if unknown not in ("obstacle", "free"):
-        raise MapError(f"unknown must be obstacle or free, got {unknown!r}{where}")
+        raise MapError(f"unknown must be obstacle or free, got {shown(unknown)}{where}")
     image_path = Path(image) if Path(image).is_absolute() else path.parent / image
     return _load_image_map(
         image_path,
@@ -464,14 +476,14 @@ def _load_movingai(path: Path) -> MapData:
         line = lines[number - 1].strip() if number <= len(lines) else ""
         key, _, value = line.partition(" ")
         if key not in expected.split("|") or key in header:
-            raise MapError(f"MovingAI header line {number} must start with {expected!r}, got {line!r}{where}")
+            raise MapError(f"MovingAI header line {number} must start with {shown(expected)}, got {shown(line)}{where}")
         header[key] = value.strip()
     if header["type"] != "octile":
-        raise MapError(f"MovingAI type must be 'octile', got {header['type']!r}{where}")
+        raise MapError(f"MovingAI type must be 'octile', got {shown(header['type'])}{where}")
     size = {}
     for key in ("height", "width"):
         if not re.fullmatch(r"\d+", header[key]):
-            raise MapError(f"MovingAI {key} must be a non-negative integer, got {header[key]!r}{where}")
+            raise MapError(f"MovingAI {key} must be a non-negative integer, got {shown(header[key])}{where}")
         size[key] = int(header[key])
     rows, cols = size["height"], size["width"]
     if rows == 0 or cols == 0:
@@ -488,7 +500,7 @@ def _load_movingai(path: Path) -> MapData:
         bad = set(line) - MOVINGAI_FREE - MOVINGAI_BLOCKED
         if bad:
             c = min(line.index(ch) for ch in bad)
-            raise MapError(f"unknown MovingAI character {line[c]!r} at row {r}, column {c}{where}")
+            raise MapError(f"unknown MovingAI character {shown(line[c])} at row {r}, column {c}{where}")
         grid[r] = [ch in MOVINGAI_BLOCKED for ch in line]
     rule = "MovingAI: '.', 'G', 'S' free; '@', 'O', 'T', 'W' (water) obstacle"
     return MapData.from_occupancy(grid, 1.0, (0.0, 0.0), str(path), rule)
@@ -498,26 +510,27 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
     unknown_keys = sorted(set(data) - VECTOR_KEYS)
     if unknown_keys:
-        raise MapError(f"unknown key {unknown_keys[0]!r}{where}; allowed: bounds, shapes")
+        raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: bounds, shapes")
     if "bounds" not in data:
         raise MapError(f"missing required key 'bounds'{where}")
     xmin, ymin, xmax, ymax = _finite_vector(data["bounds"], 4, "bounds", where)
     if xmax <= xmin or ymax <= ymin:
-        raise MapError(f"empty map: bounds must have xmax > xmin and ymax > ymin, got {data['bounds']!r}{where}")
+        raise MapError(f"empty map: bounds must have xmax > xmin and ymax > ymin, got {shown(data['bounds'])}{where}")
     shapes = data["shapes"]
     if not isinstance(shapes, list):
-        raise MapError(f"shapes must be a list, got {shapes!r}{where}")
+        raise MapError(f"shapes must be a list, got {shown(shapes)}{where}")
     rects: list[tuple[float, ...]] = []
     circles: list[tuple[float, ...]] = []
     polys: list[np.ndarray] = []
+    fields: dict[str, str] = {}
     for i, shape in enumerate(shapes):
         field = f"shapes[{i}]"
         if not isinstance(shape, dict) or "type" not in shape:
-            raise MapError(f"{field} must be a mapping with a 'type', got {shape!r}{where}")
+            raise MapError(f"{field} must be a mapping with a 'type', got {shown(shape)}{where}")
         kind = shape["type"]
         keys = {"rectangle": {"min", "max"}, "circle": {"center", "radius"}, "polygon": {"vertices"}}.get(kind)
         if keys is None:
-            raise MapError(f"{field}.type must be rectangle, circle or polygon, got {kind!r}{where}")
+            raise MapError(f"{field}.type must be rectangle, circle or polygon, got {shown(kind)}{where}")
         if set(shape) - {"type"} != keys:
             raise MapError(f"{field} ({kind}) needs exactly the keys {sorted(keys)}, got {sorted(shape)}{where}")
         if kind == "rectangle":
@@ -525,24 +538,28 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
             hi = _finite_vector(shape["max"], 2, f"{field}.max", where)
             if hi[0] <= lo[0] or hi[1] <= lo[1]:
                 raise MapError(f"{field} (rectangle) needs max > min on both axes, got {lo} and {hi}{where}")
+            fields[f"rectangles[{len(rects)}]"] = field
             rects.append(lo + hi)
         elif kind == "circle":
             centre = _finite_vector(shape["center"], 2, f"{field}.center", where)
+            fields[f"circles[{len(circles)}]"] = field
             circles.append(centre + (_finite_number(shape["radius"], f"{field}.radius", where, positive=True),))
         else:
+            fields[f"polygons[{len(polys)}]"] = field
             polys.append(_simple_ccw(shape["vertices"], f"{field} (polygon)", where))
+    bounds = (xmin, ymin, xmax, ymax)
     return MapData.from_shapes(
-        (xmin, ymin, xmax, ymax), np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path)
+        bounds, np.reshape(rects, (-1, 4)), np.reshape(circles, (-1, 3)), tuple(polys), str(path), fields
     )
 
 
 def load_scen(path: PathLike) -> list[Scenario]:
     """Read a MovingAI .scen file (`version 1` header, nine tab-separated fields a line)."""
-    p = Path(path)
+    p = file_path(path, "path", MapError)
     where = f" in {p}"
     lines = _read_lines(p, "utf-8")
     if not lines or not re.fullmatch(r"version\s+1(\.0)?", lines[0].strip()):
-        raise MapError(f"first line must be 'version 1', got {lines[0] if lines else ''!r}{where}")
+        raise MapError(f"first line must be 'version 1', got {shown(lines[0] if lines else '')}{where}")
     scenarios = []
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -551,14 +568,16 @@ def load_scen(path: PathLike) -> list[Scenario]:
         if len(fields) != 9:
             fields = line.split()  # some generators separate with spaces
         if len(fields) != 9:
-            raise MapError(f"line {number} must have 9 fields, got {len(fields)}: {line!r}{where}")
+            raise MapError(f"line {number} must have 9 fields, got {len(fields)}: {shown(line)}{where}")
         try:
             bucket, width, height, sx, sy, gx, gy = (int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7))
             optimal = float(fields[8])
         except ValueError:
-            raise MapError(f"line {number} has a non-numeric field: {line!r}{where}") from None
+            raise MapError(f"line {number} has a non-numeric field: {shown(line)}{where}") from None
         if not math.isfinite(optimal) or optimal < 0:
-            raise MapError(f"optimal length must be a finite number >= 0, got {fields[8]!r} on line {number}{where}")
+            raise MapError(
+                f"optimal length must be a finite number >= 0, got {shown(fields[8])} on line {number}{where}"
+            )
         for name, value, limit in (
             ("start x", sx, width),
             ("start y", sy, height),

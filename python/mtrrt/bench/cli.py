@@ -134,6 +134,14 @@ def run(args: argparse.Namespace) -> int:
     except SuiteError as exc:
         print(f"mtrrt bench: {exc}", file=err)
         return 2
+    from .database import check_database
+
+    try:  # before any executor starts
+        _check_outputs(args, suite)
+        check_database(_db_path(args, suite), suite, resume=args.resume)
+    except ValueError as exc:  # BenchDatabaseError, or an output directory that cannot be written
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
     if args.workers is not None and args.workers < 1:
         print(f"mtrrt bench: --workers must be >= 1, got {args.workers}", file=err)
         return 2
@@ -153,8 +161,8 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     for warning in getattr(executor, "warnings", ()):
         print(f"mtrrt bench: warning: {warning}", file=err)
 
-    out = args.out or Path("out") / "bench" / suite.name
-    db_path = args.db or out / f"{suite.name}.db"
+    out = _out(args, suite)
+    db_path = _db_path(args, suite)
     outcome = _run_jobs(args, suite, executor, backend, db_path)
     if isinstance(outcome, int):
         return outcome
@@ -169,11 +177,31 @@ def _bench(args: argparse.Namespace, suite: Suite, executor: Executor, backend: 
     return 1 if outcome.errors else 0
 
 
+def _check_outputs(args: argparse.Namespace, suite: Suite) -> None:
+    """Where the tables, figures and logs go can be written: checked before the runs."""
+    from mtrrt.outputs import directory, writable
+
+    out = directory(_out(args, suite), "--out")
+    if not args.no_figures:
+        directory(Path(args.figures or out), "--figures")
+    if args.log is not None:
+        writable(Path(args.log), "--log")
+
+
+def _out(args: argparse.Namespace, suite: Suite) -> Path:
+    return Path(args.out or Path("out") / "bench" / suite.name)
+
+
+def _db_path(args: argparse.Namespace, suite: Suite) -> Path:
+    return Path(args.db or _out(args, suite) / f"{suite.name}.db")
+
+
 def _run_jobs(
     args: argparse.Namespace, suite: Suite, executor: Executor, backend: Backend, db_path: Path
 ) -> BenchOutcome | int:
     """Announce and run the suite's jobs: the outcome, or the exit code when the bench
     stopped early (every finished run is already committed, so --resume picks it up)."""
+    from .database import BenchDatabaseError
     from .executors import ExecutorError
     from .runner import run_suite
 
@@ -200,6 +228,9 @@ def _run_jobs(
             file=err,
         )
         return 1
+    except BenchDatabaseError as exc:
+        print(f"mtrrt bench: {exc}", file=err)
+        return 2
 
 
 def _report_outcome(suite: Suite, outcome: BenchOutcome) -> Suite:
@@ -296,8 +327,10 @@ def _labels(suite: Suite) -> tuple[list[str], list[str], list[str]]:
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m mtrrt.bench``: the bench subcommand on its own."""
-    p = argparse.ArgumentParser(
-        prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    from mtrrt.cli import Parser
+
+    p = Parser(prog="mtrrt bench", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     _arguments(p)
-    return run(p.parse_args(argv))
+    from mtrrt.entry import guarded
+
+    return guarded(lambda: run(p.parse_args(argv)), "mtrrt bench")
