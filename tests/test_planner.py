@@ -105,7 +105,7 @@ def test_bad_queries_name_the_query() -> None:
         p.plan_many(starts, goals, workers=0)
     with pytest.raises(ValueError, match=r"seeds\[1\] must be a whole number"):
         p.plan_many(starts, goals, seeds=[0, -1, 2])
-    inside_wall = (0.0, 0.0)  # the maze's border is a wall
+    inside_wall = Goal(0.0, 0.0, radius=0.5)  # the maze's border is a wall, and all the goal disk with it
     with pytest.raises(ValueError, match="query 2: "):
         p.plan_many(starts, [goals[0], goals[1], inside_wall])
     with pytest.raises(ProblemError, match=r"query 0: goal must be a Goal or \(x, y\) numbers, got \('a', 1.0\)"):
