@@ -188,7 +188,9 @@ def _run_plan(args: argparse.Namespace) -> int:
     params = planner_params(args)
     if args.animate:
         params["record_invalid"] = True
-    result = plan(problem, planner=args.planner, seed=args.seed, preset=args.preset, **params)
+    # The trees are copied out only for the figures that draw them.
+    keep_trees = bool(args.plot or args.animate)
+    result = plan(problem, planner=args.planner, seed=args.seed, preset=args.preset, keep_trees=keep_trees, **params)
     if args.animate:
         from mtrrt.animation import animate
 
@@ -216,7 +218,7 @@ def _run_plan(args: argparse.Namespace) -> int:
 
 def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
     if args.json:
-        json.dump(result_to_json(problem, result), sys.stdout)
+        sys.stdout.write(json.dumps(result_to_json(problem, result)))  # dumps: the C encoder
         sys.stdout.write("\n")
     else:
         s = result.stats

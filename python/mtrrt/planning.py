@@ -310,8 +310,15 @@ def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:
         "goal": goal,
         "preset": result.preset,
         "params": result.params,
-        "path": [[clean(v) for v in row] for row in result.path.tolist()],
-        "controls": [[clean(v) for v in row] for row in result.controls.tolist()],
+        "path": _rows(result.path),
+        "controls": _rows(result.controls),
         "stats": stats,
         "cost_history": result.cost_history.tolist(),
     }
+
+
+def _rows(a: np.ndarray) -> list[list[float | None]]:
+    """An array's rows as JSON lists, a non-finite value as null (JSON has no inf)."""
+    if np.isfinite(a).all():
+        return a.tolist()  # type: ignore[no-any-return]
+    return [[float(v) if math.isfinite(v) else None for v in row] for row in a.tolist()]
