@@ -5,7 +5,7 @@
 budgets: time-limit overshoot (stats time_s and the call's wall time minus the limit) and
          the iteration budget's exactness, per planner, on a map with an unreachable goal.
 ctrl-c:  latency from SIGINT to the process's exit, while planning and while building a world.
-memory:  bytes per node of the rooted tree: peak RSS growth of RRT runs of two sizes.
+memory:  bytes per node of each planner's search: peak RSS growth of runs of two sizes.
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ import sys, numpy as np, mtrrt
 from mtrrt.maps import MapData
 from mtrrt.problem import Goal, Problem
 from mtrrt.planning import native_world, native_robot
-n = int(sys.argv[1])
+n, planner = int(sys.argv[1]), sys.argv[2]
 occ = np.zeros((1000, 1000), dtype=bool)
 occ[480:520, 480] = occ[480:520, 519] = occ[480, 480:520] = occ[519, 480:520] = True  # the goal boxed in
 p = Problem(MapData.from_occupancy(occ), (20.0, 20.0, 0.0), Goal(500.0, 500.0, 1.0))
@@ -115,22 +115,25 @@ def hwm():
         if line.startswith("VmHWM:"):
             return int(line.split()[1]) * 1024
 before = hwm()
-r = mtrrt.plan(p, "rrt", seed=1, max_iterations=n, time_limit=600)
-nodes = sum(len(t.nodes) for t in r.trees)
-print(nodes, hwm() - before)
+r = mtrrt.plan(p, planner, seed=1, max_nodes=n, max_iterations=2**40, time_limit=600, keep_trees=False)
+print(r.stats.nodes, hwm() - before)
 """
 
 
 def memory() -> None:
-    runs = []
-    for n in (200_000, 1_000_000):
-        out = subprocess.run([sys.executable, "-c", MEMORY, str(n)], capture_output=True, text=True, check=True)
-        runs.append(tuple(int(v) for v in out.stdout.split()))
-    (n1, m1), (n2, m2) = runs
-    print(
-        f"rooted tree: {n1} nodes +{m1 / 2**20:.0f} MB, {n2} nodes +{m2 / 2**20:.0f} MB peak RSS: "
-        f"{(m2 - m1) / (n2 - n1):.0f} bytes/node (search and the returned numpy trees)"
-    )
+    """Bytes per node of each planner's search (trees not copied out): the growth of peak
+    RSS between runs ended by max_nodes at two sizes, over the growth in nodes."""
+    for planner in mtrrt.PLANNERS:
+        runs = []
+        for n in (200_000, 1_000_000):
+            cmd = [sys.executable, "-c", MEMORY, str(n), planner]
+            out = subprocess.run(cmd, capture_output=True, text=True, check=True)
+            runs.append(tuple(int(v) for v in out.stdout.split()))
+        (n1, m1), (n2, m2) = runs
+        print(
+            f"{planner}: {n1} nodes +{m1 / 2**20:.0f} MB, {n2} nodes +{m2 / 2**20:.0f} MB peak RSS: "
+            f"{(m2 - m1) / (n2 - n1):.0f} bytes/node"
+        )
 
 
 if __name__ == "__main__":
