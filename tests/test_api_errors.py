@@ -193,3 +193,10 @@ def test_python_and_rust_agree_on_every_goal() -> None:
 def test_stats_fields_are_the_cores() -> None:
     names = [f.name for f in dataclasses.fields(mtrrt.Stats) if f.name != "extras"]
     assert names == list(_core.STATS_FIELDS)
+
+
+def test_default_parameters_name_a_bad_planner_or_preset() -> None:
+    with pytest.raises(ValueError, match="planner must be one of .*, got 5"):
+        mtrrt.default_parameters(5)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="preset must be one of .*, got 'fast'"):
+        mtrrt.default_parameters("rrt", "fast")

@@ -101,8 +101,10 @@ def test_bad_queries_name_the_query() -> None:
     starts, goals = _queries(3)
     with pytest.raises(ValueError, match="one entry per query, got 3, 2 and 3"):
         p.plan_many(starts, goals[:2], seeds=[0, 1, 2])
-    with pytest.raises(ValueError, match="workers must be a whole number >= 1, got 0"):
+    with pytest.raises(ValueError, match=r"workers must be a whole number in \[1, 256\], got 0"):
         p.plan_many(starts, goals, workers=0)
+    with pytest.raises(ValueError, match=r"workers must be a whole number in \[1, 256\], got 100000"):
+        p.plan_many(starts, goals, workers=100_000)
     with pytest.raises(ValueError, match=r"seeds\[1\] must be a whole number"):
         p.plan_many(starts, goals, seeds=[0, -1, 2])
     inside_wall = Goal(0.0, 0.0, radius=0.5)  # the maze's border is a wall, and all the goal disk with it
@@ -235,3 +237,12 @@ def test_cli_plan_many_bad_queries_file(tmp_path: Path, text: str, message: str)
     )
     assert out.returncode == 2
     assert re.search(message, out.stderr), out.stderr
+
+
+def test_cli_plan_many_names_a_missing_queries_file(tmp_path: Path) -> None:
+    missing = tmp_path / "none.csv"
+    out = subprocess.run(
+        [*CLI, "plan-many", str(MAPS / "maze.png"), "--queries", str(missing)], capture_output=True, text=True
+    )
+    assert out.returncode == 2
+    assert f"queries: no such file: {missing}" in out.stderr, out.stderr

@@ -23,6 +23,8 @@ from mtrrt.planning import (
 from mtrrt.problem import DEFAULT_GOAL_RADIUS, Goal, Problem, ProblemError, Robot, load_problem
 
 GoalLike = Goal | Sequence[float]
+# Threads of one plan_many call: each is an OS thread, and past the cores they only share them.
+MAX_WORKERS = 256
 
 
 class Planner:
@@ -110,8 +112,8 @@ class Planner:
         seeds = list(range(count)) if seeds is None else _listed(seeds, "seeds")
         for k, seed in enumerate(seeds):
             check_seed(seed, f"seeds[{k}]")
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ValueError(f"workers must be a whole number >= 1, got {shown(workers)}")
+        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+            raise ValueError(f"workers must be a whole number in [1, {MAX_WORKERS}], got {shown(workers)}")
         raws = _core.plan_many(
             self._world,
             self._robot,

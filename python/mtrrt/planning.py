@@ -162,6 +162,10 @@ def planner_info() -> list[dict[str, Any]]:
 
 def default_parameters(planner: str = "mt-rrt", preset: str = "default") -> dict[str, float | int | str]:
     """Every parameter `planner` reads, with its value in `preset` ("default" or "paper")."""
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {shown(preset)}")
     return dict(_core.default_parameters(planner, preset))
 
 

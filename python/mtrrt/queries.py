@@ -29,6 +29,8 @@ class Queries:
 def load_queries(path: str | os.PathLike[str], map: MapData, bucket: int | None = None) -> Queries:
     """The queries of `path` (.csv or .scen) on `map`; a .scen may be cut to one `bucket`."""
     p = Path(path)
+    if not p.is_file():
+        raise MapError(f"queries: no such file: {p}")
     if p.suffix.lower() == ".scen":
         return _scen(p, map, bucket)
     if bucket is not None:
