@@ -3,6 +3,8 @@ independent checker in tests/checker.py (fine sampling against the occupancy gri
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -108,6 +110,10 @@ def test_iteration_budget_stops_the_search(bundled: dict) -> None:
         goal = bundled["maze"].goal
         d = max(0.0, float(np.hypot(r.path[-1, 0] - goal.x, r.path[-1, 1] - goal.y)) - goal.radius)
         assert r.goal_distance == pytest.approx(d)
+    # A run that adds no state: its approximate path is the start alone, of length +0.0.
+    one = mtrrt.plan(bundled["maze"], "rrt", seed=0, max_iterations=1)
+    length = one.stats.approximate_length
+    assert len(one.path) == 1 and length is not None and math.copysign(1.0, length) == 1.0
 
 
 def test_rectangle_footprint_paths_are_valid(bundled: dict) -> None:

@@ -3,6 +3,9 @@
 use super::{PointIndex, NONE, NO_PARENT};
 use rustc_hash::FxHashMap;
 
+/// Trees near a point up to which `nearest_per_tree` finds each one's slot by a scan.
+const SCAN_TREES: usize = 16;
+
 /// Many geometric trees (straight edges) in one arena, sharing one position index.
 #[derive(Debug, Clone, Default)]
 pub struct Forest {
@@ -120,18 +123,38 @@ impl Forest {
     /// first (ties by node id, so the order is deterministic).
     pub fn nearest_per_tree(&self, p: [f64; 2], radius: f64, skip: Option<u32>) -> Vec<(u32, f64)> {
         let mut found: Vec<(u32, f64)> = Vec::new();
+        // Each tree's slot in `found`: a scan while few trees are near (the common case),
+        // a map past `SCAN_TREES` (a radius spanning the map meets every tree).
+        let mut slots: FxHashMap<u32, usize> = FxHashMap::default();
         self.for_each_within(p, radius, |m, d| {
             let t = self.tree_of[m as usize];
             if Some(t) == skip {
                 return;
             }
-            match found
-                .iter_mut()
-                .find(|(f, _)| self.tree_of[*f as usize] == t)
-            {
-                Some(slot) if d < slot.1 => *slot = (m, d),
+            let slot = if found.len() <= SCAN_TREES {
+                found
+                    .iter()
+                    .position(|(f, _)| self.tree_of[*f as usize] == t)
+            } else {
+                if slots.is_empty() {
+                    slots.extend(
+                        found
+                            .iter()
+                            .enumerate()
+                            .map(|(k, (f, _))| (self.tree_of[*f as usize], k)),
+                    );
+                }
+                slots.get(&t).copied()
+            };
+            match slot {
+                Some(k) if d < found[k].1 => found[k] = (m, d),
                 Some(_) => {}
-                None => found.push((m, d)),
+                None => {
+                    if !slots.is_empty() {
+                        slots.insert(t, found.len());
+                    }
+                    found.push((m, d));
+                }
             }
         });
         found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
@@ -236,6 +259,26 @@ impl Forest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nearest_per_tree_finds_each_trees_nearest_however_many_trees_are_near() {
+        // 200 trees of three nodes each on a line; from the origin every tree is within
+        // the radius, so the lookup passes from the scan to the map.
+        let mut f = Forest::new();
+        let mut expect = Vec::new();
+        for k in 0..200 {
+            let x = 3.0 + k as f64;
+            let (t, root) = f.new_tree([x, 1.0], 0);
+            let near = f.add_node(t, root, [x, 0.5], 0);
+            f.add_node(t, near, [x, 2.0], 0);
+            expect.push((near, (x * x + 0.25f64).sqrt()));
+        }
+        let found = f.nearest_per_tree([0.0, 0.0], 1e12, Some(0));
+        assert_eq!(found.len(), 199);
+        assert_eq!(found, expect[1..].to_vec());
+        let few = f.nearest_per_tree([0.0, 0.0], 5.0, None);
+        assert_eq!(few, expect[..2].to_vec());
+    }
 
     #[test]
     fn merge_reroots_the_smaller_tree_and_remove_clears_the_index() {

@@ -311,7 +311,8 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         };
         let path = tree.branch(end);
         let controls: Vec<[f64; 3]> = path.iter().skip(1).map(|s| [s.v, s.omega, dt]).collect();
-        let length: f64 = controls.iter().map(|c| c[0].abs() * c[2]).sum();
+        // + 0.0: an empty sum of f64 is -0.0 (a one-state path's length is 0).
+        let length: f64 = controls.iter().map(|c| c[0].abs() * c[2]).sum::<f64>() + 0.0;
         self.stats.elapsed_s = elapsed;
         if approximate {
             self.stats.approximate_length = Some(length);
