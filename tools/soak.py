@@ -218,7 +218,9 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=1000)
     ap.add_argument("--first", type=int, default=0, help="the first case's seed")
-    ap.add_argument("--workers", type=int, default=2)
+    # One worker per idle core: a worker preempted by another process overshoots by the
+    # scheduler's slices (~100 ms on a busy 2-core machine), which is not the budget's doing.
+    ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--max-overshoot", type=float, help="exit 1 when a call overruns its limit by more (s)")
     ap.add_argument("--write-docs", action="store_true", help="replace the soak table in docs/RELIABILITY.md")
     args = ap.parse_args()
