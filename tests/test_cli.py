@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -169,7 +170,9 @@ def test_ctrl_c_at_any_moment_of_start_up_prints_no_traceback() -> None:
         assert proc.stdout.readline().strip() == "ready"
         time.sleep(delay)
         _, err = conftest.interrupt(proc, timeout=60)
-        assert proc.returncode in (0, 130), err
+        # 130 from the handler; a signal that lands as the interpreter exits ends it by
+        # SIGINT itself, which a shell reports as 130 too.
+        assert proc.returncode in (0, 130, -signal.SIGINT), err
         assert "Traceback" not in err and len(err.splitlines()) <= 1, err
 
 
