@@ -113,6 +113,10 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         search.random_motion(&mut controls, &start, max_steps, &mut motion);
         let mut parent = from;
         for s in &motion {
+            // Adding a motion of ~10^5 states costs as much as propagating it did.
+            if !search.step_within_budget() {
+                break;
+            }
             let n = search.add_node(&mut tree, *s, parent);
             let it = search.stats.iterations;
             grid.add(n, s, dt, score_of(it, s));
