@@ -11,9 +11,9 @@ from mtrrt import _core
 from mtrrt.errors import shown
 from mtrrt.maps import MapData
 from mtrrt.planning import (
-    PLANNERS,
     Result,
     check_options,
+    check_planner,
     check_seed,
     native_robot,
     native_world,
@@ -48,8 +48,7 @@ class Planner:
         preset: str | None = None,
         **params: float | int | str,
     ) -> None:
-        if planner not in PLANNERS:
-            raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
+        check_planner(planner)
         if isinstance(source, MapData):
             problem = Problem(map=source, start=None, goal=None)
         elif isinstance(source, Problem):

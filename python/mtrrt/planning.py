@@ -162,8 +162,7 @@ def planner_info() -> list[dict[str, Any]]:
 
 def default_parameters(planner: str = "mt-rrt", preset: str = "default") -> dict[str, float | int | str]:
     """Every parameter `planner` reads, with its value in `preset` ("default" or "paper")."""
-    if planner not in PLANNERS:
-        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
+    check_planner(planner)
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {shown(preset)}")
     return dict(_core.default_parameters(planner, preset))
@@ -204,6 +203,13 @@ def check_options(preset: object, **flags: object) -> None:
     for name, value in flags.items():
         if not isinstance(value, bool):
             raise ValueError(f"{name} must be True or False, got {shown(value)}")
+
+
+def check_planner(planner: object) -> str:
+    """`planner` when it names one of `PLANNERS`; else a ValueError naming it."""
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
+    return str(planner)
 
 
 def check_seed(seed: int, field: str = "seed") -> int:
@@ -266,8 +272,7 @@ def plan(
     KeyboardInterrupt on Ctrl-C; the GIL is released while planning.
     """
     problem = check_problem(problem)
-    if planner not in PLANNERS:
-        raise ValueError(f"planner must be one of {', '.join(PLANNERS)}, got {shown(planner)}")
+    check_planner(planner)
     check_seed(seed)
     check_options(preset, keep_trees=keep_trees, record_invalid=record_invalid)
     if problem.start is None:
