@@ -16,6 +16,7 @@ path, or (with --max-overshoot) overran its time limit by more than that many se
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import re
 import resource
@@ -76,10 +77,15 @@ def draw_value(rng: np.random.Generator, spec: str, default: Any) -> Any:
     return int(min(max(round(x), lo), hi)) if whole else float(min(max(x, lo), hi))
 
 
+@functools.cache
+def planner_params(planner: str) -> list[tuple[str, str, Any, Any, str]]:
+    """`planner`'s parameters as `mtrrt params` lists them (read once, not per case)."""
+    return next(p["params"] for p in mtrrt.planner_info() if p["name"] == planner)
+
+
 def draw_params(rng: np.random.Generator, planner: str) -> dict[str, Any]:
-    info = next(p for p in mtrrt.planner_info() if p["name"] == planner)
     params: dict[str, Any] = {}
-    for name, _doc, default, _paper, spec in info["params"]:
+    for name, _doc, default, _paper, spec in planner_params(planner):
         if name not in ("time_limit", "max_iterations") and rng.random() < DRAWN_SHARE:
             params[name] = draw_value(rng, spec, default)
     params["time_limit"] = float(math.exp(rng.uniform(*np.log(TIME_LIMITS))))
