@@ -75,7 +75,9 @@ def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, preset: str = "de
 
         os._exit(13)  # the worker process dies, as on a crash in native code
     time.sleep(float(params.get("fake_sleep", 0.0)))
-    rng = np.random.default_rng([seed, zlib.crc32(planner.encode()), zlib.crc32(problem.source.encode()) % 1000])
+    # the map's file name, not its full path, so that outcomes do not hang on the temp dir
+    map_key = zlib.crc32(Path(problem.source).name.encode()) % 1000
+    rng = np.random.default_rng([seed, zlib.crc32(planner.encode()), map_key])
     scale = {"rrt": 1.0, "b2u-rrt": 0.7, "mt-rrt": 0.4}[planner]
     iterations = int(rng.integers(50, 2000) * scale) + 1
     budget = int(params.get("max_iterations", 10**9))

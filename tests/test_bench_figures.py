@@ -85,6 +85,7 @@ def test_figure2_png(tmp_path: Path) -> None:
     ills = {}
     for p in ("rrt", "mt-rrt"):
         res = bench_fake.plan(problem, p, seed=1)
+        assert res.solved
         ills[("wall", p)] = {
             "solved": True,
             "path": res.path,
