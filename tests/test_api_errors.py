@@ -13,6 +13,7 @@ import pytest
 
 import mtrrt
 from mtrrt import _core
+from mtrrt.problem import ProblemError
 
 
 def _robot(**changes: float) -> mtrrt.Robot:
@@ -30,10 +31,10 @@ def _robot(**changes: float) -> mtrrt.Robot:
         ({"omega_max": -2.0}, "robot.omega_max"),
     ],
 )
-def test_robot_limits(bundled: dict, changes: dict, needle: str) -> None:
-    problem = bundled["room"].replace(robot=_robot(**changes))
-    with pytest.raises(ValueError, match=needle) as e:
-        mtrrt.plan(problem, "rrt")
+def test_robot_limits(changes: dict, needle: str) -> None:
+    # Checked when the robot is made, not when a plan first needs it.
+    with pytest.raises(ProblemError, match=needle) as e:
+        _robot(**changes)
     value = next(iter(changes.values()))
     assert f"{value:g}" in str(e.value) or str(value) in str(e.value)
 

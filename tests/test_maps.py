@@ -361,7 +361,7 @@ def test_scen_errors(tmp_path: Path, case: str) -> None:
 def test_mapdata_validates_in_memory() -> None:
     with pytest.raises(MapError, match="polygons\\[0\\] is not a simple polygon"):
         MapData.from_shapes((0, 0, 5, 5), polygons=([[0, 0], [4, 4], [4, 0], [0, 4]],))
-    # A non-convex simple polygon is kept as it is (the core splits it), never hulled.
+    # A non-convex simple polygon is kept as it is (the core keeps its outline), never hulled.
     arrow = MapData.from_shapes((0, 0, 5, 5), polygons=([[0, 0], [4, 0], [1, 1], [0, 4]],))
     assert arrow.polygons[0].tolist() == [[0, 0], [4, 0], [1, 1], [0, 4]]
     with pytest.raises(MapError, match="circles"):

@@ -246,3 +246,20 @@ def test_cli_plan_many_names_a_missing_queries_file(tmp_path: Path) -> None:
     )
     assert out.returncode == 2
     assert f"queries: no such file: {missing}" in out.stderr, out.stderr
+
+
+def test_cli_plan_many_keeps_its_status_when_stdout_breaks(tmp_path: Path) -> None:
+    # `mtrrt plan-many ... | head -1` with a query left unsolved: exit 1, quietly.
+    starts, goals = _queries(2, seed=5)
+    csv = tmp_path / "q.csv"
+    csv.write_text(
+        "start_x,start_y,start_theta,goal_x,goal_y\n"
+        + "".join(f"{s[0]},{s[1]},{s[2]},{g[0]},{g[1]}\n" for s, g in zip(starts, goals, strict=True))
+    )
+    cmd = [*CLI, "plan-many", str(MAPS / "maze.png"), "--queries", str(csv), "--max-iterations", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # before anything is read: every write fails
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 1, err
+    assert re.fullmatch(r"2 queries, 0 solved, .*\n", err), err

@@ -68,7 +68,7 @@ def convex_polygons(draw: st.DrawFn, scale: float = 1.0, offset: float = 0.0) ->
 
 @st.composite
 def star_polygons(draw: st.DrawFn) -> list[list[float]]:
-    """A simple, usually non-convex polygon: radii varying around the centre (the core splits it)."""
+    """A simple, usually non-convex polygon: radii varying around the centre (the core keeps its outline)."""
     k = draw(st.integers(4, 9))
     gaps = [draw(st.floats(0.5, 1.0)) for _ in range(k)]
     total = sum(gaps)

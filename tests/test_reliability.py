@@ -4,6 +4,7 @@ files, and footprints far from their reference point; each test failed before it
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -206,7 +207,7 @@ def test_python_and_rust_agree_on_hard_polygons(tmp_path: Path) -> None:
         load_map(scene)
 
 
-def test_a_non_convex_obstacle_is_split_never_hulled() -> None:
+def test_a_non_convex_obstacle_is_never_hulled() -> None:
     notched = [[0, 0], [4, 0], [4, 1.5], [2, 2], [4, 2.5], [4, 4], [0, 4]]
     m = MapData.from_shapes((-1, -1, 10, 10), polygons=(notched,))
     world, robot = mtrrt.planning.native_world(m), _core.Robot({"type": "disk", "radius": 0.1}, 0, 1, 1, 1, 1, 0.5)
@@ -214,6 +215,33 @@ def test_a_non_convex_obstacle_is_split_never_hulled() -> None:
     assert not world.state_valid(robot, 1.0, 2.0, 0.0) and not world.state_valid(robot, 3.5, 3.5, 0.0)
     with pytest.raises(ValueError, match="self-intersecting"):
         _core.World((0, 0, 10, 10), polygons=[np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float)])
+
+
+def star_scene(n: int) -> MapData:
+    """One star-shaped polygon of n vertices, slow to build into a world."""
+    k = np.arange(n)
+    r = np.where(k % 2 == 0, 300.0, 120.0)
+    a = 2 * np.pi * k / n
+    return MapData.from_shapes((0, 0, 1000, 1000), polygons=[np.c_[500 + r * np.cos(a), 500 + r * np.sin(a)]])
+
+
+def test_the_time_limit_covers_building_the_world() -> None:
+    # Building this world takes ~0.3 s; the call's 1 ms budget runs out inside the build.
+    problem = Problem(star_scene(4000), (50.0, 50.0, 0.0), Goal(950.0, 950.0, 10.0))
+    r = mtrrt.plan(problem, "rrt", seed=0, time_limit=1e-3)
+    assert (r.solved, r.status, r.stats.iterations, len(r.path)) == (False, "time limit", 0, 0)
+    assert r.stats.goal_distance == pytest.approx(math.hypot(900, 900) - 10)
+    assert id(problem.map) not in mtrrt.planning._worlds  # nothing half-built is kept
+    # A bad parameter is still an error, not a timed-out build.
+    with pytest.raises(ValueError, match="time_limit"):
+        mtrrt.plan(problem, "rrt", time_limit="soon")
+    # The same world with time to build it: the run's elapsed time includes the build.
+    r = mtrrt.plan(problem, "rrt", seed=0, time_limit=30.0, max_iterations=1)
+    assert r.status == "iteration limit" and id(problem.map) in mtrrt.planning._worlds
+    cached = mtrrt.plan(problem, "rrt", seed=0, time_limit=30.0, max_iterations=1)
+    assert r.stats.elapsed_s > cached.stats.elapsed_s
+    with pytest.raises(TimeoutError, match="time limit of 0 s"):
+        _core.World((0, 0, 1000, 1000), polygons=list(star_scene(4000).polygons), time_limit=0.0)
 
 
 # -- unsolved output -------------------------------------------------------

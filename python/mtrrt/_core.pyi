@@ -51,6 +51,7 @@ class World:
         rectangles: npt.NDArray[np.float64] | None = None,
         circles: npt.NDArray[np.float64] | None = None,
         polygons: list[npt.NDArray[np.float64]] | None = None,
+        time_limit: float | None = None,
     ) -> Self: ...
     @property
     def bounds(self) -> tuple[float, float, float, float]: ...
@@ -137,6 +138,7 @@ def plan(
     keep_trees: bool = True,
     record_invalid: bool = False,
     goal_radius: float = 1.0,
+    spent: float = 0.0,
 ) -> PlanOutcome: ...
 def plan_many(
     world: World,

@@ -10,10 +10,11 @@ import time
 from typing import Any
 
 from mtrrt.cli import parse_param, planner_params, robot_from_args
+from mtrrt.entry import EXIT_NOT_SOLVED, EXIT_SOLVED, quiet_stdout
 from mtrrt.planner import Planner
-from mtrrt.planning import PLANNERS, PRESETS
+from mtrrt.planning import PLANNERS, PRESETS, Result
 from mtrrt.problem import load_problem
-from mtrrt.queries import load_queries
+from mtrrt.queries import Queries, load_queries
 
 
 def add_parser(sub: Any) -> None:
@@ -49,6 +50,22 @@ def run(args: argparse.Namespace) -> int:
     began = time.perf_counter()
     results = planner.plan_many(queries.starts, queries.goals, queries.seeds, workers=args.workers)
     wall = time.perf_counter() - began
+    solved = sum(r.solved for r in results)
+    try:
+        _report(args, queries, results)
+        sys.stdout.flush()  # a broken pipe shows here, not at exit
+    except BrokenPipeError:
+        quiet_stdout()  # the reader went away (| head): the run's status stands
+    print(
+        f"{len(results)} queries, {solved} solved, {len(results) / wall:.1f} queries/s "
+        f"on {args.workers} thread{'s' if args.workers != 1 else ''} ({wall:.3f} s)",
+        file=sys.stderr,
+    )
+    return EXIT_SOLVED if solved == len(results) else EXIT_NOT_SOLVED
+
+
+def _report(args: argparse.Namespace, queries: Queries, results: list[Result]) -> None:
+    """One line (or JSON object) per query, in order."""
     for k, r in enumerate(results):
         s = r.stats
         if args.json:
@@ -60,10 +77,3 @@ def run(args: argparse.Namespace) -> int:
                 f"{k:6d} seed {r.seed:6d} {'solved' if r.solved else 'unsolved':8s} "
                 f"{s.time_s * 1e3:10.2f} ms  length {length}"
             )
-    solved = sum(r.solved for r in results)
-    print(
-        f"{len(results)} queries, {solved} solved, {len(results) / wall:.1f} queries/s "
-        f"on {args.workers} thread{'s' if args.workers != 1 else ''} ({wall:.3f} s)",
-        file=sys.stderr,
-    )
-    return 0 if solved == len(results) else 1

@@ -126,8 +126,8 @@ def _convex_ccw(vertices: object, field: str, where: str = "", error: type[Value
 
 
 def _simple_ccw(vertices: object, field: str, where: str = "") -> np.ndarray:
-    """Validate an obstacle polygon: simple (convex or not; the core splits a non-convex one
-    into triangles), checked in Rust like footprints; counter-clockwise as (K, 2)."""
+    """Validate an obstacle polygon: simple (convex or not; the core keeps a non-convex one
+    as its outline), checked in Rust like footprints; counter-clockwise as (K, 2)."""
     return _native_polygon(vertices, field, where, MapError, _core.simple_polygon)
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import time
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
@@ -117,13 +118,14 @@ class Result:
         return np.column_stack([t[: len(self.path)], self.path]) if len(self.path) else np.zeros((0, 6))
 
 
-def native_world(map_data: MapData) -> _core.World:
-    """The native world of a map, built once per MapData object."""
+def native_world(map_data: MapData, time_limit: float | None = None) -> _core.World:
+    """The native world of a map, built once per MapData object; TimeoutError when
+    building it takes more than `time_limit` seconds."""
     key = id(map_data)
     world = _worlds.get(key)
     if world is None:
         try:
-            world = _build_world(map_data)
+            world = _build_world(map_data, time_limit)
         except ValueError as exc:  # the core's checks (bounds, magnitudes, shapes)
             where = f" in {map_data.source}" if map_data.source else ""
             raise MapError(f"{map_data.as_written(str(exc))}{where}") from None
@@ -132,7 +134,7 @@ def native_world(map_data: MapData) -> _core.World:
     return world
 
 
-def _build_world(map_data: MapData) -> _core.World:
+def _build_world(map_data: MapData, time_limit: float | None = None) -> _core.World:
     """The native world (without the GIL; Ctrl-C interrupts it with KeyboardInterrupt)."""
     return _core.World(
         map_data.bounds,
@@ -142,6 +144,7 @@ def _build_world(map_data: MapData) -> _core.World:
         rectangles=np.ascontiguousarray(map_data.rectangles, dtype=np.float64).reshape(-1, 4),
         circles=np.ascontiguousarray(map_data.circles, dtype=np.float64).reshape(-1, 3),
         polygons=[np.ascontiguousarray(p, dtype=np.float64) for p in map_data.polygons],
+        time_limit=time_limit,
     )
 
 
@@ -268,9 +271,12 @@ def plan(
 
     `keep_trees=False` skips copying the trees out (large runs, benches);
     `record_invalid=True` logs every invalid connection (for animations).
+    The time limit covers the whole call, building the map's world included: a world
+    not built in time gives an unsolved result with status "time limit".
     Raises ValueError (naming the field and the value) for bad input and
     KeyboardInterrupt on Ctrl-C; the GIL is released while planning.
     """
+    entered = time.perf_counter()
     problem = check_problem(problem)
     check_planner(planner)
     check_seed(seed)
@@ -281,8 +287,12 @@ def plan(
         raise ProblemError("goal is not set: give it in the problem file or as --goal X Y")
     preset = problem.preset if preset is None else preset
     merged = {**planner_section(problem.params, planner), **params}
+    try:
+        world = native_world(problem.map, time_limit=_time_limit(problem, planner, preset, merged))
+    except TimeoutError:
+        return _not_built(problem, planner, seed, merged, preset, time.perf_counter() - entered)
     raw = _core.plan(
-        native_world(problem.map),
+        world,
         native_robot(problem.robot),
         list(problem.start),
         problem.goal.native(),
@@ -292,8 +302,31 @@ def plan(
         preset=preset,
         keep_trees=keep_trees,
         record_invalid=record_invalid,
+        spent=time.perf_counter() - entered,
     )
     return result_of(raw, planner, seed, merged, preset)
+
+
+def _time_limit(problem: Problem, planner: str, preset: str, params: dict[str, Any]) -> float | None:
+    """The run's time limit when its world is yet to be built (None when it is built),
+    the parameters checked first so that a bad one is an error, not a timed-out build."""
+    if id(problem.map) in _worlds:
+        return None
+    _core.check_parameters(planner, params, preset)
+    limit = params.get("time_limit", default_parameters(planner, preset)["time_limit"])
+    return float(limit)
+
+
+def _not_built(
+    problem: Problem, planner: str, seed: int, params: dict[str, Any], preset: str, elapsed: float
+) -> Result:
+    """The unsolved result of a run whose time ran out while its world was built."""
+    assert problem.start is not None and problem.goal is not None
+    (sx, sy, *_), goal = problem.start, problem.goal
+    gap = max(0.0, math.hypot(sx - goal.centre[0], sy - goal.centre[1]) - goal.radius)
+    stats = Stats(elapsed, None, None, None, gap, 0, 0, 0, 0, 0, 0)
+    empty = np.zeros((0, 5))
+    return Result(False, "time limit", planner, seed, empty, np.zeros((0, 3)), (), stats, params, preset)
 
 
 def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:

@@ -159,6 +159,10 @@ class Robot:
             raise ProblemError(f"robot footprint must be a Footprint, got {shown(self.footprint)}")
         for key in ROBOT_LIMITS:
             object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
+        try:  # the limits' ranges and relations are the core's to check, once, here
+            _core.Robot(self.footprint.to_dict(), *(getattr(self, key) for key in ROBOT_LIMITS))
+        except ValueError as exc:
+            raise ProblemError(str(exc)) from None
 
     @classmethod
     def from_dict(cls, data: object, base: Robot | None = None) -> Robot:

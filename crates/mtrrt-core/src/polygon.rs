@@ -3,6 +3,8 @@
 
 use crate::error::{invalid, shown, Result};
 use nalgebra::Point2;
+use parry2d::bounding_volume::Aabb;
+use parry2d::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d::shape::ConvexPolygon;
 
 /// Largest coordinate magnitude (map units) the geometry accepts. Squares of coordinates
@@ -143,19 +145,38 @@ pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
             ));
         }
     }
-    for i in 0..n {
-        for j in i + 1..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if !adjacent && segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]) {
-                return Err(invalid(
-                    field,
-                    listed(),
-                    "is not a simple polygon (self-intersecting: two edges cross or touch)",
-                ));
-            }
-        }
+    if edges_meet(&pts) {
+        return Err(invalid(
+            field,
+            listed(),
+            "is not a simple polygon (self-intersecting: two edges cross or touch)",
+        ));
     }
     Ok(pts)
+}
+
+/// True when two edges of the closed polygon `pts` that are not neighbours share a
+/// point: each edge is tested against the edges whose boxes meet its own (a BVH).
+fn edges_meet(pts: &[Point2<f64>]) -> bool {
+    let n = pts.len();
+    let end = |i: usize| (pts[i], pts[(i + 1) % n]);
+    let boxes: Vec<Aabb> = (0..n)
+        .map(|i| {
+            let (a, b) = end(i);
+            Aabb::new(a.inf(&b), a.sup(&b))
+        })
+        .collect();
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+    (0..n).any(|i| {
+        let (a, b) = end(i);
+        bvh.intersect_aabb(&boxes[i]).any(|j| {
+            let j = j as usize;
+            let (lo, hi) = (i.min(j), i.max(j));
+            let adjacent = lo == hi || hi == lo + 1 || (lo == 0 && hi == n - 1);
+            let (c, d) = end(j);
+            j > i && !adjacent && segments_meet(a, b, c, d)
+        })
+    })
 }
 
 fn orient(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> f64 {
@@ -215,41 +236,6 @@ fn split_run(pts: &[Point2<f64>], from: usize, to: usize, out: &mut Vec<Vec<Poin
     out.push(vec![at(from), at(mid), at(to)]);
     split_run(pts, from, mid, out);
     split_run(pts, mid, to, out);
-}
-
-/// Splits a simple counter-clockwise polygon into triangles whose union is the polygon
-/// (ear clipping); None if rounding leaves no ear, which `simple_ccw`'s checks make rare.
-pub fn triangulate(pts: &[Point2<f64>]) -> Option<Vec<[Point2<f64>; 3]>> {
-    let mut idx: Vec<usize> = (0..pts.len()).collect();
-    let mut out = Vec::with_capacity(pts.len().saturating_sub(2));
-    while idx.len() > 3 {
-        let m = idx.len();
-        let ear = (0..m).find(|&k| {
-            let (a, b, c) = (
-                pts[idx[(k + m - 1) % m]],
-                pts[idx[k]],
-                pts[idx[(k + 1) % m]],
-            );
-            if orient(a, b, c) <= 0.0 {
-                return false; // reflex (or flat) corner
-            }
-            // No other vertex inside the triangle or on its boundary.
-            idx.iter().all(|&q| {
-                let p = pts[q];
-                p == a
-                    || p == b
-                    || p == c
-                    || orient(a, b, p) < 0.0
-                    || orient(b, c, p) < 0.0
-                    || orient(c, a, p) < 0.0
-            })
-        })?;
-        let (a, b, c) = (idx[(ear + m - 1) % m], idx[ear], idx[(ear + 1) % m]);
-        out.push([pts[a], pts[b], pts[c]]);
-        idx.remove(ear);
-    }
-    out.push([pts[idx[0]], pts[idx[1]], pts[idx[2]]]);
-    Some(out)
 }
 
 #[cfg(test)]
@@ -333,59 +319,37 @@ mod tests {
     }
 
     #[test]
-    fn triangles_of_a_simple_polygon_cover_it_exactly() {
-        // An L, a comb and a star: the triangles' areas add up to the polygon's.
-        let star: Vec<[f64; 2]> = (0..10)
-            .map(|k| {
-                let (a, r) = (
-                    k as f64 * std::f64::consts::PI / 5.0,
-                    if k % 2 == 0 { 3.0 } else { 1.0 },
-                );
-                [r * a.cos(), r * a.sin()]
-            })
-            .collect();
-        let shapes: [Vec<[f64; 2]>; 3] = [
-            vec![
-                [0.0, 0.0],
-                [4.0, 0.0],
-                [4.0, 1.0],
-                [1.0, 1.0],
-                [1.0, 3.0],
-                [0.0, 3.0],
-            ],
-            vec![
-                [0.0, 0.0],
-                [5.0, 0.0],
-                [5.0, 3.0],
-                [4.0, 3.0],
-                [4.0, 1.0],
-                [3.0, 1.0],
-                [3.0, 3.0],
-                [2.0, 3.0],
-                [2.0, 1.0],
-                [1.0, 1.0],
-                [1.0, 3.0],
-                [0.0, 3.0],
-            ],
-            star,
-        ];
-        for v in shapes {
-            let mut w = v.clone();
-            w.reverse();
-            for input in [v, w] {
-                let pts = simple_ccw("p", &input).unwrap();
-                let n = pts.len();
-                let area: f64 = (0..n)
-                    .map(|i| pts[i].coords.perp(&pts[(i + 1) % n].coords))
-                    .sum::<f64>()
-                    / 2.0;
-                let tris = triangulate(&pts).unwrap();
-                assert_eq!(tris.len(), n - 2);
-                let sum: f64 = tris.iter().map(|t| orient(t[0], t[1], t[2]) / 2.0).sum();
-                assert!(tris.iter().all(|t| orient(t[0], t[1], t[2]) > 0.0));
-                assert!((sum - area).abs() < 1e-9 * area, "{sum} vs {area}");
+    fn the_sweep_finds_the_meeting_edges_all_pairs_find() {
+        // Star-shaped 7-gons of random radii on whole numbers (often simple), every
+        // other one with two vertices swapped (often not).
+        let (mut meet, mut clear) = (0, 0);
+        for k in 0..3000u32 {
+            let h = |i: u32| f64::from(k.wrapping_mul(2654435761).rotate_left(3 * i) % 6);
+            let mut pts: Vec<Point2<f64>> = (0..7)
+                .map(|i| {
+                    let a = f64::from(i) * std::f64::consts::TAU / 7.0;
+                    let r = 2.0 + h(i);
+                    Point2::new((r * a.cos()).round(), (r * a.sin()).round())
+                })
+                .collect();
+            if k % 2 == 1 {
+                pts.swap(1, 4);
+            }
+            let n = pts.len();
+            let brute = (0..n).any(|i| {
+                (i + 1..n).any(|j| {
+                    let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+                    !adjacent && segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
+                })
+            });
+            assert_eq!(edges_meet(&pts), brute, "{pts:?}");
+            if brute {
+                meet += 1;
+            } else {
+                clear += 1;
             }
         }
+        assert!(meet > 100 && clear > 100, "{meet} meet, {clear} clear");
     }
 
     #[test]

@@ -16,6 +16,7 @@ use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use std::time::{Duration, Instant};
 use world::{PyRobot, PyWorld};
 
 /// A start state: (x, y, theta) at rest (or creeping at the slowest allowed speed), or
@@ -33,9 +34,10 @@ pub(crate) fn start_state(start: &Bound<'_, PyAny>, robot: &PyRobot) -> PyResult
 
 /// Plans with `planner` (one of `PLANNERS`) from its `preset` with `params` on top; the
 /// goal is a `Goal` or an (x, y) pair within `goal_radius`. The GIL is released while
-/// planning and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt.
+/// planning and Ctrl-C stops the search within ~50 ms with KeyboardInterrupt. `spent`
+/// is the seconds the caller's set-up took, counted against the time limit.
 #[pyfunction]
-#[pyo3(signature = (world, robot, start, goal, planner, seed, params=None, preset="default", keep_trees=true, record_invalid=false, goal_radius=1.0))]
+#[pyo3(signature = (world, robot, start, goal, planner, seed, params=None, preset="default", keep_trees=true, record_invalid=false, goal_radius=1.0, spent=0.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan(
     py: Python<'_>,
@@ -50,7 +52,14 @@ fn plan(
     keep_trees: bool,
     record_invalid: bool,
     goal_radius: f64,
+    spent: f64,
 ) -> PyResult<PyOutcome> {
+    if !(spent.is_finite() && spent >= 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "spent must be a finite number >= 0, got {spent}"
+        )));
+    }
+    let started = Instant::now().checked_sub(Duration::from_secs_f64(spent));
     let params = params_from(planner, preset, params)?;
     let start = start_state(start, robot)?;
     let goal = goal_region(goal, goal_radius)?;
@@ -61,6 +70,7 @@ fn plan(
         seed,
         keep_trees,
         record_invalid,
+        started,
     };
     let result = interruptible(py, "plan", |cancel| {
         mtrrt_core::solve(&problem, &params, options, cancel)
@@ -249,8 +259,8 @@ fn convex_polygon(vertices: Vec<[f64; 2]>, field: &str) -> PyResult<Vec<[f64; 2]
     Ok(pts.iter().map(|p| [p.x, p.y]).collect())
 }
 
-/// The obstacle polygon check: a simple polygon (convex or not, split into triangles by the
-/// world), its vertices counter-clockwise, or ValueError naming `field` and what is wrong.
+/// The obstacle polygon check: a simple polygon (convex or not; the world keeps a
+/// non-convex one as its outline), its vertices counter-clockwise, or ValueError naming `field` and what is wrong.
 #[pyfunction]
 fn simple_polygon(vertices: Vec<[f64; 2]>, field: &str) -> PyResult<Vec<[f64; 2]>> {
     let pts = guarded("simple_polygon", || {

@@ -58,6 +58,7 @@ pub fn plan_many(
         seed,
         keep_trees,
         record_invalid: false,
+        started: None,
     };
     let outcomes = interruptible(py, "plan_many", |cancel| {
         let solve = |q: &Query, cancel: &mut dyn FnMut() -> bool| {

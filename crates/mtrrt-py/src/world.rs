@@ -4,10 +4,11 @@ use crate::convert::rows;
 use crate::errors::{guarded, interruptible, value_error};
 use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
 use numpy::PyReadonlyArray2;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTimeoutError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// Obstacles and map bounds, with the acceleration structures over them.
 #[pyclass(name = "World", module = "mtrrt._core", frozen)]
@@ -18,7 +19,7 @@ pub struct PyWorld {
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (bounds, occupancy=None, resolution=1.0, origin=(0.0, 0.0), rectangles=None, circles=None, polygons=None))]
+    #[pyo3(signature = (bounds, occupancy=None, resolution=1.0, origin=(0.0, 0.0), rectangles=None, circles=None, polygons=None, time_limit=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -29,7 +30,19 @@ impl PyWorld {
         rectangles: Option<PyReadonlyArray2<f64>>,
         circles: Option<PyReadonlyArray2<f64>>,
         polygons: Option<Vec<PyReadonlyArray2<f64>>>,
+        time_limit: Option<f64>,
     ) -> PyResult<Self> {
+        let deadline = match time_limit {
+            None => None,
+            Some(t) if t.is_finite() && t >= 0.0 => {
+                Instant::now().checked_add(Duration::from_secs_f64(t))
+            }
+            Some(t) => {
+                return Err(PyValueError::new_err(format!(
+                    "time_limit must be a finite number >= 0 or None, got {t}"
+                )))
+            }
+        };
         let mut shapes = Shapes {
             rectangles: rows::<4>("rectangles", rectangles)?,
             circles: rows::<3>("circles", circles)?,
@@ -45,8 +58,13 @@ impl PyWorld {
             (a.iter().copied().collect(), a.nrows(), a.ncols())
         });
         let b = [bounds.0, bounds.1, bounds.2, bounds.3];
-        // Built without the GIL, polling Ctrl-C like planning does.
+        // Built without the GIL, polling Ctrl-C like planning does, and the clock.
+        let mut timed_out = false;
         let world = interruptible(py, "World", |cancel| {
+            let mut cancel = || {
+                timed_out |= deadline.is_some_and(|d| Instant::now() >= d);
+                timed_out || cancel()
+            };
             let raster = cells.as_ref().map(|(c, r, k)| Raster {
                 cells: c,
                 rows: *r,
@@ -54,8 +72,14 @@ impl PyWorld {
                 resolution,
                 origin: [origin.0, origin.1],
             });
-            World::build(b, raster.as_ref(), &shapes, cancel)
+            World::build(b, raster.as_ref(), &shapes, &mut cancel)
         })?;
+        if timed_out {
+            return Err(PyTimeoutError::new_err(format!(
+                "World: the time limit of {} s ran out while building the world",
+                time_limit.unwrap_or_default()
+            )));
+        }
         Ok(PyWorld {
             inner: Arc::new(world.map_err(value_error)?),
         })

@@ -25,9 +25,13 @@ pub struct Budget<'a> {
 }
 
 impl<'a> Budget<'a> {
-    /// Starts the clock.
-    pub fn new(limits: Budgets, cancel: &'a mut dyn FnMut() -> bool) -> Self {
-        let started = Instant::now();
+    /// Starts the clock at `started` (now when None).
+    pub fn new(
+        limits: Budgets,
+        started: Option<Instant>,
+        cancel: &'a mut dyn FnMut() -> bool,
+    ) -> Self {
+        let started = started.unwrap_or_else(Instant::now);
         Budget {
             limits,
             started,

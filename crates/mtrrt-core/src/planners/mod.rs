@@ -18,6 +18,7 @@ use crate::outcome::Outcome;
 use crate::params::{GroupSpec, Override, ParamSpec, ParamValue, Params, Preset};
 use crate::problem::Problem;
 use crate::validity::{Validity, WorldValidity};
+use std::time::Instant;
 
 /// What a planner is and which parameters it reads.
 pub struct PlannerInfo {
@@ -114,6 +115,9 @@ pub struct Options {
     pub keep_trees: bool,
     /// Log every invalid connection (for animations).
     pub record_invalid: bool,
+    /// When the caller's call began: its set-up before `solve` counts against the
+    /// time limit (the run's own start when None).
+    pub started: Option<Instant>,
 }
 
 impl Options {
@@ -122,6 +126,7 @@ impl Options {
             seed,
             keep_trees: true,
             record_invalid: false,
+            started: None,
         }
     }
 }

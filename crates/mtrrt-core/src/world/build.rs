@@ -3,10 +3,11 @@
 
 use super::boxes::{BoxIndex, BUCKET_CELLS};
 use super::field::build_field;
+use super::outline::Outlines;
 use super::{poll, Raster, Shapes, World, MAX_CELLS, MAX_SIDE, MIN_EXTENT};
 use crate::error::{check_positive, invalid, Result};
 use crate::polygon::MAX_COORDINATE;
-use crate::polygon::{check_magnitude, convex_ccw, convex_pieces, simple_ccw, triangulate};
+use crate::polygon::{check_magnitude, convex_ccw, convex_pieces, simple_ccw};
 use nalgebra::Isometry2;
 use parry2d::shape::{Compound, SharedShape};
 
@@ -41,9 +42,9 @@ impl World {
         let raster_boxes = boxes.len();
         push_rectangles(&shapes.rectangles, &mut boxes)?;
         let mut parts = circle_parts(&shapes.circles)?;
-        push_polygon_parts(&shapes.polygons, &mut parts)?;
-        poll(cancel)?;
-        let obstacle_count = boxes.len() + parts.len();
+        let mut outlines = Outlines::default();
+        push_polygons(&shapes.polygons, &mut parts, &mut outlines, cancel)?;
+        let obstacle_count = boxes.len() + parts.len() + outlines.len();
         let others = (!parts.is_empty()).then(|| Compound::new(parts));
         let index = (!boxes.is_empty())
             .then(|| BoxIndex::new(bounds, BUCKET_CELLS * spacing, std::mem::take(&mut boxes)));
@@ -54,13 +55,14 @@ impl World {
             raster,
             index.as_ref(),
             raster_boxes,
-            others.as_ref(),
+            (others.as_ref(), &outlines),
             cancel,
         )?;
         Ok(World {
             bounds,
             boxes: index,
             others,
+            outlines,
             field,
             obstacle_count,
         })
@@ -135,13 +137,16 @@ fn circle_parts(circles: &[[f64; 3]]) -> Result<Vec<(Isometry2<f64>, SharedShape
     Ok(parts)
 }
 
-/// Checks the polygons and appends them to `parts`: a convex one whole, any other
-/// simple one as triangles.
-fn push_polygon_parts(
+/// Checks the polygons: a convex one goes into `parts` (in pieces, when large), any
+/// other simple one into `outlines`; anything else is an error naming what is wrong.
+fn push_polygons(
     polygons: &[Vec<[f64; 2]>],
     parts: &mut Vec<(Isometry2<f64>, SharedShape)>,
+    outlines: &mut Outlines,
+    cancel: &mut dyn FnMut() -> bool,
 ) -> Result<()> {
     for (k, poly) in polygons.iter().enumerate() {
+        poll(cancel)?;
         let field = format!("polygons[{k}]");
         if let Ok(pts) = convex_ccw(&field, poly) {
             let pieces: Option<Vec<SharedShape>> = convex_pieces(&pts)
@@ -153,19 +158,7 @@ fn push_polygon_parts(
                 continue;
             }
         }
-        // Not convex: a simple polygon is split into triangles, their union exactly it
-        // (never its hull); anything else is an error naming what is wrong.
-        let pts = simple_ccw(&field, poly)?;
-        let triangles = triangulate(&pts).ok_or_else(|| {
-            invalid(
-                &field,
-                format!("{poly:?}"),
-                "could not be split into triangles (nearly degenerate)",
-            )
-        })?;
-        for [a, b, c] in triangles {
-            parts.push((Isometry2::identity(), SharedShape::triangle(a, b, c)));
-        }
+        outlines.push(&simple_ccw(&field, poly)?);
     }
     Ok(())
 }

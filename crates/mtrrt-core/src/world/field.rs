@@ -2,6 +2,7 @@
 //! grid, and per cell the few boxes that can hold the nearest obstacle point.
 
 use super::boxes::{box_distance, BoxIndex};
+use super::outline::Outlines;
 use super::transform::raster_distances;
 use super::{f32_down, poll, Raster};
 use crate::error::Result;
@@ -132,7 +133,7 @@ pub(super) fn build_field(
     raster: Option<&Raster>,
     boxes: Option<&BoxIndex>,
     raster_boxes: usize,
-    others: Option<&Compound>,
+    (others, outlines): (Option<&Compound>, &Outlines),
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<ClearanceField> {
     let mut field = ClearanceField::grid(bounds, spacing, raster);
@@ -150,9 +151,10 @@ pub(super) fn build_field(
     };
     // Distance to the circles and polygons at each centre, kept for the candidate pass.
     let mut others_at: Vec<f32> = Vec::new();
-    if vector_boxes || others.is_some() {
+    if vector_boxes || others.is_some() || !outlines.is_empty() {
         let vector = boxes.filter(|_| vector_boxes);
-        others_at = add_vector_obstacles(&mut field, &bounds, raster, vector, others, cancel)?;
+        let shapes = (others, outlines);
+        others_at = add_vector_obstacles(&mut field, &bounds, raster, vector, shapes, cancel)?;
     }
     let Some(boxes) = boxes else {
         return Ok(field);
@@ -166,14 +168,14 @@ pub(super) fn build_field(
 
 /// Lowers each cell's value to the distance to the obstacles the raster transform does
 /// not cover: the boxes of `vector_boxes` (vector rectangles, when there are any) and the
-/// circles and polygons of `others`. Returns the distance to `others` at each centre
+/// circles and polygons of `shapes`. Returns the distance to `shapes` at each centre
 /// when the field will get candidate lists (else empty), for the candidate pass.
 fn add_vector_obstacles(
     field: &mut ClearanceField,
     bounds: &[f64; 4],
     raster: Option<&Raster>,
     vector_boxes: Option<&BoxIndex>,
-    others: Option<&Compound>,
+    (others, outlines): (Option<&Compound>, &Outlines),
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Vec<f32>> {
     let (cols, rows) = (field.cols, field.rows);
@@ -192,8 +194,14 @@ fn add_vector_obstacles(
         if let Some(b) = vector_boxes {
             d = b.point_distance(x, y, d);
         }
-        if let Some(o) = others {
-            let e = o.distance_to_point(&id, &Point2::new(x, y), true);
+        if others.is_some() || !outlines.is_empty() {
+            let mut e = f64::INFINITY;
+            if let Some(o) = others {
+                e = o.distance_to_point(&id, &Point2::new(x, y), true);
+            }
+            // Past `cap`, a polygon is too far to matter to `d` or the candidate pass.
+            let cap = d * (1.0 + 1e-6) + 2.0 * field.spacing;
+            e = outlines.point_distance(x, y, e.min(cap));
             if cols * rows <= CANDIDATE_MAX_CELLS {
                 others_at.push(f32_down(e));
             }

@@ -12,18 +12,20 @@
 //!   footprint is read off the footprint's bounding box at the pose, exactly, whatever
 //!   the footprint's size or offset from the reference point.
 //! - Boxes (a raster's merged pixels, vector rectangles) sit in a uniform bucket grid;
-//!   circles and polygons in one parry `Compound`.
+//!   circles and convex polygons in one parry `Compound`; other polygons as their
+//!   outlines, each with a BVH over its edges.
 //! - The field's values on a raster come from an exact Euclidean distance transform
 //!   (Felzenszwalb–Huttenlocher, linear time) to the pixel squares, not from a distance
 //!   query per cell.
 //!
-//! Files: `boxes` (the bucket grid), `transform` (the distance transform), `field`
-//! (the clearance field), `build` (input checks and construction), `queries`
+//! Files: `boxes` (the bucket grid), `outline` (non-convex polygons), `transform` (the
+//! distance transform), `field` (the clearance field), `build` (input checks and construction), `queries`
 //! (distances, pose and motion checks).
 
 mod boxes;
 mod build;
 mod field;
+mod outline;
 mod queries;
 #[cfg(test)]
 mod tests;
@@ -34,6 +36,7 @@ pub use build::merge_occupied_cells;
 use crate::error::{Error, Result};
 use boxes::BoxIndex;
 use field::ClearanceField;
+use outline::Outlines;
 use parry2d::shape::Compound;
 
 /// Below this distance (map units) a footprint counts as touching an obstacle.
@@ -63,7 +66,7 @@ pub struct Shapes {
     pub rectangles: Vec<[f64; 4]>,
     /// `[cx, cy, r]`.
     pub circles: Vec<[f64; 3]>,
-    /// Simple polygons (convex or not: a non-convex one is split into triangles), world vertices.
+    /// Simple polygons (convex or not), world vertices.
     pub polygons: Vec<Vec<[f64; 2]>>,
 }
 
@@ -93,6 +96,7 @@ pub struct World {
     bounds: [f64; 4],
     boxes: Option<BoxIndex>,
     others: Option<Compound>,
+    outlines: Outlines,
     field: ClearanceField,
     obstacle_count: usize,
 }

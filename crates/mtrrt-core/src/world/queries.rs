@@ -96,7 +96,7 @@ impl World {
         if let Some(o) = &self.others {
             d = d.min(o.distance_to_point(&Isometry2::identity(), &Point2::new(x, y), true));
         }
-        d
+        self.outlines.point_distance(x, y, d)
     }
 
     /// Exact distance from the footprint at `s` to the nearest obstacle or the map's
@@ -124,6 +124,7 @@ impl World {
             // A query parry cannot answer counts as contact: conservative.
             d = d.min(parry2d::query::distance(&iso, shape, &id, o).unwrap_or(0.0));
         }
+        d = self.outlines.shape_distance(&iso, shape, d);
         if let Some(ix) = &self.boxes {
             // Boxes farther than m from the footprint's bounding box are farther than m from
             // the footprint: search within m (from a lower bound up), widen if none is nearer.

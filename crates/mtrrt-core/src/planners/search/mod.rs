@@ -129,7 +129,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         options: Options,
         cancel: &'a mut dyn FnMut() -> bool,
     ) -> Self {
-        let budget = Budget::new(params.group::<Budgets>(), cancel);
+        let budget = Budget::new(params.group::<Budgets>(), options.started, cancel);
         let extend = params.group::<ExtendSettings>();
         let start = problem.start;
         let reach = model.max_speed() * model.dt();

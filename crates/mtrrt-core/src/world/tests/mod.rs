@@ -9,6 +9,8 @@ use crate::robot::{propagate, Footprint, Robot, State, BUNDLED_LIMITS};
 use nalgebra::{Isometry2, Vector2};
 use parry2d::shape::Cuboid;
 
+mod outlines;
+
 fn disk(r: f64) -> Robot {
     Robot::new(Footprint::Disk { radius: r }, BUNDLED_LIMITS).unwrap()
 }
@@ -651,41 +653,6 @@ fn building_polls_the_cancel_hook() {
     .unwrap_err();
     assert_eq!(e, Error::Cancelled);
     assert!(World::new([0.0, 0.0, 300.0, 300.0], Some(&r), &Shapes::default()).is_ok());
-}
-
-#[test]
-fn non_convex_polygons_are_split_not_hulled() {
-    // A square with a notch cut into its right side: the notch stays free.
-    let notched = vec![
-        [0.0, 0.0],
-        [4.0, 0.0],
-        [4.0, 1.5],
-        [2.0, 2.0],
-        [4.0, 2.5],
-        [4.0, 4.0],
-        [0.0, 4.0],
-    ];
-    let shapes = Shapes {
-        polygons: vec![notched],
-        ..Default::default()
-    };
-    let w = World::new([-1.0, -1.0, 10.0, 10.0], None, &shapes).unwrap();
-    let r = disk(0.1);
-    let at = |x, y| w.pose_free(&r, &State::new(x, y, 0.0, 0.0, 0.0));
-    assert!(at(3.7, 2.0), "inside the notch, which the hull would fill");
-    assert!(!at(1.0, 2.0) && !at(3.5, 0.5) && !at(3.5, 3.5));
-    assert!(at(4.5, 2.0));
-    let bowtie = Shapes {
-        polygons: vec![vec![[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]]],
-        ..Default::default()
-    };
-    let e = World::new([-1.0, -1.0, 10.0, 10.0], None, &bowtie)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("polygons[0]") && e.contains("self-intersecting"),
-        "{e}"
-    );
 }
 
 #[test]
