@@ -104,6 +104,8 @@ def plan(problem: Any, planner: str = "mt-rrt", seed: int = 0, preset: str = "de
         solution_time_s=iterations * 2e-5 if solved else None,
         trajectory_length=length if solved else None,
         approximate_length=None if solved else length,
+        duration_s=(n - 1) * problem.robot.dt if solved else None,
+        control_effort=0.0 if solved else None,
         goal_distance=0.0 if solved else 1.0,
         invalid_connections=int(rng.integers(0, 100) * scale),
         rooted_invalid=0,

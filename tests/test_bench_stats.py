@@ -115,3 +115,19 @@ def test_peer_ratio() -> None:
     md = peers_markdown(table, ["rrt", "mt-rrt"], ["control_RRT"])
     assert "| a | control_RRT | 1/2 | 4 | 4 |" in md
     assert "| a | mt-rrt | 0.25 |" in md and "| a | rrt | 0.5 |" in md
+
+
+def test_peer_control_effort_is_the_cores_on_one_step_controls() -> None:
+    import mtrrt
+    from mtrrt import _core
+    from mtrrt.bench.peers import control_effort
+
+    room = mtrrt.load_problem("room")
+    r = mtrrt.plan(room, "rrt", seed=3, max_iterations=20000)
+    assert r.solved and r.stats.control_effort is not None and r.stats.control_effort > 0
+    assert control_effort(r.path[0, 3:], r.controls) == pytest.approx(r.stats.control_effort, rel=1e-12)
+    assert _core.path_measures(r.path, room.robot.dt)[2] == pytest.approx(r.stats.control_effort, rel=1e-12)
+    # Twice the duration for the same changes: half the effort.
+    slow = r.controls.copy()
+    slow[:, 2] *= 2
+    assert control_effort(r.path[0, 3:], slow) == pytest.approx(r.stats.control_effort / 2, rel=1e-12)

@@ -213,6 +213,25 @@ def test_solved_paths_and_trees_pass_the_independent_checker(case: tuple) -> Non
         assert bad == [], (t.kind, bad[:5])
 
 
+@budget(150)
+@given(problems(), st.sampled_from(["duration", "length"]), st.sampled_from([0.0, 0.0, 1.0]))
+def test_the_smoother_never_worsens_its_objective(case: tuple, objective: str, effort_weight: float) -> None:
+    problem, planner, seed, p = case
+    r = mtrrt.plan(problem, planner, seed=seed, **p)
+    if not r.solved:
+        return
+    s = mtrrt.smooth(problem, r, seed=seed, time_limit=0.05, objective=objective, effort_weight=effort_weight)
+    assert problem.start is not None and problem.goal is not None
+    assert check_path(problem.map, problem.robot, s.path, s.controls, problem.start, problem.goal) == []
+
+    def cost(stats: mtrrt.Stats) -> float:
+        base = stats.duration_s if objective == "duration" else stats.trajectory_length
+        assert base is not None and stats.control_effort is not None
+        return base + effort_weight * stats.control_effort
+
+    assert cost(s.stats) <= cost(r.stats) * (1 + 1e-12) + 1e-12
+
+
 @budget(200)
 @given(problems())
 def test_the_same_seed_gives_the_same_bytes(case: tuple) -> None:

@@ -11,6 +11,7 @@ import pytest
 import mtrrt
 
 from checker import check_path
+from conftest import MAPS
 
 BUDGET = {"max_iterations": 20000, "time_limit": 60.0}
 
@@ -25,10 +26,34 @@ def solved(bundled: dict) -> tuple[mtrrt.Problem, mtrrt.Result]:
 
 def test_a_feasible_path_is_smoothed_and_checks_out(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:
     room, result = solved
-    smoothed = mtrrt.smooth(room, result, seed=2)
-    assert smoothed.stats.trajectory_length is not None and result.stats.trajectory_length is not None
-    assert smoothed.stats.trajectory_length <= result.stats.trajectory_length + 1e-9
-    assert check_path(room.map, room.robot, smoothed.path, smoothed.controls, room.start, room.goal) == []
+    raw = result.stats
+    assert raw.duration_s == pytest.approx(room.robot.dt * (len(result.path) - 1))
+    for objective, measure, extra in (
+        ("duration", "duration_s", "raw_duration"),
+        ("length", "trajectory_length", "raw_length"),
+    ):
+        smoothed = mtrrt.smooth(room, result, seed=2, objective=objective)
+        assert getattr(smoothed.stats, measure) < getattr(raw, measure)
+        assert smoothed.stats.extras[extra] == getattr(raw, measure)
+        assert check_path(room.map, room.robot, smoothed.path, smoothed.controls, room.start, room.goal) == []
+
+
+def test_smoothing_never_lengthens_the_drive_on_the_kinked_corridor() -> None:
+    # The scene where shortening the length once made the drive 2.6x longer.
+    p = mtrrt.load_problem(MAPS / "dynamics" / "kinked.problem.yaml")
+    assert p.start is not None and p.goal is not None
+    solved = 0
+    for planner in mtrrt.PLANNERS:
+        for seed in range(20):
+            r = mtrrt.plan(p, planner, seed=seed, time_limit=0.5, keep_trees=False)
+            if not r.solved:
+                continue
+            solved += 1
+            s = mtrrt.smooth(p, r, seed=seed, time_limit=0.1)
+            assert s.stats.duration_s is not None and r.stats.duration_s is not None
+            assert s.stats.duration_s <= r.stats.duration_s, (planner, seed)
+            assert check_path(p.map, p.robot, s.path, s.controls, p.start, p.goal) == [], (planner, seed)
+    assert solved >= 80
 
 
 def test_a_path_of_another_problem_is_refused(solved: tuple[mtrrt.Problem, mtrrt.Result]) -> None:

@@ -18,6 +18,7 @@ __all__ = [
     "propagate",
     "propagate_pose",
     "smooth",
+    "path_measures",
     "planners",
     "default_parameters",
     "check_parameters",
@@ -171,7 +172,10 @@ def smooth(
     attempts: int = 60,
     time_limit: float = 1.0,
     seed: int = 0,
+    objective: str = "duration",
+    effort_weight: float = 0.0,
 ) -> npt.NDArray[np.float64]: ...
+def path_measures(path: npt.NDArray[np.float64], dt: float) -> tuple[float, float, float]: ...
 def convex_polygon(vertices: list[list[float]], field: str) -> list[list[float]]: ...
 def simple_polygon(vertices: list[list[float]], field: str) -> list[list[float]]: ...
 def _debug_panic(message: str) -> None: ...

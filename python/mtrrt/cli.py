@@ -106,7 +106,8 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument(
         "--smooth",
         action="store_true",
-        help="shortcut the solved path (keeps every limit, re-checked) before reporting it",
+        help="shortcut the solved path, never slower to drive (or longer, with --param objective=length "
+        "for SST), every limit kept and re-checked, before reporting it",
     )
     p.add_argument(
         "--trajectory",
@@ -227,6 +228,8 @@ def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
         if result.solved:
             print(f"  time to first solution  {s.time_s * 1e3:.2f} ms")
             print(f"  trajectory length       {s.trajectory_length or 0.0:.2f}")
+            print(f"  duration                {s.duration_s or 0.0:.2f} s")
+            print(f"  control effort          {s.control_effort or 0.0:.4g}")
         else:
             # No solution: no time to one and no length; how long it searched, and how near it came.
             print(f"  no solution after       {s.elapsed_s * 1e3:.2f} ms")

@@ -47,6 +47,8 @@ class Stats:
     solution_time_s: float | None  # wall time to the first solution; None when unsolved
     trajectory_length: float | None  # arc length of the returned path; None when unsolved
     approximate_length: float | None  # length of the approximate path of an unsolved run
+    duration_s: float | None  # seconds to drive the returned path; None when unsolved
+    control_effort: float | None  # integral of a^2 + alpha^2 over the returned path; None when unsolved
     goal_distance: float  # how far the returned path ends from the goal disk
     invalid_connections: int  # connections whose collision check failed (every tree)
     rooted_invalid: int  # those of the rooted tree alone (the paper's measure)
@@ -324,7 +326,7 @@ def _not_built(
     assert problem.start is not None and problem.goal is not None
     (sx, sy, *_), goal = problem.start, problem.goal
     gap = max(0.0, math.hypot(sx - goal.centre[0], sy - goal.centre[1]) - goal.radius)
-    stats = Stats(elapsed, None, None, None, gap, 0, 0, 0, 0, 0, 0)
+    stats = Stats(elapsed, None, None, None, None, None, gap, 0, 0, 0, 0, 0, 0)
     empty = np.zeros((0, 5))
     return Result(False, "time limit", planner, seed, empty, np.zeros((0, 3)), (), stats, params, preset)
 

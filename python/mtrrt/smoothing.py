@@ -14,6 +14,8 @@ from mtrrt import _core
 from mtrrt.planning import Result, check_seed, native_robot, native_world
 from mtrrt.problem import Problem
 
+OBJECTIVES = ("duration", "length")
+
 # Each attempt is one pursuit (bounded by the time limit too): a million is far past use.
 MAX_ATTEMPTS = 1_000_000
 
@@ -24,14 +26,32 @@ def turn_variation(path: np.ndarray) -> float:
     return float(np.abs(np.diff(omega)).sum()) if len(omega) > 1 else 0.0
 
 
-def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: float = 1.0, seed: int = 0) -> Result:
-    """A copy of `result` with a shorter path that keeps every limit and stays collision-free.
+def _check_finite(name: str, value: object) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value < math.inf:
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+
+
+def smooth(
+    problem: Problem,
+    result: Result,
+    *,
+    attempts: int = 60,
+    time_limit: float = 1.0,
+    seed: int = 0,
+    objective: str | None = None,
+    effort_weight: float | None = None,
+) -> Result:
+    """A copy of `result` whose path costs no more by `objective` ("duration", the time to
+    drive it, or "length") + `effort_weight` x its control effort, keeps every limit and
+    stays collision-free. Both default to the result's own parameters (SST's), else
+    duration and 0.
 
     Unsolved results come back unchanged. A solved result whose path is not feasible for
     `problem` (another start or goal, another robot's limits, a broken or colliding step)
     is a ValueError saying why: the smoother returns only what it can certify.
-    `stats.extras` gains `raw_length`, `raw_turn_variation`, `turn_variation` and
-    `smoothing_time_s`; `stats.trajectory_length` is the new length.
+    `stats.extras` gains `raw_duration`, `raw_length`, `raw_control_effort`,
+    `raw_turn_variation`, `turn_variation` and `smoothing_time_s`; the stats' duration,
+    length and effort are the new path's.
     """
     if not isinstance(problem, Problem):
         raise ValueError(f"problem must be an mtrrt.Problem, got {type(problem).__name__}")
@@ -39,9 +59,14 @@ def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: 
         raise ValueError(f"result must be an mtrrt.Result, got {type(result).__name__}")
     if isinstance(attempts, bool) or not isinstance(attempts, int) or not 0 <= attempts <= MAX_ATTEMPTS:
         raise ValueError(f"attempts must be a whole number in [0, {MAX_ATTEMPTS}], got {attempts!r}")
-    if isinstance(time_limit, bool) or not isinstance(time_limit, int | float) or not 0 <= time_limit < math.inf:
-        raise ValueError(f"time_limit must be a finite number >= 0, got {time_limit!r}")
+    _check_finite("time_limit", time_limit)
     check_seed(seed)
+    objective = str(result.params.get("objective", "duration")) if objective is None else objective
+    if effort_weight is None:
+        effort_weight = float(result.params.get("effort_weight", 0.0))
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    _check_finite("effort_weight", effort_weight)
     if not result.solved or problem.goal is None or problem.start is None:
         return result
     t0 = time.perf_counter()
@@ -54,16 +79,23 @@ def smooth(problem: Problem, result: Result, *, attempts: int = 60, time_limit: 
         attempts=attempts,
         time_limit=float(time_limit),
         seed=seed,
+        objective=objective,
+        effort_weight=float(effort_weight),
     )
     elapsed = time.perf_counter() - t0
     dt = problem.robot.dt
     controls = np.column_stack([path[1:, 3], path[1:, 4], np.full(len(path) - 1, dt)])
     extras = dict(result.stats.extras)
     extras.update(
+        raw_duration=result.stats.duration_s or 0.0,
         raw_length=result.stats.trajectory_length or 0.0,
+        raw_control_effort=result.stats.control_effort or 0.0,
         raw_turn_variation=turn_variation(result.path),
         turn_variation=turn_variation(path),
         smoothing_time_s=elapsed,
     )
-    stats = dataclasses.replace(result.stats, trajectory_length=float(np.abs(controls[:, 0]).sum() * dt), extras=extras)
+    duration, length, effort = _core.path_measures(path, dt)
+    stats = dataclasses.replace(
+        result.stats, duration_s=duration, trajectory_length=length, control_effort=effort, extras=extras
+    )
     return dataclasses.replace(result, path=path, controls=controls, stats=stats)

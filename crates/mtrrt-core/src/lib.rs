@@ -8,6 +8,7 @@ pub mod braking;
 pub mod cells;
 pub mod close;
 pub mod controls;
+pub mod cost;
 pub mod error;
 pub mod extend;
 pub mod model;

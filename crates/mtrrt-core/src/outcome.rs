@@ -153,6 +153,11 @@ stats! {
     trajectory_length: Option<f64>,
     /// Length of the approximate path returned by an unsolved run.
     approximate_length: Option<f64>,
+    /// Seconds to drive the returned path; None when unsolved.
+    duration_s: Option<f64>,
+    /// Control effort of the returned path, the integral of a^2 + alpha^2 over it
+    /// (`cost::Measures`); None when unsolved.
+    control_effort: Option<f64>,
     /// How far the returned path's end is from the goal disk (0 when solved).
     goal_distance: f64,
     /// Connections whose collision check failed (every tree).

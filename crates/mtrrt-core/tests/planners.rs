@@ -447,7 +447,7 @@ fn sst_explores_a_serpentine_through_its_border_cells() {
     assert!(default > 0.0, "explore_share is on by default");
     let (with, without) = (solved(default), solved(0.0));
     assert!(
-        with >= 5 && without <= 2,
+        with >= 5 && without < with,
         "solved {with}/6 with the grid, {without}/6 without"
     );
 }

@@ -10,6 +10,7 @@ use convert::{
 };
 use convert::{PyOutcome, PyTree};
 use errors::{guarded, interruptible, value_error, InternalError};
+use mtrrt_core::cost::{Cost, Objective};
 use mtrrt_core::model::Model;
 use mtrrt_core::{Options, Preset, Problem, State, Stats};
 use numpy::{PyArray2, PyReadonlyArray2};
@@ -79,11 +80,12 @@ fn plan(
 }
 
 /// Shortcuts a solved path (N, 5) from `start` by re-running the control grid as a
-/// pursuit of it (`mtrrt_core::smooth`); returns the new path (M, 5), never longer, still
-/// ending in the goal. A path that is not feasible for this robot and map (its start, its
-/// steps, its collisions, its end) is a ValueError saying why.
+/// pursuit of it (`mtrrt_core::smooth`); returns the new path (M, 5), never costlier by
+/// `objective` (+ `effort_weight` x effort), still ending in the goal. A path that is not
+/// feasible for this robot and map (its start, its steps, its collisions, its end) is a
+/// ValueError saying why.
 #[pyfunction]
-#[pyo3(signature = (world, robot, start, path, goal, attempts=60, time_limit=1.0, seed=0))]
+#[pyo3(signature = (world, robot, start, path, goal, attempts=60, time_limit=1.0, seed=0, objective="duration", effort_weight=0.0))]
 #[allow(clippy::too_many_arguments)]
 fn smooth<'py>(
     py: Python<'py>,
@@ -95,7 +97,10 @@ fn smooth<'py>(
     attempts: usize,
     time_limit: f64,
     seed: u64,
+    objective: &str,
+    effort_weight: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let cost = cost_of(objective, effort_weight)?;
     let a = path.as_array();
     if a.ncols() != 5 || a.nrows() == 0 {
         return Err(PyValueError::new_err(format!(
@@ -123,6 +128,7 @@ fn smooth<'py>(
         attempts,
         time_limit,
         seed,
+        cost,
         ..Default::default()
     };
     let region = goal.inner;
@@ -147,6 +153,47 @@ fn smooth<'py>(
             "the smoothed path {why} (a bug in mtrrt, please report it)"
         ))),
     }
+}
+
+/// The cost `objective` names, plus `effort_weight` x effort; a ValueError naming a bad one.
+fn cost_of(objective: &str, effort_weight: f64) -> PyResult<Cost> {
+    let objective = match objective {
+        "duration" => Objective::Duration,
+        "length" => Objective::Length,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "objective must be duration or length, got {objective:?}"
+            )))
+        }
+    };
+    if !(effort_weight.is_finite() && effort_weight >= 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "effort_weight must be a finite number >= 0, got {effort_weight}"
+        )));
+    }
+    Ok(Cost {
+        objective,
+        effort_weight,
+    })
+}
+
+/// (duration, length, control effort) of a path (N, 5) of one-step edges of `dt`.
+#[pyfunction]
+fn path_measures(path: PyReadonlyArray2<'_, f64>, dt: f64) -> PyResult<(f64, f64, f64)> {
+    let a = path.as_array();
+    if a.ncols() != 5 {
+        return Err(PyValueError::new_err(format!(
+            "path must have shape (N, 5), got {:?}",
+            a.shape()
+        )));
+    }
+    let states: Vec<State> = a
+        .rows()
+        .into_iter()
+        .map(|r| State::new(r[0], r[1], r[2], r[3], r[4]))
+        .collect();
+    let m = mtrrt_core::cost::measure(&states, dt);
+    Ok((m.duration, m.length, m.effort))
 }
 
 /// Why `smooth` gives no path: its input fails the check (bad input), or its own output
@@ -289,6 +336,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(propagate, m)?)?;
     m.add_function(wrap_pyfunction!(propagate_pose, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    m.add_function(wrap_pyfunction!(path_measures, m)?)?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(default_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(check_parameters, m)?)?;

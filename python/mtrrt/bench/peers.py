@@ -294,8 +294,17 @@ def _outcome(
         path = ss.getSolutionPath()
         states, controls = _solution_arrays(path)
         values["solution_length"] = float(np.sum(np.abs(controls[:, 0]) * controls[:, 2]))
+        values["duration_s"] = float(np.sum(controls[:, 2]))
+        values["control_effort"] = control_effort(states[0, 3:], controls)
         values["solution_segments"] = int(path.getControlCount())
     return values, states, controls
+
+
+def control_effort(start: np.ndarray, controls: np.ndarray) -> float:
+    """The integral of a^2 + alpha^2 over a path whose (v, omega) changes from the one
+    before to each control's over that control's duration (mtrrt's `control_effort`)."""
+    vw = np.vstack([start[:2], controls[:, :2]])
+    return float(np.sum(np.sum(np.diff(vw, axis=0) ** 2, axis=1) / controls[:, 2]))
 
 
 def _solution_arrays(path: Any) -> tuple[np.ndarray, np.ndarray]:

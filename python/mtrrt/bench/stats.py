@@ -43,6 +43,8 @@ METRICS: tuple[tuple[str, str], ...] = (
     ("invalid_connections", "Invalid Connection"),
 )
 EXTRA_METRICS: tuple[tuple[str, str], ...] = (
+    ("duration_s", "Duration (s)"),
+    ("control_effort", "Control effort"),
     ("extend_calls", "Extend calls"),
     ("rooted_invalid", "Invalid connections (rooted tree)"),
     ("iterations", "Iterations"),

@@ -2,6 +2,7 @@
 //! once, before the search. A planner lists the groups it reads in its `INFO`; one that
 //! leaves a group out runs with the group's `absent()` values and cannot set its parameters.
 
+use crate::cost::{Cost, Objective};
 use crate::params::{Fixed, Group, GroupSpec, ParamSpec, Params};
 
 /// Budgets every run honours: samples, wall time and nodes.
@@ -361,5 +362,42 @@ impl Group for Motion {
         Motion {
             max_steps: MOTION_STEPS,
         }
+    }
+}
+
+/// The cost a planner improves (see `cost`).
+pub static OBJECTIVE: GroupSpec = GroupSpec {
+    name: "objective",
+    specs: &[
+        ParamSpec::choice(
+            "objective",
+            "the cost improved: duration (time to drive the path) or length (its arc length, the paper's metric)",
+            "duration",
+            &["duration", "length"],
+        )
+        .paper(Fixed::Text("length")),
+        ParamSpec::real(
+            "effort_weight",
+            "weight of the control effort (integral of a^2 + alpha^2 over the path) added to the objective",
+            0.0,
+            0.0,
+            1e12,
+        ),
+    ],
+};
+
+impl Group for Cost {
+    const NAME: &'static str = "objective";
+    fn read(p: &Params) -> Self {
+        Cost {
+            objective: match p.text("objective") {
+                "length" => Objective::Length,
+                _ => Objective::Duration,
+            },
+            effort_weight: p.real("effort_weight"),
+        }
+    }
+    fn absent() -> Self {
+        Cost::default()
     }
 }

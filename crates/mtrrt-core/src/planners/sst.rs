@@ -21,7 +21,8 @@
 //! the tree's dead ends, and the tree stalls. BestNear keeps the rest, so the tree still
 //! grows as the paper's does.
 
-use super::groups::{Motion, APPROACH, BUDGETS, GOAL_BIAS, MOTION, STOPPING};
+use super::groups::{Motion, APPROACH, BUDGETS, GOAL_BIAS, MOTION, OBJECTIVE, STOPPING};
+use crate::cost::Cost;
 use super::{PlannerInfo, Search};
 // The grid SST explores with keeps KPIECE1's defaults; a kept motion counts as a good
 // expansion, one the witness test drops as a bad one.
@@ -41,7 +42,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "sst",
     reference: "Li, Littlefield & Bekris, IJRR 2016 (Stable Sparse RRT)",
     summary: "anytime, asymptotically near-optimal: sparse tree of locally cheapest nodes",
-    groups: &[&BUDGETS, &GOAL_BIAS, &APPROACH, &STOPPING, &MOTION],
+    groups: &[&BUDGETS, &GOAL_BIAS, &APPROACH, &STOPPING, &MOTION, &OBJECTIVE],
     params: &[
         ParamSpec::length(
             "selection_radius",
@@ -195,6 +196,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
     let selection = or(p.real("selection_radius"), 2.0 * reach);
     let pruning = or(p.real("pruning_radius"), 0.5 * reach);
     let max_steps = p.group::<Motion>().max_steps;
+    let objective = p.group::<Cost>();
     let limits = search.problem.robot.limits;
     let speed_scale = reach / (limits.v_max - limits.v_min).max(f64::MIN_POSITIVE);
     let mut sparse = Sparse::new(search.problem.start, reach, speed_scale);
@@ -222,8 +224,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
         // (its control sampler propagates while valid).
         search.random_motion(&mut RandomControls { count: 1 }, &from, max_steps, &mut motion);
         let kept = motion.last().copied().and_then(|end| {
-            let dt = search.model.dt();
-            let cost = sparse.cost[near as usize] + motion.iter().map(|s| s.v.abs()).sum::<f64>() * dt;
+            let cost = sparse.cost[near as usize] + objective.chain(&from, &motion, search.model.dt());
             // A motion that cannot improve on the solution in hand is dropped.
             if best.is_some_and(|(_, c)| cost >= c) {
                 return None;
@@ -234,7 +235,7 @@ pub fn solve<P: Propagator, V: Validity>(mut search: Search<'_, P, V>) -> Outcom
             explorer.grid.grade(c, if kept.is_some() { GOOD_SCORE } else { BAD_SCORE });
         }
         let Some(kept) = kept else { continue };
-        let new = keep_motion(&mut search, &mut sparse, &mut explorer, near, &motion);
+        let new = keep_motion(&mut search, &mut sparse, &mut explorer, &objective, near, &motion);
         sparse.representative[kept.witness as usize] = new;
         if kept.beaten != NO_PARENT {
             sparse.prune(kept.beaten);
@@ -307,6 +308,7 @@ fn keep_motion<P: Propagator, V: Validity>(
     search: &mut Search<'_, P, V>,
     sparse: &mut Sparse,
     explorer: &mut Explorer,
+    objective: &Cost,
     near: u32,
     motion: &[State],
 ) -> u32 {
@@ -320,7 +322,8 @@ fn keep_motion<P: Propagator, V: Validity>(
             explorer.grid.add(n, s, dt, score);
         }
         sparse.children[parent as usize] += 1;
-        let c = sparse.cost[parent as usize] + s.v.abs() * dt;
+        let before = sparse.tree.state(parent);
+        let c = sparse.cost[parent as usize] + objective.edge(&before, s, dt);
         sparse.cost.push(c);
         sparse.children.push(0);
         sparse.active.push(k == last);

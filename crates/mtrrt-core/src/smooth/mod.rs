@@ -1,7 +1,8 @@
 //! Path smoothing by shortcutting: from a state of the path, the control grid is
 //! re-run as a pursuit of a reference — each step drives toward the first reference
 //! point more than a lookahead away — until the goal region is reached. A new tail
-//! that is valid at every step and shorter than the old one replaces it.
+//! that is valid at every step and cheaper than the old one, by the chosen `Cost`,
+//! replaces it: the result is never worse than the input.
 //!
 //! The first reference is a route through free space (A* on a grid, pulled taut),
 //! which may go round obstacles the other way than the tree did. Then two references
@@ -22,6 +23,7 @@ pub use certify::certify;
 
 use crate::braking::{brakes_safely, braking_into};
 use crate::controls::GridControls;
+use crate::cost::Cost;
 use crate::extend::{cheapest, ranked, CostWeights};
 use crate::model::Propagator;
 use crate::problem::GoalRegion;
@@ -62,6 +64,8 @@ pub struct SmoothOptions {
     pub n_v: usize,
     pub n_omega: usize,
     pub seed: u64,
+    /// What "better" means.
+    pub cost: Cost,
 }
 
 impl Default for SmoothOptions {
@@ -72,13 +76,9 @@ impl Default for SmoothOptions {
             n_v: 3,
             n_omega: 5,
             seed: 0,
+            cost: Cost::default(),
         }
     }
-}
-
-/// Arc length Σ|v|·dt of a path of one-step edges.
-pub fn length(path: &[State], dt: f64) -> f64 {
-    path.iter().skip(1).map(|s| s.v.abs() * dt).sum()
 }
 
 /// Summed |Δω| between consecutive edges: how much the path wiggles.
@@ -172,6 +172,7 @@ struct Pursuit<'a, P, V> {
     checks: u64,
     /// The robot can stand still (else it never brakes to rest and is not filtered).
     stoppable: bool,
+    cost: Cost,
     deadline: Instant,
 }
 
@@ -212,12 +213,13 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 omega: 0.0,
                 ..start
             }),
+            cost: options.cost,
             deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
         }
     }
 
     /// The cheapest admissible candidate after the cheapest (which was not); a turn in
-    /// place, which adds no length, only when nothing that moves is admissible.
+    /// place only when nothing that moves is admissible.
     fn fallback<R: Rng>(&mut self, rng: &mut R, at: &State, target: [f64; 2]) -> Option<State> {
         let mut out = std::mem::take(&mut self.candidates);
         let mut found = None;
@@ -261,8 +263,8 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 ))
     }
 
-    /// The states after `from` of a pursuit of `reference` that reaches the goal in less
-    /// than `budget` arc length; None when it collides, stalls or runs out of budget.
+    /// The states after `from` of a pursuit of `reference` that reaches the goal for less
+    /// than `budget` cost; None when it collides, stalls or runs out of budget.
     fn run<R: Rng>(
         &mut self,
         rng: &mut R,
@@ -276,7 +278,8 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
         let mut tail: Vec<State> = Vec::with_capacity(max_steps.min(1024));
         let mut at = from;
         let mut k = 0;
-        let mut travelled = 0.0;
+        let mut spent = 0.0;
+        let max_speed = self.model.max_speed();
         self.spins_left = MAX_SPINS;
         for _ in 0..max_steps {
             if Instant::now() >= self.deadline {
@@ -301,12 +304,12 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             } else {
                 self.fallback(rng, &at, target)?
             };
-            travelled += next.v.abs() * dt;
-            // The goal is at least its distance away: stop as soon as no shorter is possible.
+            spent += self.cost.edge(&at, &next, dt);
+            // The goal is at least its distance away: stop as soon as no cheaper is possible.
             let to_goal = ((next.x - self.goal.centre[0]).hypot(next.y - self.goal.centre[1])
                 - self.goal.radius)
                 .max(0.0);
-            if travelled + to_goal >= budget - 1e-9 {
+            if spent + self.cost.lower_bound(to_goal, max_speed) >= budget - 1e-9 {
                 return None;
             }
             tail.push(next);
@@ -325,8 +328,8 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                     &mut self.braking,
                     &mut self.checks,
                 ) {
-                    let braked: f64 = self.braking[..k].iter().map(|s| s.v.abs() * dt).sum();
-                    if travelled + braked < budget - 1e-9 {
+                    let braked = self.cost.chain(&next, &self.braking[..k], dt);
+                    if spent + braked < budget - 1e-9 {
                         tail.extend_from_slice(&self.braking[..k]);
                         return Some(tail);
                     }
@@ -339,7 +342,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
 
 /// A pursuit from `path`'s start of the route through free space around it, pulled taut:
 /// it may go round an obstacle the other way than the tree did, which no shortcut of the
-/// path can. The states after the start when it reaches the goal shorter than `path`.
+/// path can. The states after the start when it reaches the goal cheaper than `path`.
 fn route_attempt<P: Propagator, V: Validity, R: Rng>(
     pursuit: &mut Pursuit<'_, P, V>,
     rng: &mut R,
@@ -355,14 +358,15 @@ fn route_attempt<P: Propagator, V: Validity, R: Rng>(
     let region = around(path, goal.centre, 2.0 * reach);
     let route = shortest_route(valid, region, ends, reach, 0.5 * reach, half)
         .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline))?;
-    let (old, max_steps) = (length(path, pursuit.model.dt()), 2 * path.len() + 10);
+    let old = pursuit.cost.of_path(path, pursuit.model.dt());
+    let max_steps = 2 * path.len() + 10;
     ROUTE_LOOKAHEADS
         .iter()
         .find_map(|steps| pursuit.run(rng, path[0], &route, reach * steps, old, max_steps))
 }
 
-/// A shorter path with the same start that still ends in `goal`; `path` itself when
-/// no shortcut is found. `path` must be a valid path of one-step edges.
+/// A cheaper path (by `options.cost`) with the same start that still ends in `goal`;
+/// `path` itself when no shortcut is found. `path` must be a valid path of one-step edges.
 pub fn shortcut<P: Propagator, V: Validity>(
     model: &P,
     valid: &V,
@@ -393,7 +397,7 @@ pub fn shortcut<P: Propagator, V: Validity>(
 
 /// `attempts` shortcuts of `best` in turn, the first few from its start, later ones from
 /// a random state of it, pursuing the references of `SCHEDULE`: one that reaches the goal
-/// shorter replaces the tail after the state it started from.
+/// cheaper replaces the tail after the state it started from.
 fn shortcuts<P: Propagator, V: Validity, R: Rng>(
     pursuit: &mut Pursuit<'_, P, V>,
     rng: &mut R,
@@ -421,7 +425,7 @@ fn shortcuts<P: Propagator, V: Validity, R: Rng>(
         let Some(reference) = reference(pursuit, best, i, use_taut, reach, &mut taut) else {
             break;
         };
-        let old = length(&best[i..], dt);
+        let old = pursuit.cost.of_path(&best[i..], dt);
         let max_steps = 2 * (best.len() - i) + 10;
         if let Some(tail) = pursuit.run(rng, best[i], &reference, lookahead, old, max_steps) {
             best.truncate(i + 1);
@@ -458,6 +462,7 @@ fn reference<P, V: Validity>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cost::{measure, Objective};
     use crate::model::Unicycle;
     use crate::robot::{Footprint, Robot, BUNDLED_LIMITS};
     use crate::validity::WorldValidity;
@@ -525,19 +530,32 @@ mod tests {
             ..GoalRegion::disk([end.x, end.y], 10.0)
         };
         assert!(goal.contains(&end));
-        let out = shortcut(&model, &valid, &goal, &path, &SmoothOptions::default());
+        let lengthwise = SmoothOptions {
+            cost: Cost {
+                objective: Objective::Length,
+                effort_weight: 0.0,
+            },
+            ..SmoothOptions::default()
+        };
+        let shorter = shortcut(&model, &valid, &goal, &path, &lengthwise);
         // The wiggle is 9 % longer than the straight line; stopping in the goal leaves less.
         let bound = if speed.is_some() { 0.95 } else { 0.9 };
-        assert!(length(&out, 0.5) < bound * length(&path, 0.5));
-        assert_eq!(out[0], path[0]);
-        assert!(goal.contains(out.last().unwrap()));
-        for w in out.windows(2) {
-            let again = model.propagate(&w[0], w[1].v, w[1].omega);
-            assert!((again.x - w[1].x).abs() < 1e-9 && (again.y - w[1].y).abs() < 1e-9);
-            let win = model.window(&w[0]);
-            assert!(w[1].v >= win.v[0] - 1e-12 && w[1].v <= win.v[1] + 1e-12);
-            assert!(w[1].omega >= win.omega[0] - 1e-12 && w[1].omega <= win.omega[1] + 1e-12);
-            assert!(valid.arc_free(&w[0], &w[1], 0.5));
+        let (old, dt) = (measure(&path, 0.5), limits.dt);
+        assert!(measure(&shorter, dt).length < bound * old.length);
+        // The default objective: the path driven at up to v_max, not 12, takes less time.
+        let quicker = shortcut(&model, &valid, &goal, &path, &SmoothOptions::default());
+        assert!(measure(&quicker, dt).duration < 0.8 * old.duration);
+        for out in [shorter, quicker] {
+            assert_eq!(out[0], path[0]);
+            assert!(goal.contains(out.last().unwrap()));
+            for w in out.windows(2) {
+                let again = model.propagate(&w[0], w[1].v, w[1].omega);
+                assert!((again.x - w[1].x).abs() < 1e-9 && (again.y - w[1].y).abs() < 1e-9);
+                let win = model.window(&w[0]);
+                assert!(w[1].v >= win.v[0] - 1e-12 && w[1].v <= win.v[1] + 1e-12);
+                assert!(w[1].omega >= win.omega[0] - 1e-12 && w[1].omega <= win.omega[1] + 1e-12);
+                assert!(valid.arc_free(&w[0], &w[1], 0.5));
+            }
         }
     }
 

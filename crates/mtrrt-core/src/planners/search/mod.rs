@@ -311,14 +311,15 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
         };
         let path = tree.branch(end);
         let controls: Vec<[f64; 3]> = path.iter().skip(1).map(|s| [s.v, s.omega, dt]).collect();
-        // + 0.0: an empty sum of f64 is -0.0 (a one-state path's length is 0).
-        let length: f64 = controls.iter().map(|c| c[0].abs() * c[2]).sum::<f64>() + 0.0;
+        let m = crate::cost::measure(&path, dt);
         self.stats.elapsed_s = elapsed;
         if approximate {
-            self.stats.approximate_length = Some(length);
+            self.stats.approximate_length = Some(m.length);
             self.stats.goal_distance = self.problem.goal.excess(&tree.state(end)).0;
         } else {
-            self.stats.trajectory_length = Some(length);
+            self.stats.trajectory_length = Some(m.length);
+            self.stats.duration_s = Some(m.duration);
+            self.stats.control_effort = Some(m.effort);
             self.stats.solution_time_s.get_or_insert(elapsed);
         }
         self.stats.nodes += 1; // the root
