@@ -4,8 +4,10 @@ callgrind (valgrind), which the load of a shared machine does not change:
     python benches/scripts/instructions.py maps/hard/maze-short.problem.yaml mt-rrt --seeds 10
     python benches/scripts/instructions.py maps/clutter.png mt-rrt --seeds 20 --param stall_after=100
 
-Prints the total in G (10^9) instructions. Needs valgrind on PATH; the run is ~50x slower
-than native. Seeds are 0..N-1, as in medians.py.
+Prints the total in G (10^9) instructions and the instructions per iteration (the whole
+run's over the iterations of every seed); `--top N` adds the N functions with the most
+instructions of their own (callgrind_annotate). Needs valgrind on PATH; the run is ~50x
+slower than native. Seeds are 0..N-1, as in medians.py.
 """
 
 from __future__ import annotations
@@ -25,9 +27,12 @@ def _plan(problem_path: str, planner: str, seeds: int, params: list[str]) -> Non
 
     problem = mtrrt.load_problem(problem_path)
     extra = {k: _value(v) for k, _, v in (p.partition("=") for p in params)}
+    budget = {"time_limit": 600, "max_iterations": 10**9}
+    iterations = 0
     for seed in range(seeds):
-        budget = {"time_limit": 600, "max_iterations": 10**9}
-        mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **{**budget, **extra})
+        r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, **{**budget, **extra})
+        iterations += r.stats.iterations
+    print(f"iterations {iterations}")
 
 
 def main() -> None:
@@ -36,6 +41,7 @@ def main() -> None:
     ap.add_argument("planner")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--param", action="append", default=[], help="NAME=VALUE")
+    ap.add_argument("--top", type=int, default=0, help="also list the N functions with most own instructions")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -57,10 +63,22 @@ def main() -> None:
             *[f"--param={p}" for p in args.param],
         ]
         run = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        top = _top(os.path.join(tmp, "out"), args.top) if args.top else ""
     found = re.search(r"Collected : (\d+)", run.stderr)
-    if not found:
+    iterations = re.search(r"iterations (\d+)", run.stdout)
+    if not found or not iterations:
         sys.exit(f"callgrind reported no count:\n{run.stderr[-2000:]}")
-    print(f"{args.problem} {args.planner} seeds {args.seeds}: {int(found.group(1)) / 1e9:.3f} G")
+    total, n = int(found.group(1)), int(iterations.group(1))
+    per = total / max(n, 1)
+    print(f"{args.problem} {args.planner} seeds {args.seeds}: {total / 1e9:.3f} G, {per:.0f} per iteration")
+    print(top, end="")
+
+
+def _top(out_file: str, n: int) -> str:
+    """The n functions with the most instructions of their own, as callgrind_annotate lists them."""
+    run = subprocess.run(["callgrind_annotate", out_file], capture_output=True, text=True, check=True)
+    lines = [ln for ln in run.stdout.splitlines() if re.match(r"\s*[\d,]+ \(", ln)]
+    return "".join(f"  {ln.strip()}\n" for ln in lines[1 : n + 1])
 
 
 if __name__ == "__main__":
