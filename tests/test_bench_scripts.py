@@ -4,9 +4,12 @@ they promise."""
 from __future__ import annotations
 
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from conftest import MAPS
 
@@ -32,3 +35,11 @@ def test_call_cost_reports_every_stage() -> None:
     out = run("call_cost.py", str(MAPS / "maze.problem.yaml"), "--calls", "20")
     for stage in ("world:", "parameters:", "result:", "native call beyond solve", "mtrrt.plan", "plan_many"):
         assert re.search(rf"{re.escape(stage)}.* [\d.]+ us", out), stage
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="instructions.py counts with valgrind, not installed")
+def test_instructions_counts_per_iteration_and_lists_the_top_functions() -> None:
+    out = run("instructions.py", str(MAPS / "maze.problem.yaml"), "rrt", "--seeds", "1", "--top", "3")
+    total = re.search(r"seeds 1: ([\d.]+) G, (\d+) per iteration", out)
+    assert total and float(total.group(1)) > 0 and int(total.group(2)) > 100, out
+    assert len(re.findall(r"^  [\d,]+ \( *[\d.]+%\) ", out, re.M)) == 3, out
