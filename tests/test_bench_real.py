@@ -4,9 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from mtrrt.bench.database import BenchDatabase, read_runs
 from mtrrt.bench.runner import run_suite
 from mtrrt.bench.suite import parse_suite
+from mtrrt.bounds import bounds
+from mtrrt.problem import load_problem
 
 REPO = Path(__file__).resolve().parents[1]
 DETERMINISTIC = (
@@ -46,8 +50,14 @@ def test_real_planner_results_do_not_depend_on_workers(tmp_path: Path) -> None:
     assert len(one) == 6 and one == two
     assert all(v[1] for v in one.values())  # the room is solved within the budget
     with BenchDatabase(tmp_path / "one.db") as d:
-        mt = [r for r in read_runs(d.conn) if r["planner"] == "mt-rrt"]
+        runs = read_runs(d.conn)
+    mt = [r for r in runs if r["planner"] == "mt-rrt"]
     assert all(r["heuristic_trees_created"] >= 1 for r in mt)  # planner extras are kept
+    # Each solved run over its problem's lower bounds, the same bounds for every run.
+    room = bounds(load_problem(REPO / "maps" / "room.png"))
+    for r in runs:
+        assert r["length_ratio"] == pytest.approx(r["solution_length"] / room.length) and r["length_ratio"] >= 1
+        assert r["duration_ratio"] == pytest.approx(r["duration_s"] / room.duration) and r["duration_ratio"] >= 1
 
 
 def test_real_world_for_the_ompl_peer(tmp_path: Path) -> None:

@@ -3,7 +3,7 @@
 use crate::convert::rows;
 use crate::errors::{guarded, interruptible, value_error};
 use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
-use numpy::PyReadonlyArray2;
+use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTimeoutError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -122,6 +122,38 @@ impl PyWorld {
         guarded("World.motion_valid", || {
             self.inner.motion_free(&robot.inner, &s, v, omega, duration)
         })
+    }
+
+    /// Exact distance from each point (N, 2) to the nearest obstacle or the map's
+    /// outside (0 inside one), without the GIL.
+    fn distances<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let a = points.as_array();
+        if a.ncols() != 2 {
+            return Err(PyValueError::new_err(format!(
+                "points must have shape (N, 2), got {:?}",
+                a.shape()
+            )));
+        }
+        let xy: Vec<[f64; 2]> = a.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+        let w = &self.inner;
+        let out = py.allow_threads(|| {
+            guarded("World.distances", || {
+                xy.iter()
+                    .map(|p| {
+                        if p[0].is_finite() && p[1].is_finite() {
+                            w.point_distance(p[0], p[1])
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect::<Vec<f64>>()
+            })
+        })?;
+        Ok(PyArray1::from_vec(py, out))
     }
 
     /// Exact distance from the footprint at (x, y, theta) to the nearest obstacle.

@@ -57,18 +57,21 @@ class Backend:
     native_world: str = "mtrrt.planning:native_world"
     native_robot: str = "mtrrt.planning:native_robot"
     check_parameters: str = "mtrrt._core:check_parameters"  # "" skips the check
+    bounds: str = "mtrrt.bounds:bounds"  # "" records no ratios to the problem's bounds
 
     @classmethod
     def from_module(cls, module: str) -> Backend:
         """All the functions from one module (e.g. a stand-in for tests); a module
         without ``check_parameters`` gets no parameter check."""
-        check = f"{module}:check_parameters" if hasattr(importlib.import_module(module), "check_parameters") else ""
+        found = importlib.import_module(module)
+        check = f"{module}:check_parameters" if hasattr(found, "check_parameters") else ""
         return cls(
             load_problem=f"{module}:load_problem",
             plan=f"{module}:plan",
             native_world=f"{module}:native_world",
             native_robot=f"{module}:native_robot",
             check_parameters=check,
+            bounds=f"{module}:bounds" if hasattr(found, "bounds") else "",
         )
 
     def resolve(self, name: str) -> Callable[..., Any]:
@@ -377,9 +380,29 @@ def _execute(job: Job) -> RunRecord:
     if base_mb is not None and peak is not None and "peak_memory" not in values:
         values["peak_memory"] = max(0.0, peak - base_mb)
     values.setdefault("time", wall)
+    if error is None and values.get("solved"):
+        _add_ratios(values, job.map_path)
     values["run_index"] = job.run
     values["seed"] = job.seed
     return RunRecord(job, values, wall, error, illustration)
+
+
+def _add_ratios(values: dict[str, Any], path: str) -> None:
+    """A solved run's length and duration over its problem's lower bounds (`mtrrt.bounds`,
+    computed once per map and worker)."""
+    backend: Backend = _WORKER["backend"]
+    if not backend.bounds:
+        return
+    cache = _WORKER.setdefault("bounds", {})
+    if path not in cache:
+        cache[path] = backend.resolve("bounds")(_problem(path))
+    b = cache[path]
+    for column, measure, bound in (
+        ("length_ratio", "solution_length", b.length),
+        ("duration_ratio", "duration_s", b.duration),
+    ):
+        if values.get(measure) is not None and bound > 0:
+            values[column] = values[measure] / bound
 
 
 def crashed(job: Job, reason: str) -> RunRecord:

@@ -45,6 +45,8 @@ METRICS: tuple[tuple[str, str], ...] = (
 EXTRA_METRICS: tuple[tuple[str, str], ...] = (
     ("duration_s", "Duration (s)"),
     ("control_effort", "Control effort"),
+    ("length_ratio", "Length / its lower bound"),
+    ("duration_ratio", "Duration / its lower bound"),
     ("extend_calls", "Extend calls"),
     ("rooted_invalid", "Invalid connections (rooted tree)"),
     ("iterations", "Iterations"),

@@ -76,7 +76,7 @@ impl World {
 
     /// Exact distance from the point (x, y) to the nearest obstacle or the outside.
     #[inline]
-    pub(super) fn point_distance(&self, x: f64, y: f64) -> f64 {
+    pub fn point_distance(&self, x: f64, y: f64) -> f64 {
         let d = self.outside_distance(x, y);
         if d <= 0.0 {
             return 0.0;
