@@ -43,3 +43,15 @@ def test_instructions_counts_per_iteration_and_lists_the_top_functions() -> None
     total = re.search(r"seeds 1: ([\d.]+) G, (\d+) per iteration", out)
     assert total and float(total.group(1)) > 0 and int(total.group(2)) > 100, out
     assert len(re.findall(r"^  [\d,]+ \( *[\d.]+%\) ", out, re.M)) == 3, out
+
+
+def test_smoothing_reports_ratios_to_the_bounds() -> None:
+    out = run(
+        "smoothing.py", str(MAPS / "room.problem.yaml"), "--planners", "rrt", "--seeds", "2", "--smooth-time", "0.1"
+    )
+    (row,) = re.findall(
+        r"\| \S+room\.problem\.yaml \| rrt \| (\d)/2 \| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \|", out
+    )
+    solved, ratios = int(row[0]), [float(x) for x in row[1:]]
+    assert solved == 2 and all(x >= 1.0 for x in ratios)
+    assert ratios[1] <= ratios[0]  # smoothed for duration: never slower

@@ -1,7 +1,9 @@
-"""Length and summed |delta omega| before and after `mtrrt.smooth`, with its time
-against the planning time, per map and planner (medians over seeds).
+"""Duration and length of first solutions and of the same paths after `mtrrt.smooth`, each
+over its problem's lower bound (`mtrrt.bounds`), per problem and planner (medians over the
+solved seeds):
 
-    python benches/scripts/smoothing.py maps/room.png maps/clutter.png maps/maze.png --seeds 20
+    python benches/scripts/smoothing.py maps/dynamics/*.problem.yaml --seeds 5
+    python benches/scripts/smoothing.py maps/maze.png --objective length --time-limit 1
 """
 
 from __future__ import annotations
@@ -10,41 +12,37 @@ import argparse
 import statistics
 
 import mtrrt
-from mtrrt.smoothing import turn_variation
+from mtrrt.bounds import bounds
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("problems", nargs="+")
-    ap.add_argument("--planners", nargs="+", default=["rrt", "b2u-rrt", "mt-rrt"])
-    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--planners", nargs="+", default=list(mtrrt.PLANNERS))
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--time-limit", type=float, default=1.0, help="planning budget of each run (s)")
+    ap.add_argument("--smooth-time", type=float, default=1.0, help="smoothing budget of each run (s)")
+    ap.add_argument("--objective", choices=("duration", "length"), default="duration")
     args = ap.parse_args()
-    print("| problem | planner | length before | after | change | Σ|Δω| before | after | smoothing / planning time |")
-    print("|:--|:--|--:|--:|--:|--:|--:|--:|")
+    print(f"Smoothed for {args.objective}; each figure a median over the solved seeds, over the bound.\n")
+    print("| problem | planner | solved | duration | smoothed | length | smoothed |")
+    print("|:--|:--|--:|--:|--:|--:|--:|")
     for path in args.problems:
         problem = mtrrt.load_problem(path)
+        b = bounds(problem)
         for planner in args.planners:
             rows = []
             for seed in range(args.seeds):
-                r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, time_limit=10.0, max_iterations=10**9)
+                r = mtrrt.plan(problem, planner, seed=seed, keep_trees=False, time_limit=args.time_limit)
                 if not r.solved:
                     continue
-                # Smoothing may use at most 20 % of the planning time (its budget leaves room for the
-                # ~20 µs of the call itself).
-                s = mtrrt.smooth(problem, r, time_limit=0.18 * r.time_s, seed=seed)
-                rows.append(
-                    (
-                        r.trajectory_length,
-                        s.trajectory_length,
-                        turn_variation(r.path),
-                        turn_variation(s.path),
-                        s.stats.extras["smoothing_time_s"] / r.time_s,
-                    )
-                )
-            med = [statistics.median(c) for c in zip(*rows, strict=True)]
+                s = mtrrt.smooth(problem, r, time_limit=args.smooth_time, seed=seed, objective=args.objective)
+                durations = [x.duration_s or 0.0 for x in (r.stats, s.stats)]
+                lengths = [x.trajectory_length or 0.0 for x in (r.stats, s.stats)]
+                rows.append([d / b.duration for d in durations] + [x / b.length for x in lengths])
+            med = [statistics.median(c) for c in zip(*rows, strict=True)] if rows else [float("nan")] * 4
             print(
-                f"| {path} | {planner} | {med[0]:.0f} | {med[1]:.0f} | {100 * (med[1] / med[0] - 1):+.0f} % "
-                f"| {med[2]:.1f} | {med[3]:.1f} | {med[4]:.2f} |",
+                f"| {path} | {planner} | {len(rows)}/{args.seeds} | " + " | ".join(f"{m:.2f}" for m in med) + " |",
                 flush=True,
             )
 
