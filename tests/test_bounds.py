@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import mtrrt
-from mtrrt import _core
 from mtrrt.bounds import bounds, drive_time, reference_radius
+from mtrrt.maps import MapData
 from mtrrt.planning import native_world
 from mtrrt.problem import Footprint
 
@@ -31,15 +31,18 @@ def test_no_solution_beats_the_bounds(path) -> None:
         0.0, math.hypot(problem.start[0] - problem.goal.x, problem.start[1] - problem.goal.y) - problem.goal.radius
     )
     assert straight <= b.length and 0 < b.duration
+    solved = 0
     for planner in ("rrt", "mt-rrt"):
         for seed in range(2):
             r = mtrrt.plan(problem, planner, seed=seed, time_limit=2.0, keep_trees=False)
             if not r.solved:
                 continue
+            solved += 1
             for s in (r, mtrrt.smooth(problem, r, seed=seed, objective="length", time_limit=0.2)):
                 assert s.stats.trajectory_length is not None and s.stats.duration_s is not None
                 assert b.length <= s.stats.trajectory_length + 1e-9, (planner, seed)
                 assert b.duration <= s.stats.duration_s + 1e-9, (planner, seed)
+    assert solved >= 1
 
 
 def test_walls_raise_the_length_bound_above_the_straight_line() -> None:
@@ -56,6 +59,8 @@ def test_drive_time_is_the_trapezoid() -> None:
     # Too short to reach the top: up and down meet at sqrt(a L) = 1 m/s.
     assert drive_time(1.0, 0.0, 2.0, 1.0, 0.0) == pytest.approx(2.0)
     assert drive_time(0.0, 0.0, 2.0, 1.0, 0.0) == 0.0
+    # A goal speed it cannot reach anyway asks for no braking: sqrt(2 a L) = 1.41 m/s.
+    assert drive_time(1.0, 0.0, 2.0, 1.0, 1.9) == pytest.approx(math.sqrt(2.0))
 
 
 def test_the_reference_radius_is_the_disk_about_the_reference_point() -> None:
@@ -67,18 +72,17 @@ def test_the_reference_radius_is_the_disk_about_the_reference_point() -> None:
     assert reference_radius(ahead) == 0.0
 
 
-def test_world_distances_are_the_clearance_of_a_point() -> None:
-    room = mtrrt.load_problem("room")
-    world = native_world(room.map)
-    dot = _core.Robot({"type": "disk", "radius": 1e-3}, 0, 1, 1, 1, 1, 0.5)
-    rng = np.random.default_rng(0)
-    pts = rng.uniform(0, 300, size=(200, 2))
-    got = world.distances(pts)
-    want = [world.clearance(dot, x, y, 0.0) + 1e-3 if world.clearance(dot, x, y, 0.0) > 0 else None for x, y in pts]
-    assert sum(w is not None for w in want) > 100
-    for g, w in zip(got, want, strict=True):
-        if w is not None:
-            assert g == pytest.approx(w, abs=1e-9)
-    assert world.distances(np.array([[np.nan, 1.0], [-5.0, 1.0]])).tolist() == [0.0, 0.0]
+def test_world_distances_are_exact() -> None:
+    # A 100 x 100 scene with a square and a disk: distances in closed form.
+    m = MapData.from_shapes((0, 0, 100, 100), rectangles=([40, 40, 60, 60],), circles=([20, 80, 5],))
+    pts = np.random.default_rng(0).uniform(-5, 105, size=(500, 2))
+    x, y = pts[:, 0], pts[:, 1]
+    outside = np.clip(np.minimum.reduce([x, 100 - x, y, 100 - y]), 0, None)
+    square = np.hypot(np.clip(np.abs(x - 50) - 10, 0, None), np.clip(np.abs(y - 50) - 10, 0, None))
+    disk = np.clip(np.hypot(x - 20, y - 80) - 5, 0, None)
+    want = np.minimum.reduce([outside, square, disk])
+    got = native_world(m).distances(pts)
+    assert np.allclose(got, want, atol=1e-9) and (want == 0).sum() > 20 and (want > 5).sum() > 100
+    assert native_world(m).distances(np.array([[np.nan, 1.0]])).tolist() == [0.0]
     with pytest.raises(ValueError, match="shape"):
-        world.distances(np.zeros((3, 3)))
+        native_world(m).distances(np.zeros((3, 3)))

@@ -229,7 +229,8 @@ def test_the_time_limit_covers_building_the_world() -> None:
     # Building this world takes ~0.3 s; the call's 1 ms budget runs out inside the build.
     problem = Problem(star_scene(4000), (50.0, 50.0, 0.0), Goal(950.0, 950.0, 10.0))
     r = mtrrt.plan(problem, "rrt", seed=0, time_limit=1e-3)
-    assert (r.solved, r.status, r.stats.iterations, len(r.path)) == (False, "time limit", 0, 0)
+    assert (r.solved, r.status, r.approximate, r.stats.iterations) == (False, "time limit", True, 0)
+    assert r.path.tolist() == [[50.0, 50.0, 0.0, 0.0, 0.0]] and r.stats.approximate_length == 0.0
     assert r.stats.goal_distance == pytest.approx(math.hypot(900, 900) - 10)
     assert id(problem.map) not in mtrrt.planning._worlds  # nothing half-built is kept
     # A bad parameter is still an error, not a timed-out build.

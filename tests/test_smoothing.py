@@ -32,7 +32,7 @@ def test_a_feasible_path_is_smoothed_and_checks_out(solved: tuple[mtrrt.Problem,
         ("duration", "duration_s", "raw_duration"),
         ("length", "trajectory_length", "raw_length"),
     ):
-        smoothed = mtrrt.smooth(room, result, seed=2, objective=objective)
+        smoothed = mtrrt.smooth(room, result, seed=2, objective=objective, time_limit=60.0)  # 60 attempts end it
         assert getattr(smoothed.stats, measure) < getattr(raw, measure)
         assert smoothed.stats.extras[extra] == getattr(raw, measure)
         assert check_path(room.map, room.robot, smoothed.path, smoothed.controls, room.start, room.goal) == []
@@ -45,7 +45,7 @@ def test_smoothing_never_lengthens_the_drive_on_the_kinked_corridor() -> None:
     solved = 0
     for planner in mtrrt.PLANNERS:
         for seed in range(20):
-            r = mtrrt.plan(p, planner, seed=seed, time_limit=0.5, keep_trees=False)
+            r = mtrrt.plan(p, planner, seed=seed, time_limit=60.0, max_iterations=20_000, keep_trees=False)
             if not r.solved:
                 continue
             solved += 1

@@ -7,7 +7,8 @@
   over-estimates the Euclidean length of the curve it follows by at most 8.24 % and a few
   cells (`ROUTE_SLACK_CELLS`).
 - Duration: that length driven at full speed, accelerating from the start's speed and
-  braking to the goal's speed tolerance at `a_v`.
+  braking to the goal's speed tolerance at `a_v`, less one step (a step holds its new
+  speed for the whole step, which gains up to half a step on each ramp).
 """
 
 from __future__ import annotations
@@ -26,8 +27,8 @@ from mtrrt.problem import Footprint, Problem, ProblemError
 OCTILE_EXCESS = math.sqrt(4 - 2 * math.sqrt(2))
 # What the route's ends and its cells' corners may add, in cells (two diagonals each end).
 ROUTE_SLACK_CELLS = 4 * math.sqrt(2)
-# Cells along the longer side of a map without a raster.
-VECTOR_CELLS = 1024
+# Cells along the longer side of the grid, at most (a raster's own cells when fewer).
+MAX_SIDE_CELLS = 1024
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,11 @@ def _grid(problem: Problem) -> tuple[np.ndarray, np.ndarray, float]:
     """Cell centres (rows, cols, 2) over the map and the cell size."""
     m = problem.map
     x0, y0, x1, y1 = m.bounds
-    h = float(m.resolution) if m.occupancy is not None else max(x1 - x0, y1 - y0) / VECTOR_CELLS
+    # Any spacing gives a bound (open cells are tested at their centres, with half a
+    # diagonal's slack); the cap keeps the graph near 10^6 cells whatever the raster.
+    h = max(x1 - x0, y1 - y0) / MAX_SIDE_CELLS
+    if m.occupancy is not None:
+        h = max(h, float(m.resolution))
     xs = x0 + h * (np.arange(max(1, round((x1 - x0) / h))) + 0.5)
     ys = y0 + h * (np.arange(max(1, round((y1 - y0) / h))) + 0.5)
     gx, gy = np.meshgrid(xs, ys)
@@ -109,6 +114,8 @@ def drive_time(length: float, v0: float, top: float, accel: float, end: float | 
     if length <= 0:
         return 0.0
     v0 = min(abs(v0), top)
+    if end is not None:
+        end = min(end, math.sqrt(v0 * v0 + 2 * accel * length))  # no braking when it cannot go faster
     if end is None or end >= top:
         # Accelerate to top (or as far as the length allows), then cruise.
         ramp = (top * top - v0 * v0) / (2 * accel)
@@ -129,6 +136,10 @@ def bounds(problem: Problem) -> Bounds:
     length = length_bound(problem)
     robot = problem.robot
     assert problem.start is not None and problem.goal is not None
-    v0 = problem.start[3] if len(problem.start) == 5 else 0.0
+    # A pose alone starts at rest, or at the slowest speed allowed (as the core does).
+    v0 = problem.start[3] if len(problem.start) == 5 else min(max(0.0, robot.v_min), robot.v_max)
     top = max(robot.v_max, -robot.v_min)
-    return Bounds(length, drive_time(length, v0, top, robot.a_v, problem.goal.speed_tolerance))
+    # A step holds its new speed for all of dt, so a step-wise ramp gains up to dt/2 on the
+    # continuous one, accelerating and braking.
+    drive = drive_time(length, v0, top, robot.a_v, problem.goal.speed_tolerance) - robot.dt
+    return Bounds(length, max(0.0, drive))

@@ -322,13 +322,18 @@ def _time_limit(problem: Problem, planner: str, preset: str, params: dict[str, A
 def _not_built(
     problem: Problem, planner: str, seed: int, params: dict[str, Any], preset: str, elapsed: float
 ) -> Result:
-    """The unsolved result of a run whose time ran out while its world was built."""
+    """The unsolved result of a run whose time ran out while its world was built: like any
+    unsolved run's, its approximate path leads to the state closest to the goal, the start."""
     assert problem.start is not None and problem.goal is not None
-    (sx, sy, *_), goal = problem.start, problem.goal
-    gap = max(0.0, math.hypot(sx - goal.centre[0], sy - goal.centre[1]) - goal.radius)
-    stats = Stats(elapsed, None, None, None, None, None, gap, 0, 0, 0, 0, 0, 0)
-    empty = np.zeros((0, 5))
-    return Result(False, "time limit", planner, seed, empty, np.zeros((0, 3)), (), stats, params, preset)
+    start, goal, robot = problem.start, problem.goal, problem.robot
+    # A pose alone starts at rest, or creeping at the slowest speed allowed (as the core's).
+    state = list(start) if len(start) == 5 else [*start, min(max(0.0, robot.v_min), robot.v_max), 0.0]
+    gap = max(0.0, math.hypot(start[0] - goal.centre[0], start[1] - goal.centre[1]) - goal.radius)
+    stats = Stats(elapsed, None, None, 0.0, None, None, gap, 0, 0, 0, 0, 0, 0)
+    path = np.array([state], dtype=np.float64)
+    return Result(
+        False, "time limit", planner, seed, path, np.zeros((0, 3)), (), stats, params, preset, approximate=True
+    )
 
 
 def result_to_json(problem: Problem, result: Result) -> dict[str, Any]:

@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from mtrrt import _core
-from mtrrt.planning import Result, check_seed, native_robot, native_world
+from mtrrt.planning import Result, check_seed, default_parameters, native_robot, native_world
 from mtrrt.problem import Problem
 
 OBJECTIVES = ("duration", "length")
@@ -43,8 +43,8 @@ def smooth(
 ) -> Result:
     """A copy of `result` whose path costs no more by `objective` ("duration", the time to
     drive it, or "length") + `effort_weight` x its control effort, keeps every limit and
-    stays collision-free. Both default to the result's own parameters (SST's), else
-    duration and 0.
+    stays collision-free. Both default to the result's planner settings (its preset and
+    parameters: SST reads them), else duration and 0.
 
     Unsolved results come back unchanged. A solved result whose path is not feasible for
     `problem` (another start or goal, another robot's limits, a broken or colliding step)
@@ -61,9 +61,10 @@ def smooth(
         raise ValueError(f"attempts must be a whole number in [0, {MAX_ATTEMPTS}], got {attempts!r}")
     _check_finite("time_limit", time_limit)
     check_seed(seed)
-    objective = str(result.params.get("objective", "duration")) if objective is None else objective
+    settings = {**default_parameters(result.planner, result.preset), **result.params}
+    objective = str(settings.get("objective", "duration")) if objective is None else objective
     if effort_weight is None:
-        effort_weight = float(result.params.get("effort_weight", 0.0))
+        effort_weight = float(settings.get("effort_weight", 0.0))
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
     _check_finite("effort_weight", effort_weight)

@@ -15,6 +15,11 @@ pub const MAX_COORDINATE: f64 = 1e12;
 /// than ~1.7e-4 rad to parallel, so anything flatter is degenerate for the geometry.
 pub const MIN_TURN: f64 = 2e-4;
 
+/// Smallest angle (radians) of a spike of a simple polygon, the turn's distance from
+/// folding back: parry's inside test of an outline (`world::outline`) reads the side of
+/// the edge's normal within ~1e-3 rad of that, which a sharper spike would get wrong.
+pub const MIN_SPIKE: f64 = 1.2e-3;
+
 /// Checks that `value` is finite with magnitude at most `MAX_COORDINATE`.
 pub fn check_magnitude(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value.abs() <= MAX_COORDINATE {
@@ -122,8 +127,8 @@ pub fn convex_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
 }
 
 /// Validates a simple polygon (convex or not; either orientation): distinct vertices, every
-/// turn at least `MIN_TURN` from straight and from folding back, no two edges meeting except
-/// neighbours at their shared vertex. Returns the vertices counter-clockwise.
+/// turn at least `MIN_TURN` from straight and `MIN_SPIKE` from folding back, no two edges
+/// meeting except neighbours at their shared vertex. Returns the vertices counter-clockwise.
 pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>> {
     let listed = || format!("{vertices:?}");
     let pts = counter_clockwise(field, vertices)?;
@@ -135,12 +140,18 @@ pub fn simple_ccw(field: &str, vertices: &[[f64; 2]]) -> Result<Vec<Point2<f64>>
             return Err(invalid(field, listed(), "must not repeat a vertex"));
         }
         let turn = e1.perp(&e2).atan2(e1.dot(&e2)).abs();
-        if !(MIN_TURN..=std::f64::consts::PI - MIN_TURN).contains(&turn) {
+        let spike = std::f64::consts::PI - turn;
+        if turn < MIN_TURN || spike < MIN_SPIKE {
+            let (angle, what, least) = if turn < MIN_TURN {
+                (turn, "the turn at a vertex", MIN_TURN)
+            } else {
+                (spike, "a spike's angle", MIN_SPIKE)
+            };
             return Err(invalid(
                 field,
                 listed(),
                 &format!(
-                    "is degenerate: the turn at a vertex is {turn:.3e} rad from straight or from folding back, less than {MIN_TURN:e} (collinear or repeated vertices, or a spike)"
+                    "is degenerate: {what} is {angle:.3e} rad, less than {least:e} (collinear or repeated vertices, or a spike)"
                 ),
             ));
         }
@@ -319,7 +330,7 @@ mod tests {
     }
 
     #[test]
-    fn the_sweep_finds_the_meeting_edges_all_pairs_find() {
+    fn the_bvh_finds_the_meeting_edges_all_pairs_find() {
         // Star-shaped 7-gons of random radii on whole numbers (often simple), every
         // other one with two vertices swapped (often not).
         let (mut meet, mut clear) = (0, 0);
@@ -350,6 +361,36 @@ mod tests {
             }
         }
         assert!(meet > 100 && clear > 100, "{meet} meet, {clear} clear");
+    }
+
+    #[test]
+    fn a_spike_too_sharp_for_the_inside_test_is_rejected() {
+        // A square with a 100-long spike 0.05 wide: 5e-4 rad at its tip, within parry's
+        // 1e-3 rad of folding back, above MIN_TURN.
+        let spiked = [
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 4.0],
+            [2.025, 4.0],
+            [2.0, 104.0],
+            [1.975, 4.0],
+            [0.0, 4.0],
+        ];
+        let e = simple_ccw("polygons[2]", &spiked).unwrap_err().to_string();
+        assert!(
+            e.contains("polygons[2]") && e.contains("a spike's angle is 5.000e-4"),
+            "{e}"
+        );
+        let blunt = [
+            spiked[0],
+            spiked[1],
+            spiked[2],
+            [2.5, 4.0],
+            [2.0, 104.0],
+            [1.5, 4.0],
+            spiked[6],
+        ];
+        assert!(simple_ccw("p", &blunt).is_ok());
     }
 
     #[test]

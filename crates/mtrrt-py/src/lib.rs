@@ -60,7 +60,10 @@ fn plan(
             "spent must be a finite number >= 0, got {spent}"
         )));
     }
-    let started = Instant::now().checked_sub(Duration::from_secs_f64(spent));
+    // The caller's own elapsed time: far below what an Instant holds.
+    let started = Duration::try_from_secs_f64(spent)
+        .ok()
+        .and_then(|d| Instant::now().checked_sub(d));
     let params = params_from(planner, preset, params)?;
     let start = start_state(start, robot)?;
     let goal = goal_region(goal, goal_radius)?;
@@ -180,6 +183,11 @@ fn cost_of(objective: &str, effort_weight: f64) -> PyResult<Cost> {
 /// (duration, length, control effort) of a path (N, 5) of one-step edges of `dt`.
 #[pyfunction]
 fn path_measures(path: PyReadonlyArray2<'_, f64>, dt: f64) -> PyResult<(f64, f64, f64)> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "dt must be a finite number > 0, got {dt}"
+        )));
+    }
     let a = path.as_array();
     if a.ncols() != 5 {
         return Err(PyValueError::new_err(format!(

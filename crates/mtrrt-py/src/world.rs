@@ -34,9 +34,10 @@ impl PyWorld {
     ) -> PyResult<Self> {
         let deadline = match time_limit {
             None => None,
-            Some(t) if t.is_finite() && t >= 0.0 => {
-                Instant::now().checked_add(Duration::from_secs_f64(t))
-            }
+            // Past what an Instant holds, no deadline (as good as never).
+            Some(t) if t.is_finite() && t >= 0.0 => Duration::try_from_secs_f64(t)
+                .ok()
+                .and_then(|d| Instant::now().checked_add(d)),
             Some(t) => {
                 return Err(PyValueError::new_err(format!(
                     "time_limit must be a finite number >= 0 or None, got {t}"

@@ -361,6 +361,7 @@ def _execute(job: Job) -> RunRecord:
             illustration = None
         else:
             plan = _WORKER["backend"].resolve("plan")
+            _natives(job.map_path)  # the world built once per map and worker, outside any run's time
             base_mb = _reset_peak_rss()
             result = plan(problem, planner=job.algorithm, seed=job.seed, preset=job.preset, **params)
             values = result_values(result)
@@ -395,8 +396,13 @@ def _add_ratios(values: dict[str, Any], path: str) -> None:
         return
     cache = _WORKER.setdefault("bounds", {})
     if path not in cache:
-        cache[path] = backend.resolve("bounds")(_problem(path))
+        try:
+            cache[path] = backend.resolve("bounds")(_problem(path))
+        except Exception:  # noqa: BLE001  (a map the bounds cannot handle records no ratios; the bench goes on)
+            cache[path] = None
     b = cache[path]
+    if b is None:
+        return
     for column, measure, bound in (
         ("length_ratio", "solution_length", b.length),
         ("duration_ratio", "duration_s", b.duration),

@@ -8,7 +8,7 @@ use super::{poll, Raster, Shapes, World, MAX_CELLS, MAX_SIDE, MIN_EXTENT};
 use crate::error::{check_positive, invalid, Result};
 use crate::polygon::MAX_COORDINATE;
 use crate::polygon::{check_magnitude, convex_ccw, convex_pieces, simple_ccw};
-use nalgebra::Isometry2;
+use nalgebra::{Isometry2, Point2};
 use parry2d::shape::{Compound, SharedShape};
 
 impl World {
@@ -42,8 +42,7 @@ impl World {
         let raster_boxes = boxes.len();
         push_rectangles(&shapes.rectangles, &mut boxes)?;
         let mut parts = circle_parts(&shapes.circles)?;
-        let mut outlines = Outlines::default();
-        push_polygons(&shapes.polygons, &mut parts, &mut outlines, cancel)?;
+        let outlines = Outlines::new(push_polygons(&shapes.polygons, &mut parts, cancel)?);
         let obstacle_count = boxes.len() + parts.len() + outlines.len();
         let others = (!parts.is_empty()).then(|| Compound::new(parts));
         let index = (!boxes.is_empty())
@@ -137,14 +136,14 @@ fn circle_parts(circles: &[[f64; 3]]) -> Result<Vec<(Isometry2<f64>, SharedShape
     Ok(parts)
 }
 
-/// Checks the polygons: a convex one goes into `parts` (in pieces, when large), any
-/// other simple one into `outlines`; anything else is an error naming what is wrong.
+/// Checks the polygons: a convex one goes into `parts` (in pieces, when large); returns
+/// every other simple one, counter-clockwise; anything else is an error naming what is wrong.
 fn push_polygons(
     polygons: &[Vec<[f64; 2]>],
     parts: &mut Vec<(Isometry2<f64>, SharedShape)>,
-    outlines: &mut Outlines,
     cancel: &mut dyn FnMut() -> bool,
-) -> Result<()> {
+) -> Result<Vec<Vec<Point2<f64>>>> {
+    let mut outlines = Vec::new();
     for (k, poly) in polygons.iter().enumerate() {
         poll(cancel)?;
         let field = format!("polygons[{k}]");
@@ -158,9 +157,9 @@ fn push_polygons(
                 continue;
             }
         }
-        outlines.push(&simple_ccw(&field, poly)?);
+        outlines.push(simple_ccw(&field, poly)?);
     }
-    Ok(())
+    Ok(outlines)
 }
 
 /// Checks a raster's resolution and origin.

@@ -11,6 +11,16 @@ use parry2d::shape::Cuboid;
 
 mod outlines;
 
+/// The distance from the footprint at `s` to the outside of `b`, by its bounding box.
+fn to_outside(robot: &Robot, s: &State, b: &[f64; 4]) -> f64 {
+    let a = robot.shape().compute_aabb(&s.isometry());
+    (a.mins.x - b[0])
+        .min(b[2] - a.maxs.x)
+        .min(a.mins.y - b[1])
+        .min(b[3] - a.maxs.y)
+        .max(0.0)
+}
+
 fn disk(r: f64) -> Robot {
     Robot::new(Footprint::Disk { radius: r }, BUNDLED_LIMITS).unwrap()
 }
@@ -535,15 +545,8 @@ fn point_and_footprint_distances_equal_brute_force() {
         );
         let s = State::new(x, y, k as f64 * 0.37, 0.0, 0.0);
         for robot in &robots {
-            let iso = s.isometry();
-            let shape = robot.shape().as_ref();
-            let a = shape.compute_aabb(&iso);
-            let b = w.bounds();
-            let mut want = (a.mins.x - b[0])
-                .min(b[2] - a.maxs.x)
-                .min(a.mins.y - b[1])
-                .min(b[3] - a.maxs.y)
-                .max(0.0);
+            let (iso, shape) = (s.isometry(), robot.shape().as_ref());
+            let mut want = to_outside(robot, &s, &w.bounds());
             for q in &squares {
                 let half = Vector2::new(0.5 * (q[2] - q[0]), 0.5 * (q[3] - q[1]));
                 let at = Isometry2::translation(0.5 * (q[0] + q[2]), 0.5 * (q[1] + q[3]));

@@ -1,7 +1,7 @@
 //! Non-convex polygon obstacles: distances against every edge one by one, and the
 //! outline never replaced by its hull.
 
-use super::{disk, three_footprints};
+use super::{disk, three_footprints, to_outside};
 use crate::robot::State;
 use crate::world::{Shapes, World};
 use nalgebra::{Isometry2, Point2};
@@ -97,14 +97,8 @@ fn non_convex_distances_equal_brute_force() {
             inside += usize::from(in_any);
             let s = State::new(x, y, f64::from(k) * 0.37, 0.0, 0.0);
             for robot in &robots {
-                let iso = s.isometry();
-                let shape = robot.shape().as_ref();
-                let a = shape.compute_aabb(&iso);
-                let mut want = (a.mins.x - bounds[0])
-                    .min(bounds[2] - a.maxs.x)
-                    .min(a.mins.y - bounds[1])
-                    .min(bounds[3] - a.maxs.y)
-                    .max(0.0);
+                let (iso, shape) = (s.isometry(), robot.shape().as_ref());
+                let mut want = to_outside(robot, &s, &bounds);
                 for e in &edges {
                     want = want.min(parry2d::query::distance(&iso, shape, &id, e).unwrap());
                 }
