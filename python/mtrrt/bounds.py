@@ -20,7 +20,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from mtrrt.planning import native_world
+from mtrrt.planning import native_world, start_state
 from mtrrt.problem import Footprint, Problem, ProblemError
 
 # The octile metric over-estimates the Euclidean one by at most this factor.
@@ -136,8 +136,7 @@ def bounds(problem: Problem) -> Bounds:
     length = length_bound(problem)
     robot = problem.robot
     assert problem.start is not None and problem.goal is not None
-    # A pose alone starts at rest, or at the slowest speed allowed (as the core does).
-    v0 = problem.start[3] if len(problem.start) == 5 else min(max(0.0, robot.v_min), robot.v_max)
+    v0 = start_state(problem)[3]
     top = max(robot.v_max, -robot.v_min)
     # A step holds its new speed for all of dt, so a step-wise ramp gains up to dt/2 on the
     # continuous one, accelerating and braking.

@@ -319,15 +319,25 @@ def _time_limit(problem: Problem, planner: str, preset: str, params: dict[str, A
     return float(limit)
 
 
+def start_state(problem: Problem) -> list[float]:
+    """The problem's start as a full state (x, y, theta, v, omega): a pose alone starts at
+    rest, or creeping at the slowest speed allowed (as the core's `start_state`)."""
+    assert problem.start is not None
+    robot = problem.robot
+    return (
+        list(problem.start)
+        if len(problem.start) == 5
+        else [*problem.start, min(max(0.0, robot.v_min), robot.v_max), 0.0]
+    )
+
+
 def _not_built(
     problem: Problem, planner: str, seed: int, params: dict[str, Any], preset: str, elapsed: float
 ) -> Result:
     """The unsolved result of a run whose time ran out while its world was built: like any
     unsolved run's, its approximate path leads to the state closest to the goal, the start."""
     assert problem.start is not None and problem.goal is not None
-    start, goal, robot = problem.start, problem.goal, problem.robot
-    # A pose alone starts at rest, or creeping at the slowest speed allowed (as the core's).
-    state = list(start) if len(start) == 5 else [*start, min(max(0.0, robot.v_min), robot.v_max), 0.0]
+    start, goal, state = problem.start, problem.goal, start_state(problem)
     gap = max(0.0, math.hypot(start[0] - goal.centre[0], start[1] - goal.centre[1]) - goal.radius)
     stats = Stats(elapsed, None, None, 0.0, None, None, gap, 0, 0, 0, 0, 0, 0)
     path = np.array([state], dtype=np.float64)
