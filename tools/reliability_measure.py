@@ -140,7 +140,8 @@ CONSTANT = 8 * 2**20
 def memory() -> int:
     """Bytes per node of each planner's search: the growth of peak RSS between runs ended
     by max_nodes at two sizes, over the growth in nodes. Then every run's peak RSS growth
-    against max_nodes x the documented bytes per node + a constant: 1 if one is over."""
+    against its nodes rounded up to a power of two (the vectors' capacity) x the documented
+    bytes per node + a constant: 1 if one is over."""
     over = 0
     for planner in mtrrt.PLANNERS:
         runs = {}
@@ -155,7 +156,8 @@ def memory() -> int:
         )
         searching, kept = BYTES_PER_NODE[planner]
         for (n, keep), (nodes, grown) in runs.items():
-            bound = nodes * (kept if keep == "keep" else searching) + CONSTANT
+            capacity = 1 << (nodes - 1).bit_length()  # the trees' vectors double
+            bound = capacity * (kept if keep == "keep" else searching) + CONSTANT
             if nodes > n or grown > bound:
                 print(f"  over: {nodes} nodes (max_nodes {n}, trees {keep}) +{grown} B > bound {bound} B")
                 over += 1
