@@ -14,7 +14,7 @@ use crate::problem::GoalRegion;
 use crate::robot::State;
 use crate::validity::Validity;
 
-/// Turn-rate targets tried while braking: straight, then turning hard either way
+/// Turn-control targets tried while braking: straight, then turning hard either way
 /// (clamped to each step's window).
 pub const TURN_TARGETS: [f64; 3] = [0.0, f64::INFINITY, f64::NEG_INFINITY];
 
@@ -31,14 +31,14 @@ pub enum Check {
     Poses,
 }
 
-/// Brakes `from` to rest (v = omega = 0), steering the turn rate toward
-/// `omega_target`; `out` gets the states. True when every step passes `check` and
+/// Brakes `from` to rest (v = omega = 0), steering the turn control toward
+/// `turn_target`; `out` gets the states. True when every step passes `check` and
 /// rest is reached; `checks` counts the checks made.
 pub fn brake<P: Propagator, V: Validity>(
     model: &P,
     valid: &V,
     from: &State,
-    omega_target: f64,
+    turn_target: f64,
     check: Check,
     out: &mut Vec<State>,
     checks: &mut u64,
@@ -52,10 +52,10 @@ pub fn brake<P: Propagator, V: Validity>(
         }
         let w = model.window(&at);
         let v = 0.0f64.clamp(w.v[0], w.v[1]);
-        // Once stopped the turn rate comes to rest too; before that it steers.
-        let target = if v == 0.0 { 0.0 } else { omega_target };
-        let omega = target.clamp(w.omega[0], w.omega[1]);
-        let next = model.propagate(&at, v, omega);
+        // Once stopped the turn control comes to rest too; before that it steers.
+        let target = if v == 0.0 { 0.0 } else { turn_target };
+        let turn = target.clamp(w.turn[0], w.turn[1]);
+        let next = model.propagate(&at, v, turn);
         *checks += 1;
         let free = match check {
             Check::Arcs => valid.arc_free(&at, &next, dt),
@@ -135,9 +135,9 @@ mod tests {
     }
 
     /// Brakes `s` against `Open`'s wall: (reached rest with every check passed, states).
-    fn brakes(m: &Unicycle, s: &State, omega_target: f64, check: Check) -> (bool, Vec<State>) {
+    fn brakes(m: &Unicycle, s: &State, turn_target: f64, check: Check) -> (bool, Vec<State>) {
         let (mut out, mut checks) = (Vec::new(), 0);
-        let ok = brake(m, &Open, s, omega_target, check, &mut out, &mut checks);
+        let ok = brake(m, &Open, s, turn_target, check, &mut out, &mut checks);
         (ok, out)
     }
 
@@ -177,7 +177,7 @@ mod tests {
         for s in &out {
             let w = m.window(&at);
             assert!(s.v >= w.v[0] - 1e-12 && s.v <= w.v[1] + 1e-12);
-            assert!(s.omega >= w.omega[0] - 1e-12 && s.omega <= w.omega[1] + 1e-12);
+            assert!(s.omega >= w.turn[0] - 1e-12 && s.omega <= w.turn[1] + 1e-12);
             at = *s;
         }
     }

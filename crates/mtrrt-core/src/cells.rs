@@ -194,6 +194,7 @@ mod tests {
             theta: 0.0,
             v: 0.0,
             omega: 0.0,
+            steer: 0.0,
         }
     }
 

@@ -65,10 +65,7 @@ impl ControlSampler for GridControls {
             }
         }
         for j in 0..self.n_omega {
-            f(
-                grid_value(w.omega[0], w.omega[1], j, self.n_omega),
-                &self.vs,
-            );
+            f(grid_value(w.turn[0], w.turn[1], j, self.n_omega), &self.vs);
         }
     }
 }
@@ -84,8 +81,8 @@ impl ControlSampler for RandomControls {
     fn columns<R: Rng>(&mut self, w: &ControlWindow, rng: &mut R, mut f: impl FnMut(f64, &[f64])) {
         for _ in 0..self.count {
             let v = uniform_in(rng, w.v);
-            let omega = uniform_in(rng, w.omega);
-            f(omega, &[v]);
+            let turn = uniform_in(rng, w.turn);
+            f(turn, &[v]);
         }
     }
 }
@@ -118,7 +115,7 @@ mod tests {
     fn grid_is_the_papers_and_spin_skipping_keeps_motion() {
         let w = ControlWindow {
             v: [0.0, 10.0],
-            omega: [-1.0, 1.0],
+            turn: [-1.0, 1.0],
         };
         let paper = collect(&mut GridControls::new(5, 5, false), &w);
         assert_eq!(paper.len(), 25);
@@ -130,7 +127,7 @@ mod tests {
         // A robot that can only stand gets its one control.
         let still = ControlWindow {
             v: [0.0, 0.0],
-            omega: [0.0, 0.0],
+            turn: [0.0, 0.0],
         };
         assert_eq!(
             collect(&mut GridControls::new(5, 1, true), &still),
@@ -142,7 +139,7 @@ mod tests {
     fn random_controls_stay_in_the_window() {
         let w = ControlWindow {
             v: [-0.5, 0.25],
-            omega: [0.1, 0.3],
+            turn: [0.1, 0.3],
         };
         let got = collect(&mut RandomControls { count: 500 }, &w);
         assert_eq!(got.len(), 500);

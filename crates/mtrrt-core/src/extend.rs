@@ -262,7 +262,7 @@ mod tests {
             for i in 0..5 {
                 for j in 0..5 {
                     let v = win.v[0] + (win.v[1] - win.v[0]) * i as f64 / 4.0;
-                    let om = win.omega[0] + (win.omega[1] - win.omega[0]) * j as f64 / 4.0;
+                    let om = win.turn[0] + (win.turn[1] - win.turn[0]) * j as f64 / 4.0;
                     brute = brute.min(cost(&propagate(&near, v, om, 0.5), target, &w));
                 }
             }

@@ -1,6 +1,7 @@
 //! A planning problem: world, robot, start state and goal region.
 
 use crate::error::{check_non_negative, check_positive, check_range, invalid, Error, Result};
+use crate::model::{with_model, Propagator};
 use crate::robot::{wrap_angle, Robot, State};
 use crate::world::World;
 
@@ -145,8 +146,9 @@ impl GoalRegion {
 
 /// The start: finite, inside the map, within the robot's limits and free.
 fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
-    let sv = format!("[{}, {}, {}, {}, {}]", s.x, s.y, s.theta, s.v, s.omega);
-    if ![s.x, s.y, s.theta, s.v, s.omega]
+    let (turn, [_, held]) = with_model!(&robot.model, m => (m.turn_name(), m.held(s)));
+    let sv = format!("[{}, {}, {}, {}, {}]", s.x, s.y, s.theta, s.v, held);
+    if ![s.x, s.y, s.theta, s.v, s.omega, s.steer]
         .iter()
         .all(|v| v.is_finite())
     {
@@ -159,11 +161,11 @@ fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
             &format!("lies outside the map bounds {:?}", world.bounds()),
         ));
     }
-    if !robot.within_limits(s.v, s.omega) {
+    if !robot.model.admits(s) {
         return Err(state_error(
             "start",
             sv,
-            "has (v, omega) outside the robot's limits",
+            &format!("has (v, {turn}) outside the robot's limits"),
         ));
     }
     if !world.pose_free(robot, s) {

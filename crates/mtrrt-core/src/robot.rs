@@ -1,12 +1,15 @@
-//! The unicycle robot: state, limits, footprint and exact constant-control arcs.
+//! The robot: state, limits, footprint and exact constant-control arcs.
 
 use crate::error::{check_positive, check_range, invalid, Result};
+use crate::model::{Model, Unicycle};
 use crate::polygon::{convex_ccw, MAX_COORDINATE};
 use nalgebra::{Isometry2, Vector2};
 use parry2d::shape::SharedShape;
 use std::f64::consts::PI;
 
-/// Unicycle state: position, heading, and the (v, omega) held on the edge that reached it.
+/// A state: position, heading, and the speed v and turn rate omega held on the edge
+/// that reached it. `steer` is the steering angle held on that edge, for models that
+/// steer (the bicycle: omega = v·tan(steer)/wheelbase); 0 for the unicycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     pub x: f64,
@@ -14,6 +17,7 @@ pub struct State {
     pub theta: f64,
     pub v: f64,
     pub omega: f64,
+    pub steer: f64,
 }
 
 impl State {
@@ -24,6 +28,7 @@ impl State {
             theta,
             v,
             omega,
+            steer: 0.0,
         }
     }
 
@@ -112,6 +117,7 @@ pub fn propagate(s: &State, v: f64, omega: f64, t: f64) -> State {
         theta: wrap_angle(s.theta + omega * t),
         v,
         omega,
+        steer: 0.0,
     }
 }
 
@@ -179,10 +185,12 @@ fn check_size(field: &str, value: f64) -> Result<f64> {
     Ok(value)
 }
 
-/// A unicycle robot: limits and a parry footprint that turns with the heading.
+/// A robot: limits, the model it moves by, and a parry footprint that turns with the
+/// heading.
 #[derive(Clone)]
 pub struct Robot {
     pub limits: Limits,
+    pub model: Model,
     pub footprint: Footprint,
     shape: SharedShape,
     bounding_radius: f64,
@@ -225,13 +233,15 @@ impl std::fmt::Debug for Robot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Robot")
             .field("limits", &self.limits)
+            .field("model", &self.model)
             .field("footprint", &self.footprint)
             .finish()
     }
 }
 
 impl Robot {
-    /// Validates the limits and builds the footprint shape.
+    /// Validates the limits and builds the footprint shape: a unicycle (`with_model`
+    /// gives it another model).
     pub fn new(footprint: Footprint, limits: Limits) -> Result<Robot> {
         let l = limits;
         check_range("robot.v_min", l.v_min, -1e12, 1e12)?;
@@ -273,6 +283,7 @@ impl Robot {
         let inscribed_radius = inscribed_radius(&footprint);
         Ok(Robot {
             limits,
+            model: Model::Unicycle(Unicycle { limits }),
             footprint,
             shape,
             bounding_radius,
@@ -297,10 +308,11 @@ impl Robot {
         self.inscribed_radius
     }
 
-    /// True when (v, omega) lies inside the velocity limits.
-    pub fn within_limits(&self, v: f64, omega: f64) -> bool {
-        let l = &self.limits;
-        v >= l.v_min && v <= l.v_max && omega.abs() <= l.omega_max
+    /// The same robot moving by `model`, whose parameters are checked here.
+    pub fn with_model(mut self, model: Model) -> Result<Robot> {
+        model.check(&self.limits)?;
+        self.model = model;
+        Ok(self)
     }
 }
 

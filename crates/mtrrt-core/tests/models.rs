@@ -4,9 +4,10 @@
 #[path = "../examples/greedy.rs"]
 mod greedy;
 
-use mtrrt_core::model::{ControlWindow, Propagator, Unicycle};
+use mtrrt_core::model::{Bicycle, ControlWindow, Model, Propagator, Steering, Unicycle};
 use mtrrt_core::planners::Search;
 use mtrrt_core::robot::propagate;
+use mtrrt_core::smooth::certify;
 use mtrrt_core::validity::WorldValidity;
 use mtrrt_core::{
     solve_with, Footprint, GoalRegion, Options, Preset, Problem, Robot, Shapes, State, World,
@@ -38,7 +39,7 @@ impl Propagator for HalfSpeed {
         let cap = 0.5 * BUNDLED_LIMITS.v_max;
         ControlWindow {
             v: [w.v[0].min(cap), w.v[1].min(cap)],
-            omega: w.omega,
+            turn: w.turn,
         }
     }
 
@@ -116,4 +117,113 @@ fn the_greedy_example_plans_and_is_the_one_architecture_md_shows() {
         doc.contains(planner),
         "docs/ARCHITECTURE.md must quote crates/mtrrt-core/examples/greedy.rs up to main()"
     );
+}
+
+/// A car 10 long and 5 wide, its rear axle 2 from the back, wheelbase 6: turning
+/// radius 6 / tan(0.6) = 8.8. It reverses at up to half its forward speed.
+fn car() -> Robot {
+    let limits = mtrrt_core::Limits {
+        v_min: -10.0,
+        v_max: 20.0,
+        omega_max: 20.0 * 0.6f64.tan() / 6.0,
+        a_v: 20.0,
+        a_omega: 0.0,
+        dt: 0.5,
+    };
+    let steering = Steering {
+        wheelbase: 6.0,
+        steer_max: 0.6,
+        steer_rate: 1.0,
+    };
+    let body = Footprint::Polygon {
+        vertices: vec![[-2.0, -2.5], [8.0, -2.5], [8.0, 2.5], [-2.0, 2.5]],
+    };
+    Robot::new(body, limits)
+        .and_then(|r| r.with_model(Model::Bicycle(Bicycle { limits, steering })))
+        .unwrap()
+}
+
+/// Every planner's path is a car's: certified step by step against the bicycle, its
+/// steering within the lock and turned by at most steer_rate·dt a step.
+fn assert_drives_like_a_car(name: &str, robot: &Robot, p: &Problem, out: &mtrrt_core::Outcome) {
+    let Model::Bicycle(model) = robot.model else {
+        panic!("not a car")
+    };
+    let valid = WorldValidity {
+        world: p.world,
+        robot,
+    };
+    certify(&model, &valid, &p.start, &p.goal, &out.path).unwrap_or_else(|e| panic!("{name}: {e}"));
+    for w in out.path.windows(2) {
+        assert!(w[1].steer.abs() <= 0.6 + 1e-12, "{name}: {:?}", w[1]);
+        assert!(
+            (w[1].steer - w[0].steer).abs() <= 0.5 + 1e-12,
+            "{name}: {w:?}"
+        );
+        assert!((w[1].omega - w[1].v * w[1].steer.tan() / 6.0).abs() < 1e-9);
+    }
+}
+
+/// Around the wall and into a bay open only to the west, 11 wide and 5 deep past the
+/// car: facing west means backing in.
+fn bay() -> World {
+    let shapes = Shapes {
+        rectangles: vec![
+            [95.0, 0.0, 105.0, 85.0],
+            [150.0, 30.0, 200.0, 34.0],
+            [150.0, 45.0, 200.0, 49.0],
+        ],
+        ..Default::default()
+    };
+    World::new([0.0, 0.0, 200.0, 120.0], None, &shapes).unwrap()
+}
+
+fn car_run(p: &Problem, planner: &str, iterations: f64) -> mtrrt_core::Outcome {
+    let mut params = mtrrt_core::planner(planner)
+        .unwrap()
+        .preset(Preset::Default);
+    params
+        .set("time_limit", &mtrrt_core::ParamValue::Number(600.0))
+        .unwrap();
+    params
+        .set(
+            "max_iterations",
+            &mtrrt_core::ParamValue::Number(iterations),
+        )
+        .unwrap();
+    mtrrt_core::solve(p, &params, Options::seed(2), &mut || false).unwrap()
+}
+
+#[test]
+fn every_planner_plans_for_a_car() {
+    let (robot, w) = (car(), bay());
+    let goal = GoalRegion::disk([185.0, 39.5], 6.0);
+    let p = Problem::new(&w, &robot, State::new(20.0, 20.0, 0.0, 0.0, 0.0), goal).unwrap();
+    for info in PLANNERS {
+        let out = car_run(&p, info.name, 2e6);
+        assert!(out.solved(), "{}: {}", info.name, out.status.name());
+        assert_drives_like_a_car(info.name, &robot, &p, &out);
+    }
+}
+
+#[test]
+fn a_car_backs_into_a_bay_that_faces_away() {
+    let (robot, w) = (car(), bay());
+    let goal = GoalRegion {
+        heading: Some((std::f64::consts::PI, 0.4)),
+        speed: Some(2.0),
+        ..GoalRegion::disk([185.0, 39.5], 4.0)
+    };
+    let p = Problem::new(&w, &robot, State::new(20.0, 20.0, 0.0, 0.0, 0.0), goal).unwrap();
+    for planner in ["rrt", "b2u-rrt"] {
+        let out = car_run(&p, planner, 2e5);
+        assert!(out.solved(), "{planner}: {}", out.status.name());
+        assert_drives_like_a_car(planner, &robot, &p, &out);
+        let last = out.path.last().unwrap();
+        assert!(last.v <= 0.0 && last.x > 170.0, "{planner}: {last:?}");
+        assert!(
+            out.path.iter().any(|s| s.v < 0.0),
+            "{planner}: never reversed"
+        );
+    }
 }

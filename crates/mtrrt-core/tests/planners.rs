@@ -32,6 +32,7 @@ const START: State = State {
     theta: 0.0,
     v: 0.0,
     omega: 0.0,
+    steer: 0.0,
 };
 
 /// `planner` with `pairs` on seeds 0..`seeds`, each run required to solve. The budget is

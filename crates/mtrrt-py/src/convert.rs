@@ -31,14 +31,24 @@ pub fn rows<const N: usize>(
         .collect())
 }
 
-/// States as an (N, 5) array: x, y, theta, v, omega.
-pub fn states_array<'py>(py: Python<'py>, states: &[State]) -> Bound<'py, PyArray2<f64>> {
+/// States as an (N, 5) array: x, y, theta, v, omega; with `steers`, (N, 6) with the
+/// steering angle last.
+pub fn states_array<'py>(
+    py: Python<'py>,
+    states: &[State],
+    steers: bool,
+) -> Bound<'py, PyArray2<f64>> {
+    let columns = if steers { 6 } else { 5 };
     let flat: Vec<f64> = states
         .iter()
-        .flat_map(|s| [s.x, s.y, s.theta, s.v, s.omega])
+        .flat_map(|s| {
+            [s.x, s.y, s.theta, s.v, s.omega, s.steer]
+                .into_iter()
+                .take(columns)
+        })
         .collect();
-    Array2::from_shape_vec((states.len(), 5), flat)
-        .expect("5 columns")
+    Array2::from_shape_vec((states.len(), columns), flat)
+        .expect("5 or 6 columns")
         .into_pyarray(py)
 }
 
@@ -224,12 +234,13 @@ fn extras_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>
     Ok(d)
 }
 
-pub fn outcome_object(py: Python<'_>, o: Outcome) -> PyResult<PyOutcome> {
+/// The outcome as Python sees it; `steers` adds the steering angle to its states.
+pub fn outcome_object(py: Python<'_>, o: Outcome, steers: bool) -> PyResult<PyOutcome> {
     let mut trees = Vec::with_capacity(o.trees.len());
     for t in &o.trees {
         let tree = PyTree {
             kind: t.kind.name(),
-            nodes: states_array(py, &t.states).unbind(),
+            nodes: states_array(py, &t.states, steers).unbind(),
             parents: PyArray1::from_slice(py, &t.parents).unbind(),
             born: PyArray1::from_slice(py, &t.born).unbind(),
         };
@@ -239,7 +250,7 @@ pub fn outcome_object(py: Python<'_>, o: Outcome) -> PyResult<PyOutcome> {
         status: o.status.name(),
         solved: o.solved(),
         approximate: o.approximate,
-        path: states_array(py, &o.path).unbind(),
+        path: states_array(py, &o.path, steers).unbind(),
         controls: rows_array(py, &o.controls).unbind(),
         trees,
         invalid_log: rows_array(py, &o.invalid_log).unbind(),

@@ -11,7 +11,7 @@ use convert::{
 use convert::{PyOutcome, PyTree};
 use errors::{guarded, interruptible, value_error, InternalError};
 use mtrrt_core::cost::{Cost, Objective};
-use mtrrt_core::model::Model;
+use mtrrt_core::model::{with_model, Propagator};
 use mtrrt_core::{Options, Preset, Problem, State, Stats};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -21,16 +21,18 @@ use std::time::{Duration, Instant};
 use world::{PyRobot, PyWorld};
 
 /// A start state: (x, y, theta) at rest (or creeping at the slowest allowed speed), or
-/// the full (x, y, theta, v, omega), from any sequence of numbers.
+/// the full (x, y, theta, v, turn), from any sequence of numbers: turn is the unicycle's
+/// omega, the bicycle's steering angle.
 pub(crate) fn start_state(start: &Bound<'_, PyAny>, robot: &PyRobot) -> PyResult<State> {
     let l = robot.inner.limits;
-    match start.extract::<Vec<f64>>().as_deref() {
+    with_model!(&robot.inner.model, m => match start.extract::<Vec<f64>>().as_deref() {
         Ok(&[x, y, th]) => Ok(State::new(x, y, th, 0.0f64.clamp(l.v_min, l.v_max), 0.0)),
-        Ok(&[x, y, th, v, w]) => Ok(State::new(x, y, th, v, w)),
+        Ok(&[x, y, th, v, turn]) => Ok(m.holding(&State::new(x, y, th, 0.0, 0.0), v, turn)),
         _ => Err(errors::problem_error(format!(
-            "start must be [x, y, theta] or [x, y, theta, v, omega] numbers, got {start}"
+            "start must be [x, y, theta] or [x, y, theta, v, {}] numbers, got {start}",
+            m.turn_name()
         ))),
-    }
+    })
 }
 
 /// Plans with `planner` (one of `PLANNERS`) from its `preset` with `params` on top; the
@@ -79,11 +81,11 @@ fn plan(
     let result = interruptible(py, "plan", |cancel| {
         mtrrt_core::solve(&problem, &params, options, cancel)
     })?;
-    outcome_object(py, result.map_err(value_error)?)
+    outcome_object(py, result.map_err(value_error)?, robot.inner.model.steers())
 }
 
-/// Shortcuts a solved path (N, 5) from `start` by re-running the control grid as a
-/// pursuit of it (`mtrrt_core::smooth`); returns the new path (M, 5), never costlier by
+/// Shortcuts a solved path (N, 5; a bicycle's (N, 6)) from `start` by re-running the control grid as a
+/// pursuit of it (`mtrrt_core::smooth`); returns the new path (M, 5 or 6), never costlier by
 /// `objective` (+ `effort_weight` x effort), still ending in the goal. A path that is not
 /// feasible for this robot and map (its start, its steps, its collisions, its end) is a
 /// ValueError saying why.
@@ -105,9 +107,12 @@ fn smooth<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let cost = cost_of(objective, effort_weight)?;
     let a = path.as_array();
-    if a.ncols() != 5 || a.nrows() == 0 {
+    let steers = robot.inner.model.steers();
+    let columns = if steers { 6 } else { 5 };
+    if a.ncols() != columns || a.nrows() == 0 {
         return Err(PyValueError::new_err(format!(
-            "path must have shape (N >= 1, 5), got {:?}",
+            "path must have shape (N >= 1, {columns}) for a {}, got {:?}",
+            robot.inner.model.name(),
             a.shape()
         )));
     }
@@ -120,7 +125,10 @@ fn smooth<'py>(
     let states: Vec<State> = a
         .rows()
         .into_iter()
-        .map(|r| State::new(r[0], r[1], r[2], r[3], r[4]))
+        .map(|r| State {
+            steer: if steers { r[5] } else { 0.0 },
+            ..State::new(r[0], r[1], r[2], r[3], r[4])
+        })
         .collect();
     let w = world.inner.clone();
     let valid = mtrrt_core::validity::WorldValidity {
@@ -136,19 +144,19 @@ fn smooth<'py>(
     };
     let region = goal.inner;
     let out = py.allow_threads(|| {
-        guarded("smooth", || match Model::of(&robot.inner) {
-            Model::Unicycle(model) => {
+        guarded("smooth", || {
+            with_model!(&robot.inner.model, model => {
                 let certify =
-                    |p: &[State]| mtrrt_core::smooth::certify(&model, &valid, &start, &region, p);
+                    |p: &[State]| mtrrt_core::smooth::certify(model, &valid, &start, &region, p);
                 certify(&states).map_err(Refused::Input)?;
-                let out = mtrrt_core::smooth::shortcut(&model, &valid, &region, &states, &options);
+                let out = mtrrt_core::smooth::shortcut(model, &valid, &region, &states, &options);
                 certify(&out).map_err(Refused::Output)?;
                 Ok(out)
-            }
+            })
         })
     })?;
     match out {
-        Ok(out) => Ok(states_array(py, &out)),
+        Ok(out) => Ok(states_array(py, &out, steers)),
         Err(Refused::Input(why)) => Err(PyValueError::new_err(format!(
             "path cannot be smoothed: it {why}"
         ))),

@@ -2,6 +2,7 @@
 
 use crate::convert::rows;
 use crate::errors::{guarded, interruptible, value_error};
+use mtrrt_core::model::{Bicycle, Model, Steering, Unicycle};
 use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTimeoutError, PyValueError};
@@ -208,16 +209,42 @@ fn footprint_from(d: &Bound<'_, PyDict>) -> PyResult<Footprint> {
     }
 }
 
-/// A unicycle robot: footprint, velocity and acceleration limits, time step.
+/// A robot: footprint, velocity and acceleration limits, time step, and the model it
+/// moves by: `unicycle`, or `bicycle` with `steering` = (wheelbase, steer_max, steer_rate).
 #[pyclass(name = "Robot", module = "mtrrt._core", frozen)]
 pub struct PyRobot {
     pub inner: Robot,
 }
 
+/// The model `name` names over `limits`; a ValueError naming a bad one.
+fn model_from(name: &str, limits: Limits, steering: Option<[f64; 3]>) -> PyResult<Model> {
+    match (name, steering) {
+        ("unicycle", None) => Ok(Model::Unicycle(Unicycle { limits })),
+        ("bicycle", Some([wheelbase, steer_max, steer_rate])) => Ok(Model::Bicycle(Bicycle {
+            limits,
+            steering: Steering {
+                wheelbase,
+                steer_max,
+                steer_rate,
+            },
+        })),
+        ("unicycle", Some(_)) => Err(PyValueError::new_err(
+            "robot.model unicycle takes no steering (wheelbase, steer_max, steer_rate)",
+        )),
+        ("bicycle", None) => Err(PyValueError::new_err(
+            "robot.model bicycle needs steering (wheelbase, steer_max, steer_rate)",
+        )),
+        (other, _) => Err(PyValueError::new_err(format!(
+            "robot.model must be unicycle or bicycle, got {other:?}"
+        ))),
+    }
+}
+
 #[pymethods]
 impl PyRobot {
     #[new]
-    #[pyo3(signature = (footprint, v_min, v_max, omega_max, a_v, a_omega, dt))]
+    #[pyo3(signature = (footprint, v_min, v_max, omega_max, a_v, a_omega, dt, model="unicycle", steering=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         footprint: &Bound<'_, PyDict>,
         v_min: f64,
@@ -226,6 +253,8 @@ impl PyRobot {
         a_v: f64,
         a_omega: f64,
         dt: f64,
+        model: &str,
+        steering: Option<[f64; 3]>,
     ) -> PyResult<Self> {
         let limits = Limits {
             v_min,
@@ -236,8 +265,12 @@ impl PyRobot {
             dt,
         };
         let footprint = footprint_from(footprint)?;
+        let model = model_from(model, limits, steering)?;
+        let robot = guarded("Robot", || {
+            Robot::new(footprint, limits).and_then(|r| r.with_model(model))
+        })?;
         Ok(PyRobot {
-            inner: guarded("Robot", || Robot::new(footprint, limits))?.map_err(value_error)?,
+            inner: robot.map_err(value_error)?,
         })
     }
 

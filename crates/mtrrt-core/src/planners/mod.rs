@@ -13,7 +13,7 @@ pub use budget::Budget;
 pub use search::Search;
 
 use crate::error::{Error, Result};
-use crate::model::{Model, Propagator};
+use crate::model::{with_model, Model, Propagator};
 use crate::outcome::Outcome;
 use crate::params::{GroupSpec, Override, ParamSpec, ParamValue, Params, Preset};
 use crate::problem::Problem;
@@ -144,9 +144,9 @@ pub fn solve(
         world: problem.world,
         robot: problem.robot,
     };
-    match Model::of(problem.robot) {
-        Model::Unicycle(model) => solve_with(problem, model, valid, params, options, cancel),
-    }
+    with_model!(Model::of(problem.robot), model => {
+        solve_with(problem, model, valid, params, options, cancel)
+    })
 }
 
 /// `solve` for any robot model and validity check.

@@ -43,6 +43,7 @@ pub fn certify<P: Propagator, V: Validity>(
             && wrap_angle(a.theta - b.theta).abs() <= TOLERANCE
             && near(a.v, b.v)
             && near(a.omega, b.omega)
+            && near(a.steer, b.steer)
     };
     if !same(first, start) {
         return Err(format!(
@@ -54,13 +55,15 @@ pub fn certify<P: Propagator, V: Validity>(
     for (k, pair) in path.windows(2).enumerate() {
         let (from, to) = (&pair[0], &pair[1]);
         let w = model.window(from);
-        if !within(to.v, w.v) || !within(to.omega, w.omega) {
+        let (was, [v, turn]) = (model.held(from), model.held(to));
+        if !within(v, w.v) || !within(turn, w.turn) {
+            let name = model.turn_name();
             return Err(format!(
-                "step {k} breaks the robot's limits: (v, omega) ({:.6}, {:.6}) after ({:.6}, {:.6}), where v in {:?} and omega in {:?} are allowed",
-                to.v, to.omega, from.v, from.omega, w.v, w.omega
+                "step {k} breaks the robot's limits: (v, {name}) ({v:.6}, {turn:.6}) after ({:.6}, {:.6}), where v in {:?} and {name} in {:?} are allowed",
+                was[0], was[1], w.v, w.turn
             ));
         }
-        if !same(&model.propagate(from, to.v, to.omega), to) {
+        if !same(&model.propagate(from, v, turn), to) {
             return Err(format!(
                 "step {k} is not one control step: {} does not follow from {}",
                 shown(to),

@@ -553,7 +553,7 @@ mod tests {
                 assert!((again.x - w[1].x).abs() < 1e-9 && (again.y - w[1].y).abs() < 1e-9);
                 let win = model.window(&w[0]);
                 assert!(w[1].v >= win.v[0] - 1e-12 && w[1].v <= win.v[1] + 1e-12);
-                assert!(w[1].omega >= win.omega[0] - 1e-12 && w[1].omega <= win.omega[1] + 1e-12);
+                assert!(w[1].omega >= win.turn[0] - 1e-12 && w[1].omega <= win.turn[1] + 1e-12);
                 assert!(valid.arc_free(&w[0], &w[1], 0.5));
             }
         }

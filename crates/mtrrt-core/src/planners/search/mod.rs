@@ -310,7 +310,14 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             ),
         };
         let path = tree.branch(end);
-        let controls: Vec<[f64; 3]> = path.iter().skip(1).map(|s| [s.v, s.omega, dt]).collect();
+        let controls: Vec<[f64; 3]> = path
+            .iter()
+            .skip(1)
+            .map(|s| {
+                let [v, turn] = self.model.held(s);
+                [v, turn, dt]
+            })
+            .collect();
         let m = crate::cost::measure(&path, dt);
         self.stats.elapsed_s = elapsed;
         if approximate {

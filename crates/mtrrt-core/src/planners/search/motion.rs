@@ -55,7 +55,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
     }
 
     /// OMPL's Monte-Carlo propagation of a second-order robot: `controls` draws the
-    /// first step's (v, omega) from the window of `from`; the acceleration that step
+    /// first step's controls from the window of `from`; the acceleration that step
     /// takes is then held for a uniform 1..=`max_steps` steps (v and omega clamped to
     /// their limits), so one motion can ramp the speed up or down as OMPL's bounded
     /// acceleration controls do. `out` gets the states of the valid prefix, ending early
@@ -70,13 +70,14 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         out.clear();
         self.stats.extend_calls += 1;
         let window = self.model.window(from);
-        let mut first = (from.v, from.omega);
-        controls.columns(&window, &mut self.rng, |omega, vs| {
+        let [v0, turn0] = self.model.held(from);
+        let mut first = (v0, turn0);
+        controls.columns(&window, &mut self.rng, |turn, vs| {
             if let Some(&v) = vs.first() {
-                first = (v, omega);
+                first = (v, turn);
             }
         });
-        let accel = (first.0 - from.v, first.1 - from.omega);
+        let accel = (first.0 - v0, first.1 - turn0);
         let steps = self.rng.random_range(1..=max_steps.max(1));
         // The node budget holds to the node: a motion is cut to what is left of it.
         let room = self.node_room();
@@ -87,9 +88,10 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
                 break; // the valid prefix so far stands
             }
             let w = self.model.window(&at);
-            let v = (at.v + accel.0).clamp(w.v[0], w.v[1]);
-            let omega = (at.omega + accel.1).clamp(w.omega[0], w.omega[1]);
-            let next = self.model.propagate(&at, v, omega);
+            let [v, turn] = self.model.held(&at);
+            let v = (v + accel.0).clamp(w.v[0], w.v[1]);
+            let turn = (turn + accel.1).clamp(w.turn[0], w.turn[1]);
+            let next = self.model.propagate(&at, v, turn);
             self.stats.collision_checks += 1;
             if !self.admissible(&at, &next) {
                 self.stats.rooted_invalid += 1;

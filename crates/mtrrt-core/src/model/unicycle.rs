@@ -1,107 +1,21 @@
-//! The robot model (OMPL's StatePropagator): which controls one step allows from a
-//! state, and where holding a control for one step leads.
-//!
-//! Every model's edges are arcs of constant linear velocity v and turn rate omega
-//! held for one time step, so the validity check of `validity` applies to all of them
-//! (a bicycle at constant steering angle turns at a constant rate too). A model
-//! chooses which (v, omega) are reachable and how they are reached.
+//! The paper's unicycle (differential drive): controls (v, omega), each changing by at
+//! most its acceleration times dt a step.
 
-use crate::robot::{propagate, Limits, Robot, State, Turn};
-
-/// The (v, omega) reachable in one step: `v` in [v[0], v[1]], `omega` in [omega[0], omega[1]].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlWindow {
-    pub v: [f64; 2],
-    pub omega: [f64; 2],
-}
-
-/// A robot model: the control window of a state and the exact one-step motion.
-pub trait Propagator {
-    /// Duration of one step (one tree edge).
-    fn dt(&self) -> f64;
-
-    /// The controls reachable in one step from `s`.
-    fn window(&self, s: &State) -> ControlWindow;
-
-    /// Holding (v, omega) for one step from `s`.
-    fn propagate(&self, s: &State, v: f64, omega: f64) -> State;
-
-    /// Calls `f(end state, (cos, sin) of its heading)` for each v in `vs` at one omega.
-    /// `heading` is (cos, sin) of `s.theta`, computed once by the caller for all columns.
-    /// Models override it to share work across the column (the unicycle shares one turn).
-    #[inline]
-    fn successors(
-        &self,
-        s: &State,
-        _heading: [f64; 2],
-        omega: f64,
-        vs: &[f64],
-        mut f: impl FnMut(&State, [f64; 2]),
-    ) {
-        for &v in vs {
-            let e = self.propagate(s, v, omega);
-            let (sn, cs) = e.theta.sin_cos();
-            f(&e, [cs, sn]);
-        }
-    }
-
-    /// Fastest |v| the model allows (sets the scale of step-relative defaults).
-    fn max_speed(&self) -> f64;
-
-    /// The smallest share of its control ranges (speed, turn rate) that one step can
-    /// change, in [0, 1]: 1 when a node can take any control next step, near 0 under
-    /// tight accelerations. 0 when unknown.
-    fn agility(&self) -> f64 {
-        0.0
-    }
-
-    /// An upper bound of the distance `s` covers braking to rest (infinite when
-    /// unknown: the braking is then always simulated).
-    fn stopping_distance(&self, _s: &State) -> f64 {
-        f64::INFINITY
-    }
-
-    /// True when `s` may stand still (v = omega = 0 is in its window).
-    fn may_stand_still(&self, s: &State) -> bool {
-        let w = self.window(s);
-        w.v[0] <= 0.0 && w.v[1] >= 0.0 && w.omega[0] <= 0.0 && w.omega[1] >= 0.0
-    }
-}
-
-/// The path length of braking from speed `v` when the speed drops by `dv` a step of
-/// `dt`: Σ max(|v| − k·dv, 0)·dt over k ≥ 1 (each step moves at its new speed).
-#[inline]
-pub fn braking_distance(v: f64, dv: f64, dt: f64) -> f64 {
-    let v = v.abs();
-    if v == 0.0 {
-        return 0.0;
-    }
-    if dv <= 0.0 {
-        return f64::INFINITY;
-    }
-    let n = (v / dv).ceil() - 1.0; // steps that still move
-    (n * v - dv * n * (n + 1.0) / 2.0).max(0.0) * dt
-}
-
-/// The robot model a problem's robot moves by: the one place a model is chosen (the
-/// planners and the smoother run monomorphised for each).
-#[derive(Debug, Clone, Copy)]
-pub enum Model {
-    Unicycle(Unicycle),
-}
-
-impl Model {
-    pub fn of(robot: &Robot) -> Model {
-        Model::Unicycle(Unicycle {
-            limits: robot.limits,
-        })
-    }
-}
+use super::{braking_distance, ControlWindow, Propagator};
+use crate::robot::{propagate, Limits, State, Turn};
 
 /// The paper's unicycle: v and omega change by at most a_v·dt and a_omega·dt a step.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Unicycle {
     pub limits: Limits,
+}
+
+impl Unicycle {
+    /// True when (v, omega) of `s` lie inside the velocity limits.
+    pub fn admits(&self, s: &State) -> bool {
+        let l = &self.limits;
+        s.v >= l.v_min && s.v <= l.v_max && s.omega.abs() <= l.omega_max
+    }
 }
 
 impl Propagator for Unicycle {
@@ -122,7 +36,7 @@ impl Propagator for Unicycle {
         // A state outside the limits still gets a non-empty window, nearest the limits.
         ControlWindow {
             v: [v_lo.min(v_hi), v_hi.max(v_lo)],
-            omega: [w_lo.min(w_hi), w_hi.max(w_lo)],
+            turn: [w_lo.min(w_hi), w_hi.max(w_lo)],
         }
     }
 
@@ -184,7 +98,7 @@ mod tests {
         };
         let w = m.window(&State::new(0.0, 0.0, 0.0, 5.0, 1.0));
         assert_eq!(w.v, [0.0, 15.0]);
-        assert_eq!(w.omega, [-0.5, 1.5]);
+        assert_eq!(w.turn, [-0.5, 1.5]);
     }
 
     #[test]
