@@ -6,7 +6,9 @@ bug in the Rust core cannot hide behind the same bug here.
 
 Conventions (docs/INTERFACES.md): state = (x, y, theta, v, omega); a control
 (v, omega, duration) is held constant over the segment, so the state at the end of a
-segment carries that control's v and omega. Touching an obstacle (distance exactly 0)
+segment carries that control's v and omega. A bicycle's state has a sixth column, the
+steering angle phi, and its control is (v, phi, duration): the rear axle then follows
+the arc of turn rate v·tan(phi)/wheelbase, which this checker derives itself. Touching an obstacle (distance exactly 0)
 is not a collision; overlapping it by any amount is.
 """
 
@@ -314,6 +316,61 @@ def _accel_messages(robot: Robot, before: np.ndarray, after: np.ndarray, labels:
     return messages
 
 
+def _car_state_messages(robot: Robot, states: np.ndarray, labels: list[str]) -> list[str]:
+    """A bicycle's states (M, 6) against its speeds and steering lock, and their turn
+    rate against the one v and phi give."""
+    assert robot.wheelbase is not None and robot.steer_max is not None
+    v, omega, phi = states[:, 3], states[:, 4], states[:, 5]
+    want = v * np.tan(phi) / robot.wheelbase
+    messages = []
+    for i in np.nonzero((v < robot.v_min - SLACK) | (v > robot.v_max + SLACK))[0]:
+        messages.append(f"{labels[i]}: v = {v[i]:.9g} outside [v_min, v_max] = [{robot.v_min:g}, {robot.v_max:g}]")
+    for i in np.nonzero(np.abs(phi) > robot.steer_max + SLACK)[0]:
+        messages.append(f"{labels[i]}: |phi| = {abs(phi[i]):.9g} exceeds steer_max = {robot.steer_max:g}")
+    for i in np.nonzero(np.abs(omega - want) > SLACK * (1 + np.abs(want)))[0]:
+        messages.append(f"{labels[i]}: omega = {omega[i]:.9g} is not v tan(phi) / wheelbase = {want[i]:.9g}")
+    return messages
+
+
+def _car_step_messages(robot: Robot, before: np.ndarray, after: np.ndarray, labels: list[str]) -> list[str]:
+    """A bicycle's steps: the change of speed and of steering angle, each at most its rate x dt."""
+    assert robot.steer_rate is not None
+    messages = []
+    for col, name, rate in ((3, "v", robot.a_v), (5, "phi", robot.steer_rate)):
+        change = np.abs(after[:, col] - before[:, col])
+        for i in np.nonzero(change > rate * robot.dt + SLACK)[0]:
+            limit = "a_v" if name == "v" else "steer_rate"
+            messages.append(f"{labels[i]}: |d {name}| = {change[i]:.9g} exceeds {limit} * dt = {rate * robot.dt:g}")
+    return messages
+
+
+def _steering_messages(robot: Robot, path: np.ndarray, controls: np.ndarray, labels: list[str]) -> list[str]:
+    """A bicycle's path (N, 6) driven by (v, phi) controls: every state's limits, every
+    step's changes, and each state holding its segment's control."""
+    messages = _car_state_messages(robot, path, ["path[0]", *labels])
+    for i in np.nonzero(np.any(np.abs(path[1:, [3, 5]] - controls[:, :2]) > SLACK, axis=1))[0]:
+        messages.append(f"{labels[i]}: path[{i + 1}] (v, phi) differs from the control {_fmt(controls[i, :2])}")
+    return messages + _car_step_messages(robot, path[:-1], path[1:], labels)
+
+
+def _turn_controls(robot: Robot, path: np.ndarray, controls: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """The (v, omega, duration) each segment holds, with the model's own limit checks."""
+    labels = [f"segment {i}" for i in range(len(controls))]
+    if robot.model == "bicycle":
+        assert robot.wheelbase is not None
+        omega = controls[:, 0] * np.tan(controls[:, 1]) / robot.wheelbase
+        turns = np.column_stack([controls[:, 0], omega, controls[:, 2]])
+        return turns, _steering_messages(robot, path, controls, labels)
+    messages = _limit_messages(robot, path[:1, 3], path[:1, 4], ["path[0]"])
+    messages += _limit_messages(robot, controls[:, 0], controls[:, 1], labels)
+    for i in np.nonzero(np.any(np.abs(path[1:, 3:] - controls[:, :2]) > SLACK, axis=1))[0]:
+        messages.append(
+            f"segment {i}: path[{i + 1}] (v, omega) = {_fmt(path[i + 1, 3:])} "
+            f"differs from the control {_fmt(controls[i, :2])}"
+        )
+    return controls, messages + _accel_messages(robot, path[:-1, 3:], path[1:, 3:], labels)
+
+
 def _landing_messages(ends: np.ndarray, targets: np.ndarray, labels: list[str], names: list[str]) -> list[str]:
     messages = []
     dpos = np.hypot(ends[:, 0] - targets[:, 0], ends[:, 1] - targets[:, 1])
@@ -332,32 +389,30 @@ def check_path(
     goal: Any,
 ) -> list[str]:
     """Every way `path` (N, 5) driven by `controls` (N-1, 3) breaks the problem; [] if valid.
+    A bicycle's path is (N, 6) and its controls (v, phi, duration).
 
-    `start` may be (x, y, theta) or the full state (x, y, theta, v, omega); with v and omega
-    they must match path[0]'s too. `goal` is read by its fields only (x, y, radius, heading,
-    heading_tolerance, speed_tolerance, turn_rate_tolerance): the tolerances bound the final
-    state's heading, |v| and |omega|."""
+    `start` may be (x, y, theta) or the full state (x, y, theta, v, omega), a bicycle's
+    (x, y, theta, v, phi); with v and omega (phi) they must match path[0]'s too. `goal` is
+    read by its fields only (x, y, radius, heading, heading_tolerance, speed_tolerance,
+    turn_rate_tolerance): the tolerances bound the final state's heading, |v| and |omega|."""
     path = np.asarray(path, dtype=np.float64)
     controls = np.asarray(controls, dtype=np.float64)
-    if path.ndim != 2 or path.shape[1] != 5 or len(path) < 1:
-        return [f"path must have shape (N >= 1, 5), got {path.shape}"]
+    columns = 6 if robot.model == "bicycle" else 5
+    if path.ndim != 2 or path.shape[1] != columns or len(path) < 1:
+        return [f"path must have shape (N >= 1, {columns}), got {path.shape}"]
     if controls.shape != (len(path) - 1, 3):
         return [f"controls must have shape ({len(path) - 1}, 3), got {controls.shape}"]
     if not (np.isfinite(path).all() and np.isfinite(controls).all()):
         return ["path or controls contain non-finite values"]
-    messages = _start_messages(robot, path, start)
+    messages = _start_messages(path, start)
+    turns, limits = _turn_controls(robot, path, controls)
+    messages += limits
     m = len(controls)
     if m:
         labels = [f"segment {i}" for i in range(m)]
-        messages += _limit_messages(robot, controls[:, 0], controls[:, 1], labels)
         for i in np.nonzero(np.abs(controls[:, 2] - robot.dt) > SLACK)[0]:
             messages.append(f"segment {i}: duration {controls[i, 2]:.9g} != dt {robot.dt:g}")
-        for i in np.nonzero(np.any(np.abs(path[1:, 3:] - controls[:, :2]) > SLACK, axis=1))[0]:
-            messages.append(
-                f"segment {i}: path[{i + 1}] (v, omega) = {_fmt(path[i + 1, 3:])} "
-                f"differs from the control {_fmt(controls[i, :2])}"
-            )
-        messages += _accel_messages(robot, path[:-1, 3:], path[1:, 3:], labels)
+        controls = turns
         ends = arc_end(path[:-1, :3], controls[:, 0], controls[:, 1], controls[:, 2])
         messages += _landing_messages(ends, path[1:], labels, [f"path[{i + 1}]" for i in range(m)])
         counts = _sample_counts(controls[:, 0] * controls[:, 2], controls[:, 1] * controls[:, 2])
@@ -369,15 +424,17 @@ def check_path(
     return messages + _goal_messages(path[-1], goal)
 
 
-def _start_messages(robot: Robot, path: np.ndarray, start: object) -> list[str]:
-    """path[0] against the start (its pose, and (v, omega) for a full state) and the limits."""
+def _start_messages(path: np.ndarray, start: object) -> list[str]:
+    """path[0] against the start: its pose, and (v, omega) or a bicycle's (v, phi) for a
+    full state."""
     messages = []
     s = np.asarray(start, dtype=np.float64)
     if np.max(np.abs(path[0, :2] - s[:2])) > START_TOL or abs(wrap_angle(path[0, 2] - s[2])) > START_TOL:
         messages.append(f"path[0] {_fmt(path[0, :3])} does not equal start {_fmt(s)}")
-    if len(s) == 5 and np.max(np.abs(path[0, 3:] - s[3:])) > START_TOL:
-        messages.append(f"path[0] (v, omega) = {_fmt(path[0, 3:])} does not equal the start's {_fmt(s[3:])}")
-    return messages + _limit_messages(robot, path[:1, 3], path[:1, 4], ["path[0]"])
+    held = path[0, [3, 5]] if path.shape[1] == 6 else path[0, 3:]
+    if len(s) == 5 and np.max(np.abs(held - s[3:])) > START_TOL:
+        messages.append(f"path[0] controls {_fmt(held)} do not equal the start's {_fmt(s[3:])}")
+    return messages
 
 
 def _goal_messages(end: np.ndarray, goal: Any) -> list[str]:
@@ -417,8 +474,9 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
         raise ValueError(f"kind must be rooted, heuristic or goal, got {kind!r}")
     nodes = np.asarray(nodes, dtype=np.float64)
     parents = np.asarray(parents)
-    if nodes.ndim != 2 or nodes.shape[1] != 5:
-        return [f"nodes must have shape (M, 5), got {nodes.shape}"]
+    columns = 6 if robot.model == "bicycle" else 5
+    if nodes.ndim != 2 or nodes.shape[1] != columns:
+        return [f"nodes must have shape (M, {columns}), got {nodes.shape}"]
     m = len(nodes)
     if parents.shape != (m,) or (m and not np.issubdtype(parents.dtype, np.integer)):
         return [f"parents must be an integer array of shape ({m},), got {parents.dtype} {parents.shape}"]
@@ -454,8 +512,12 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
     par = parents[child]
     labels = [f"edge {p}->{c}" for p, c in zip(par, child, strict=False)]
     if kind == "rooted":
-        messages += _limit_messages(robot, nodes[child, 3], nodes[child, 4], labels)
-        messages += _accel_messages(robot, nodes[par, 3:], nodes[child, 3:], labels)
+        if robot.model == "bicycle":
+            messages += _car_state_messages(robot, nodes[child], labels)
+            messages += _car_step_messages(robot, nodes[par], nodes[child], labels)
+        else:
+            messages += _limit_messages(robot, nodes[child, 3], nodes[child, 4], labels)
+            messages += _accel_messages(robot, nodes[par, 3:], nodes[child, 3:], labels)
         v, w = nodes[child, 3], nodes[child, 4]
         ends = arc_end(nodes[par, :3], v, w, robot.dt)
         messages += _landing_messages(ends, nodes[child], labels, [f"node {c}" for c in child])

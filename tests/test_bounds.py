@@ -19,6 +19,7 @@ from conftest import MAPS
 
 PROBLEMS = sorted(
     [*MAPS.glob("*.problem.yaml"), *(MAPS / "dynamics").glob("*.problem.yaml"), *(MAPS / "hard").glob("*.problem.yaml")]
+    + sorted((MAPS / "car").glob("*.problem.yaml"))
 )
 
 

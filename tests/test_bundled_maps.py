@@ -80,12 +80,13 @@ def test_package_copies_match_the_repository() -> None:
     for name in ("room", "clutter", "maze"):
         for suffix in (".png", ".problem.yaml"):
             assert (data / "maps" / f"{name}{suffix}").read_bytes() == (root / "maps" / f"{name}{suffix}").read_bytes()
-    for suite in ("paper", "hard", "dynamics"):
+    for suite in ("paper", "hard", "dynamics", "car"):
         assert (data / "benches" / f"{suite}.yaml").read_bytes() == (root / "benches" / f"{suite}.yaml").read_bytes()
-    dynamics = sorted(p.name for p in (root / "maps" / "dynamics").iterdir())
-    assert sorted(p.name for p in (data / "maps" / "dynamics").iterdir()) == dynamics
-    for name in dynamics:
-        assert (data / "maps" / "dynamics" / name).read_bytes() == (root / "maps" / "dynamics" / name).read_bytes()
+    for scenes in ("dynamics", "car"):
+        names = sorted(p.name for p in (root / "maps" / scenes).iterdir())
+        assert sorted(p.name for p in (data / "maps" / scenes).iterdir()) == names
+        for name in names:
+            assert (data / "maps" / scenes / name).read_bytes() == (root / "maps" / scenes / name).read_bytes()
 
 
 def test_package_copies_of_the_hard_suite_match_the_repository() -> None:

@@ -76,6 +76,8 @@ class Robot:
         a_v: float,
         a_omega: float,
         dt: float,
+        model: str = "unicycle",
+        steering: tuple[float | None, float | None, float | None] | None = None,
     ) -> Self: ...
     @property
     def bounding_radius(self) -> float: ...

@@ -89,6 +89,15 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--a-omega", type=float, help="angular acceleration limit")
     p.add_argument("--dt", type=float, help="time step of one edge")
     p.add_argument(
+        "--model",
+        choices=("bicycle",),
+        help="drive the problem's robot as a car (a bicycle about its rear axle); needs --wheelbase and "
+        "--steer-max unless the problem's robot is one already",
+    )
+    p.add_argument("--wheelbase", type=float, help="a car's distance from the rear axle to the front axle")
+    p.add_argument("--steer-max", type=float, metavar="RAD", help="a car's steering lock either way")
+    p.add_argument("--steer-rate", type=float, metavar="RAD/S", help="a car's fastest steering change")
+    p.add_argument(
         "--param",
         type=parse_param,
         action="append",
@@ -120,8 +129,12 @@ def robot_from_args(args: argparse.Namespace, problem: Problem) -> Problem:
     """The problem with the robot flags applied (those the command has: `--radius` and,
     for `plan`, the limits)."""
     robot = problem.robot
-    limits = {k: getattr(args, k, None) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")}
+    keys = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt", "model", "wheelbase", "steer_max", "steer_rate")
+    limits = {k: getattr(args, k, None) for k in keys}
     changes: dict[str, Any] = {k: v for k, v in limits.items() if v is not None}
+    own = [k for k in ("omega_max", "a_omega") if k in changes]
+    if own and "bicycle" in (robot.model, changes.get("model")):
+        raise ProblemError(f"--{own[0].replace('_', '-')} is the unicycle's; a car's follows from its steering")
     if args.radius is not None:
         changes["footprint"] = Footprint.disk(args.radius)
     return problem.replace(robot=dataclasses.replace(robot, **changes)) if changes else problem

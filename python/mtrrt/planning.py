@@ -112,7 +112,8 @@ class Result:
         return self.stats.invalid_connections
 
     def trajectory(self) -> np.ndarray:
-        """Time-stamped states at the control rate: (N, 6) as [t, x, y, theta, v, omega].
+        """Time-stamped states at the control rate: (N, 6) as [t, x, y, theta, v, omega],
+        a car's (N, 7) with its steering angle phi last.
 
         Row i is the state at t_i; the robot holds row i+1's (v, omega) from t_i to
         t_{i+1}. This is what a trajectory-tracking controller consumes."""
@@ -151,9 +152,7 @@ def _build_world(map_data: MapData, time_limit: float | None = None) -> _core.Wo
 
 
 def native_robot(robot: Robot) -> _core.Robot:
-    return _core.Robot(
-        robot.footprint.to_dict(), robot.v_min, robot.v_max, robot.omega_max, robot.a_v, robot.a_omega, robot.dt
-    )
+    return robot.native()
 
 
 PRESETS: tuple[str, ...] = tuple(_core.PRESETS)

@@ -99,11 +99,13 @@ def draw_map(ax: Any, map_data: MapData) -> None:
 
 
 def arc_points(path: np.ndarray, controls: np.ndarray, steps: int = 8) -> np.ndarray:
-    """Points along each constant-(v, omega) arc of a path, for drawing."""
+    """Points along each constant-(v, omega) arc of a path, for drawing. The (v, omega) of
+    each arc is its end state's (a car's controls hold its steering angle instead)."""
     if len(path) == 0:
         return np.zeros((0, 2))
     if len(controls) == 0:
         return np.asarray(path[:1, :2], dtype=np.float64)
+    controls = np.column_stack([path[1:, 3], path[1:, 4], np.asarray(controls)[:, 2]])
     # The core's exact arc (mtrrt._core.propagate) at `steps` fractions of each segment.
     frac = np.arange(1, steps + 1) / steps
     starts = np.repeat(np.asarray(path[:-1, :3], dtype=np.float64), steps, axis=0)
@@ -141,6 +143,28 @@ def draw_path(ax: Any, path: np.ndarray, controls: np.ndarray) -> None:
         ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLOUR, linewidth=1.6, zorder=4)
 
 
+def draw_footprints(ax: Any, robot: Any, path: np.ndarray, count: int = 30) -> None:
+    """The robot's outline at about `count` poses along the path (a car's body about its
+    rear axle, say), in light red."""
+    from matplotlib.patches import Circle, Polygon
+
+    fp = robot.footprint
+    if fp.kind == "disk" or len(path) < 2:
+        outline = None
+    elif fp.kind == "rectangle":
+        hl, hw = fp.length / 2, fp.width / 2
+        outline = np.array([(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)])
+    else:
+        outline = np.asarray(fp.vertices, dtype=np.float64)
+    for x, y, theta in np.asarray(path)[:: max(1, len(path) // count), :3]:
+        if outline is None:
+            ax.add_patch(Circle((x, y), fp.radius, fill=False, color=PATH_COLOUR, alpha=0.35, lw=0.6, zorder=3))
+            continue
+        c, s = np.cos(theta), np.sin(theta)
+        placed = outline @ np.array([[c, s], [-s, c]]) + (x, y)
+        ax.add_patch(Polygon(placed, closed=True, fill=False, color=PATH_COLOUR, alpha=0.35, lw=0.6, zorder=3))
+
+
 def draw_query(ax: Any, problem: Any) -> None:
     """Start (red dot) and goal region (green)."""
     from matplotlib.patches import Circle
@@ -159,6 +183,7 @@ def draw_result(ax: Any, problem: Any, result: Any, title: str | None = None) ->
     draw_trees(ax, result.trees, result.planner)
     if result.solved:
         draw_path(ax, result.path, result.controls)
+        draw_footprints(ax, problem.robot, result.path)
     draw_query(ax, problem)
     if title:
         ax.set_title(title, fontsize=9)

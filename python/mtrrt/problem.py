@@ -56,6 +56,10 @@ GOAL_KEYS = (
     "goal_turn_rate_tolerance",
 )
 ROBOT_LIMITS = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
+STEERING = ("wheelbase", "steer_max", "steer_rate")
+BICYCLE_KEYS = ("v_min", "v_max", "a_v", "dt", *STEERING)
+ROBOT_MODELS = ("unicycle", "bicycle")
+RobotModel = Literal["unicycle", "bicycle"]
 
 FootprintKind = Literal["disk", "rectangle", "polygon"]
 
@@ -115,8 +119,14 @@ class Footprint:
         return cls("disk", radius=radius)
 
     @classmethod
-    def rectangle(cls, length: float, width: float) -> Footprint:
-        return cls("rectangle", length=length, width=width)
+    def rectangle(cls, length: float, width: float, rear: float | None = None) -> Footprint:
+        """A rectangle centred on the reference point; with `rear`, one whose back edge
+        lies `rear` behind it (a car's body about its rear axle), as a polygon."""
+        if rear is None:
+            return cls("rectangle", length=length, width=width)
+        length, width = (_finite(v, f"footprint {k}", positive=True) for v, k in ((length, "length"), (width, "width")))
+        back, half = -_finite(rear, "footprint rear"), 0.5 * width
+        return cls.polygon([(back, -half), (back + length, -half), (back + length, half), (back, half)])
 
     @classmethod
     def polygon(cls, vertices: object) -> Footprint:
@@ -128,9 +138,13 @@ class Footprint:
         if not isinstance(data, Mapping) or "type" not in data:
             raise ProblemError(f"footprint must be a mapping with a 'type', got {shown(data)}")
         fields = {k: v for k, v in data.items() if k != "type"}
-        unknown = sorted(set(fields) - {"radius", "length", "width", "vertices"})
+        unknown = sorted(set(fields) - {"radius", "length", "width", "vertices", "rear"}, key=str)
         if unknown:
             raise ProblemError(f"unknown footprint key {shown(unknown[0])}")
+        if "rear" in fields:
+            if data["type"] != "rectangle" or set(fields) != {"length", "width", "rear"}:
+                raise ProblemError(f"footprint rear goes with a rectangle's length and width, got {shown(dict(data))}")
+            return cls.rectangle(fields["length"], fields["width"], rear=fields["rear"])
         return cls(data["type"], **fields)
 
     def to_dict(self) -> dict[str, Any]:
@@ -144,7 +158,18 @@ class Footprint:
 
 @dataclass(frozen=True)
 class Robot:
-    """Unicycle limits: v in [v_min, v_max], |omega| <= omega_max, accelerations, time step dt."""
+    """A robot: its footprint, limits and time step, and the model it moves by.
+
+    The unicycle (the paper's robot): v in [v_min, v_max], |omega| <= omega_max, v and
+    omega change by at most a_v·dt and a_omega·dt a step.
+
+    The bicycle (a car; build one with :meth:`Robot.bicycle`): the reference point is
+    the rear axle, the footprint sits relative to it, and the controls are v and the
+    steering angle phi, |phi| <= steer_max, turning at omega = v·tan(phi)/wheelbase.
+    v changes by at most a_v·dt and phi by at most steer_rate·dt a step; v_min < 0
+    lets it reverse. Its omega_max (full speed at full lock) and a_omega (0, unused)
+    are derived from the rest.
+    """
 
     footprint: Footprint
     v_min: float
@@ -153,32 +178,115 @@ class Robot:
     a_v: float
     a_omega: float
     dt: float
+    model: RobotModel = "unicycle"
+    wheelbase: float | None = None
+    steer_max: float | None = None
+    steer_rate: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.footprint, Footprint):
             raise ProblemError(f"robot footprint must be a Footprint, got {shown(self.footprint)}")
+        if self.model not in ROBOT_MODELS:
+            raise ProblemError(f"robot model must be one of {', '.join(ROBOT_MODELS)}, got {shown(self.model)}")
+        own = {key for key in STEERING if getattr(self, key) is not None}
+        if self.model == "unicycle" and own:
+            raise ProblemError(f"robot {sorted(own)[0]} is a bicycle's; the unicycle has none")
         for key in ROBOT_LIMITS:
             object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
+        if self.model == "bicycle":
+            self._derive_bicycle_limits()
         try:  # the limits' ranges and relations are the core's to check, once, here
-            _core.Robot(self.footprint.to_dict(), *(getattr(self, key) for key in ROBOT_LIMITS))
+            self.native()
         except ValueError as exc:
             raise ProblemError(str(exc)) from None
 
+    def _derive_bicycle_limits(self) -> None:
+        for key in ("wheelbase", "steer_max"):
+            if getattr(self, key) is None:
+                raise ProblemError(f"robot {key} is missing: a bicycle needs wheelbase and steer_max")
+        for key in STEERING:
+            if getattr(self, key) is not None:
+                object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
+        assert self.wheelbase is not None and self.steer_max is not None
+        if self.steer_rate is None and self.dt > 0:
+            object.__setattr__(self, "steer_rate", 2 * abs(self.steer_max) / self.dt)
+        speed = max(abs(self.v_min), abs(self.v_max))
+        if self.wheelbase > 0 and 0 < self.steer_max < 1.5:
+            object.__setattr__(self, "omega_max", speed * math.tan(self.steer_max) / self.wheelbase)
+        object.__setattr__(self, "a_omega", 0.0)
+
+    @classmethod
+    def bicycle(
+        cls,
+        footprint: Footprint,
+        *,
+        wheelbase: float,
+        steer_max: float,
+        v_min: float,
+        v_max: float,
+        dt: float,
+        a_v: float | None = None,
+        steer_rate: float | None = None,
+    ) -> Robot:
+        """A car. Leave out `a_v` and `steer_rate` and it is first order: any speed and
+        any steering angle next step (a_v = (v_max - v_min)/dt, steer_rate = 2·steer_max/dt)."""
+        a_v = _finite(a_v, "robot a_v") if a_v is not None else _first_order_accel(v_min, v_max, dt)
+        return cls(footprint, v_min, v_max, 0.0, a_v, 0.0, dt, "bicycle", wheelbase, steer_max, steer_rate)
+
+    def native(self) -> _core.Robot:
+        """The robot as the native core holds it (checked there)."""
+        steering = None
+        if self.model == "bicycle":
+            steering = (self.wheelbase, self.steer_max, self.steer_rate)
+        return _core.Robot(
+            self.footprint.to_dict(),
+            self.v_min,
+            self.v_max,
+            self.omega_max,
+            self.a_v,
+            self.a_omega,
+            self.dt,
+            model=self.model,
+            steering=steering,
+        )
+
     @classmethod
     def from_dict(cls, data: object, base: Robot | None = None) -> Robot:
-        """Parse a `robot:` mapping; keys it omits come from `base` (default DEFAULT_ROBOT)."""
+        """Parse a `robot:` mapping; keys it omits come from `base` (default DEFAULT_ROBOT).
+        A bicycle (`model: bicycle`) takes its steering keys and no omega_max or a_omega;
+        its limits are its own, not the base's, but for the footprint."""
         base = base or DEFAULT_ROBOT
         if not isinstance(data, Mapping):
             raise ProblemError(f"robot must be a mapping, got {shown(data)}")
-        unknown = sorted(set(data) - {"footprint", *ROBOT_LIMITS})
+        model = data.get("model", "unicycle")
+        if model not in ROBOT_MODELS:
+            raise ProblemError(f"robot model must be one of {', '.join(ROBOT_MODELS)}, got {shown(model)}")
+        allowed = ("footprint", "model", *(BICYCLE_KEYS if model == "bicycle" else ROBOT_LIMITS))
+        unknown = sorted(set(data) - set(allowed), key=str)
         if unknown:
-            raise ProblemError(f"unknown robot key {shown(unknown[0])}; allowed: footprint, {', '.join(ROBOT_LIMITS)}")
+            raise ProblemError(f"unknown {model} robot key {shown(unknown[0])}; allowed: {', '.join(allowed)}")
         footprint = Footprint.from_dict(data["footprint"]) if "footprint" in data else base.footprint
+        if model == "bicycle":
+            missing = [key for key in ("v_min", "v_max", "dt", "wheelbase", "steer_max") if key not in data]
+            if missing:
+                raise ProblemError(
+                    f"robot {missing[0]} is missing: a bicycle needs v_min, v_max, dt, wheelbase, steer_max"
+                )
+            return cls.bicycle(footprint, **{key: data[key] for key in BICYCLE_KEYS if key in data})
         limits = {key: data.get(key, getattr(base, key)) for key in ROBOT_LIMITS}
         return cls(footprint, **limits)
 
     def to_dict(self) -> dict[str, Any]:
+        if self.model == "bicycle":
+            keys: tuple[str, ...] = BICYCLE_KEYS
+            return {"model": "bicycle", "footprint": self.footprint.to_dict(), **{k: getattr(self, k) for k in keys}}
         return {"footprint": self.footprint.to_dict(), **{key: getattr(self, key) for key in ROBOT_LIMITS}}
+
+
+def _first_order_accel(v_min: float, v_max: float, dt: float) -> float:
+    """The acceleration that reaches any speed in one step."""
+    lo, hi, step = (_finite(v, f"robot {k}") for v, k in ((v_min, "v_min"), (v_max, "v_max"), (dt, "dt")))
+    return (hi - lo) / step if step > 0 and hi > lo else 1.0
 
 
 # The bundled maps and their problem files, as shipped inside the package.

@@ -85,7 +85,8 @@ def smooth(
     )
     elapsed = time.perf_counter() - t0
     dt = problem.robot.dt
-    controls = np.column_stack([path[1:, 3], path[1:, 4], np.full(len(path) - 1, dt)])
+    turn = path[1:, 5] if problem.robot.model == "bicycle" else path[1:, 4]  # the (v, turn) each step holds
+    controls = np.column_stack([path[1:, 3], turn, np.full(len(path) - 1, dt)])
     extras = dict(result.stats.extras)
     extras.update(
         raw_duration=result.stats.duration_s or 0.0,

@@ -26,11 +26,12 @@ def write_trajectory(result: Result, path: str | os.PathLike[str]) -> None:
     (`{"columns": [...], "rows": [[...], ...], "approximate": bool}`), by the file's suffix."""
     p = check_file(path)
     rows = result.trajectory().tolist()
+    columns = COLUMNS if not rows or len(rows[0]) == len(COLUMNS) else (*COLUMNS, "phi")
     suffix = p.suffix.lower()
     if suffix == ".csv":
         with p.open("w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(COLUMNS)
+            w.writerow(columns)
             w.writerows([[repr(v) for v in row] for row in rows])
     else:
-        p.write_text(json.dumps({"columns": list(COLUMNS), "rows": rows, "approximate": result.approximate}))
+        p.write_text(json.dumps({"columns": list(columns), "rows": rows, "approximate": result.approximate}))

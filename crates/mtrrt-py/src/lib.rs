@@ -197,9 +197,9 @@ fn path_measures(path: PyReadonlyArray2<'_, f64>, dt: f64) -> PyResult<(f64, f64
         )));
     }
     let a = path.as_array();
-    if a.ncols() != 5 {
+    if !(5..=6).contains(&a.ncols()) {
         return Err(PyValueError::new_err(format!(
-            "path must have shape (N, 5), got {:?}",
+            "path must have shape (N, 5) or a car's (N, 6), got {:?}",
             a.shape()
         )));
     }
