@@ -21,7 +21,8 @@ from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_pr
 from checker import check_path, check_tree, collision_mask
 from conftest import ROOT
 
-CAR_SCENES = ("parallel", "bay", "dead-end", "bugtrap")
+DRAWN = ("parallel", "bay", "dead-end", "bugtrap")  # scenes the generator draws
+CAR_SCENES = (*DRAWN, "depot", "warehouse")  # and a forklift on two Nav2 maps
 CAR = ROOT / "maps" / "car"
 
 
@@ -114,9 +115,10 @@ def test_car_suite_validates_and_matches_its_generator(tmp_path: Path) -> None:
         (tmp_path / f"{name}.problem.yaml").write_text((CAR / f"{name}.problem.yaml").read_text())
     gen.main([])  # type: ignore[attr-defined]
     for name in CAR_SCENES:
-        for suffix in (".yaml", ".problem.yaml"):
+        for suffix in (".yaml", ".problem.yaml") if name in DRAWN else (".problem.yaml",):
             assert (tmp_path / f"{name}{suffix}").read_bytes() == (CAR / f"{name}{suffix}").read_bytes(), name
         assert "# Proven solvable: rrt seed" in (CAR / f"{name}.problem.yaml").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in CAR.iterdir())
 
 
 @pytest.mark.parametrize("name", CAR_SCENES)
@@ -133,8 +135,9 @@ def test_car_start_and_goal_are_free(name: str) -> None:
 def test_every_planner_drives_every_car_scene(name: str, planner: str) -> None:
     p = load_problem(CAR / f"{name}.problem.yaml")
     # SST is anytime: it spends its whole budget, so it gets one of samples it solves in.
-    budget = 150_000 if planner == "sst" else 2_000_000
-    r = mtrrt.plan(p, planner, seed=0, time_limit=60.0, max_iterations=budget, keep_trees=planner == "mt-rrt")
+    budget = (150_000 if name in DRAWN else 20_000) if planner == "sst" else 2_000_000
+    trees = planner == "mt-rrt" and name in DRAWN  # the big maps' trees take long to re-check
+    r = mtrrt.plan(p, planner, seed=0, time_limit=60.0, max_iterations=budget, keep_trees=trees)
     assert r.solved, f"{planner} on {name}: {r.status}"
     assert check_path(p.map, p.robot, r.path, r.controls, p.start, p.goal) == []
     for tree in r.trees:

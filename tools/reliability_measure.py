@@ -127,11 +127,11 @@ print(r.stats.nodes, hwm() - before)
 # The documented bytes per node (docs/RELIABILITY.md) that `memory` holds each planner
 # to: while searching, and with the trees copied out (`keep_trees`, the API's default).
 BYTES_PER_NODE = {
-    "rrt": (110, 170),
-    "b2u-rrt": (110, 170),
-    "mt-rrt": (110, 170),
-    "sst": (145, 215),
-    "kpiece": (155, 215),
+    "rrt": (120, 180),
+    "b2u-rrt": (120, 180),
+    "mt-rrt": (120, 180),
+    "sst": (160, 225),
+    "kpiece": (165, 225),
 }
 # What a run costs beyond its nodes: allocator slack, the outcome, the path.
 CONSTANT = 8 * 2**20

@@ -264,7 +264,8 @@ class Robot:
         allowed = ("footprint", "model", *(BICYCLE_KEYS if model == "bicycle" else ROBOT_LIMITS))
         unknown = sorted(set(data) - set(allowed), key=str)
         if unknown:
-            raise ProblemError(f"unknown {model} robot key {shown(unknown[0])}; allowed: {', '.join(allowed)}")
+            kind = "" if model == "unicycle" else f"{model} "
+            raise ProblemError(f"unknown {kind}robot key {shown(unknown[0])}; allowed: {', '.join(allowed)}")
         footprint = Footprint.from_dict(data["footprint"]) if "footprint" in data else base.footprint
         if model == "bicycle":
             missing = [key for key in ("v_min", "v_max", "dt", "wheelbase", "steer_max") if key not in data]

@@ -7,9 +7,11 @@
 #   bay       a 3.2 m bay open to the west, its goal facing out: entered in reverse
 #   dead-end  a U-turn in a 6.5 m dead-end street: a three-point turn
 #   bugtrap   start inside a cup whose mouth faces away from the goal
+#   depot, warehouse  a 2.0 x 1.0 m forklift (turning radius 1.42 m) across Navigation2's
+#             depot and warehouse maps (maps/hard/), near the hard problems' start and goal
 # Run it with `mtrrt bench car`.
 name: car
-description: "Car suite: parallel parking, a bay entered in reverse, a three-point turn, a bug trap; a bicycle about its rear axle, goals at rest"
+description: "Car suite: parallel parking, a bay entered in reverse, a three-point turn, a bug trap, a forklift on two Nav2 maps; a bicycle about its rear axle, goals at rest"
 seed: 0
 runs: 20
 reference: rrt
@@ -18,6 +20,8 @@ maps:
   - maps/car/bay.problem.yaml
   - maps/car/dead-end.problem.yaml
   - maps/car/bugtrap.problem.yaml
+  - maps/car/depot.problem.yaml
+  - maps/car/warehouse.problem.yaml
 planners: [rrt, b2u-rrt, mt-rrt, sst, kpiece]
 params:
   time_limit: 5.0             # seconds per run: the issue's bound for a car scene
