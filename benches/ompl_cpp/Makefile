@@ -8,7 +8,7 @@ OMPL_CFLAGS := $(shell pkg-config --cflags ompl)
 OMPL_RAW := $(shell pkg-config --libs ompl)
 OMPL_LIBS := $(filter -l%,$(OMPL_RAW)) $(wildcard $(filter /%,$(OMPL_RAW)))
 
-driver: driver.cpp
+driver: driver.cpp footprint.hpp reeds_shepp.hpp
 	$(CXX) $(OMPL_CFLAGS) $(CXXFLAGS) -std=c++17 -o $@ $< $(OMPL_LIBS)
 
 clean:

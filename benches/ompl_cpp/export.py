@@ -8,10 +8,15 @@ at its own resolution; the driver refines it `subdivide` times (chosen here so t
 cell is at most a third of the robot radius). A vector scene is rasterised at a quarter of
 the robot radius, conservatively: a cell is an obstacle when its closed square meets a shape.
 
+A car (`model: bicycle`) adds `CAR_KEYS`: the model, its steering and its footprint polygon
+(`x0 y0 x1 y1 ...`, body frame about the rear axle); `disk_radius` is `none`. Its fine cell is
+at most a sixteenth of the footprint's narrower side (a vector scene: the largest 1, 2 or 5
+times a power of ten that is, so the scenes' decimal coordinates fall on cell edges).
+
 The problem file is read here, not with mtrrt.load_problem, so the full-state fields the
 planners are gaining (`start: [x, y, theta, v, omega]`, `goal_speed_tolerance`,
 `goal_turn_rate_tolerance`) export already. The footprint must be a disk (OMPL comparisons
-use the `-disk` variants of problems whose robot is a box).
+use the `-disk` variants of problems whose robot is a box); a car's may be any convex polygon.
 """
 
 from __future__ import annotations
@@ -50,6 +55,7 @@ HEADER_KEYS = (
     "a_omega",
     "dt",
 )
+CAR_KEYS = ("model", "wheelbase", "steer_max", "steer_rate", "footprint")
 
 
 def problem_path(path: Path) -> Path:
@@ -104,19 +110,53 @@ def _num(x: float | None) -> str:
     return "none" if x is None else repr(float(x))
 
 
+def car_vertices(robot: Robot) -> list[tuple[float, float]]:
+    """The car's footprint polygon in the body frame (a centred rectangle's corners too)."""
+    fp = robot.footprint
+    if fp.kind == "polygon" and fp.vertices:
+        return [(float(x), float(y)) for x, y in fp.vertices]
+    if fp.kind == "rectangle" and fp.length is not None and fp.width is not None:
+        a, b = 0.5 * fp.length, 0.5 * fp.width
+        return [(-a, -b), (a, -b), (a, b), (-a, b)]
+    raise SystemExit(f"the OMPL driver models a car with a polygon or rectangle footprint, not a {fp.kind}")
+
+
+def nice_floor(x: float) -> float:
+    """The largest 1, 2 or 5 times a power of ten that is at most x."""
+    k = math.floor(math.log10(x))
+    return max(m * 10.0**k for m in (1, 2, 5) if m * 10.0**k <= x * (1 + 1e-12))
+
+
+def car_fine_cell(vertices: list[tuple[float, float]]) -> float:
+    """The largest fine cell for a car: a sixteenth of its footprint's narrower side."""
+    xs, ys = [v[0] for v in vertices], [v[1] for v in vertices]
+    return min(max(xs) - min(xs), max(ys) - min(ys)) / 16
+
+
 def export(path: Path, out: Path) -> Path:
     """Write the export of problem `path` (or of a map with a problem beside it) into `out`."""
     path = problem_path(path)
     data, map_data, robot = read_problem(path)
-    if robot.footprint.kind != "disk" or robot.footprint.radius is None:
+    car = robot.model == "bicycle"
+    if car:
+        vertices = car_vertices(robot)
+        fine = car_fine_cell(vertices)
+        if map_data.occupancy is not None:
+            occ, resolution = map_data.occupancy, map_data.resolution
+            subdivide = max(1, math.ceil(resolution / fine - 1e-9))
+        else:
+            resolution = nice_floor(fine)
+            occ, subdivide = rasterise(map_data, resolution), 1
+    elif robot.footprint.kind != "disk" or robot.footprint.radius is None:
         raise SystemExit(f"{path}: the OMPL driver models a disk robot, this one is a {robot.footprint.kind}")
-    radius = float(robot.footprint.radius)
-    if map_data.occupancy is not None:
-        occ, resolution = map_data.occupancy, map_data.resolution
-        subdivide = max(1, math.ceil(3 * resolution / radius - 1e-9))
     else:
-        resolution = radius / 4
-        occ, subdivide = rasterise(map_data, resolution), 1
+        radius = float(robot.footprint.radius)
+        if map_data.occupancy is not None:
+            occ, resolution = map_data.occupancy, map_data.resolution
+            subdivide = max(1, math.ceil(3 * resolution / radius - 1e-9))
+        else:
+            resolution = radius / 4
+            occ, subdivide = rasterise(map_data, resolution), 1
     start = [float(v) for v in data["start"]]
     if len(start) == 3:
         start += [0.0, 0.0]
@@ -141,13 +181,19 @@ def export(path: Path, out: Path) -> Path:
         "goal_heading_tolerance": _num(data.get("goal_heading_tolerance")),
         "goal_speed_tolerance": _num(data.get("goal_speed_tolerance")),
         "goal_turn_rate_tolerance": _num(data.get("goal_turn_rate_tolerance")),
-        "disk_radius": repr(radius),
+        "disk_radius": "none" if car else repr(radius),
         **{k: repr(float(getattr(robot, k))) for k in ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")},
     }
+    keys: tuple[str, ...] = HEADER_KEYS
+    if car:
+        values["model"] = "bicycle"
+        values.update({k: repr(float(getattr(robot, k))) for k in ("wheelbase", "steer_max", "steer_rate")})
+        values["footprint"] = " ".join(f"{x!r} {y!r}" for x, y in vertices)
+        keys = HEADER_KEYS + CAR_KEYS
     if values["goal_heading"] != "none" and values["goal_heading_tolerance"] == "none":
         raise SystemExit(f"{path}: goal_heading needs goal_heading_tolerance")
     header = out / "problem.txt"
-    header.write_text("".join(f"{k} {values[k]}\n" for k in HEADER_KEYS), encoding="utf-8")
+    header.write_text("".join(f"{k} {values[k]}\n" for k in keys), encoding="utf-8")
     return header
 
 

@@ -9,7 +9,9 @@ lines in FILE.csv and write FILE (default out/ompl-cpp/<suite>[-<variant>].md): 
 problem and planner the success rate, the median time to the first solution (solved runs;
 and over all runs, counting a failure as the budget), the median path length (sum |v| dt),
 and for SST the median final cost at the budget. `--variant disk` runs NAME-disk.problem.yaml
-in place of each NAME.problem.yaml (the dynamics suite's OMPL variants).
+in place of each NAME.problem.yaml (the dynamics suite's OMPL variants). The car suite
+(benches/car.yaml, `model: bicycle`) runs as it is: the driver checks the car's own footprint.
+The budget is the suite's `peers.params.time_limit`, else its `params.time_limit` (car: 5 s).
 """
 
 from __future__ import annotations
@@ -33,6 +35,8 @@ sys.path.insert(0, str(HERE))
 from export import export  # noqa: E402  (a sibling script, not a package)
 
 PLANNERS = ("KPIECE1", "RRT", "SST")
+# The car's geometric reference (RRT* on Reeds–Shepp curves): on request, not by default.
+CHOICES = (*PLANNERS, "RS-RRTstar")
 FIELDS = (
     "problem",
     "planner",
@@ -82,12 +86,12 @@ def _fmt(x: float | None, digits: int = 3) -> str:
 def table(rows: list[dict[str, str]], budget: float) -> list[str]:
     out = [
         "| problem | planner | solved | median time (solved) s | median time (all) s | median length | "
-        "SST final cost | KPIECE1 cell |",
+        "final length (SST, RS-RRTstar) | KPIECE1 cell |",
         "|---|---|---|---|---|---|---|---|",
     ]
     problems = list(dict.fromkeys(r["problem"] for r in rows))
     for prob in problems:
-        for planner in PLANNERS:
+        for planner in CHOICES:
             runs = [r for r in rows if r["problem"] == prob and r["planner"] == planner]
             if not runs:
                 continue
@@ -95,11 +99,11 @@ def table(rows: list[dict[str, str]], budget: float) -> list[str]:
             t_solved = _median([float(r["time_s"]) for r in solved])
             t_all = _median([float(r["time_s"]) if r["solved"] == "1" else budget for r in runs])
             length = _median([float(r["length"]) for r in solved])
-            final = _median([float(r["final_cost"]) for r in solved]) if planner == "SST" else None
+            final = _median([float(r["final_length"]) for r in solved]) if planner in ("SST", "RS-RRTstar") else None
             cell = runs[0].get("cell", "nan")
             out.append(
                 f"| {prob} | {planner} | {len(solved)}/{len(runs)} | {_fmt(t_solved)} | {_fmt(t_all)} | "
-                f"{_fmt(length, 4)} | {_fmt(final, 4) if planner == 'SST' else ''} | "
+                f"{_fmt(length, 4)} | {_fmt(final, 4) if final is not None else ''} | "
                 f"{cell if planner == 'KPIECE1' else ''} |"
             )
     return out
@@ -111,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--variant", help="run NAME-VARIANT.problem.yaml instead (e.g. disk)")
     parser.add_argument("--runs", type=int, default=20, help="seeds 1..RUNS per planner (default 20)")
     parser.add_argument("--time-limit", type=float, help="seconds per run (default: the suite's peers time_limit)")
-    parser.add_argument("--planners", nargs="+", default=list(PLANNERS), choices=PLANNERS)
+    parser.add_argument("--planners", nargs="+", default=list(PLANNERS), choices=CHOICES)
     parser.add_argument("--driver", type=Path, default=HERE / "driver")
     parser.add_argument("--work", type=Path, default=Path("/tmp/mtrrt-ompl-cpp"), help="where exports go")
     parser.add_argument("--out", type=Path, help="the Markdown file (default out/ompl-cpp/<suite>.md)")
@@ -160,7 +164,9 @@ def main(argv: list[str] | None = None) -> int:
         "(the machine is shared, so wall time would measure the neighbours; the CSV has both); a failed "
         "run counts as the "
         "budget in the 'all' median. Length = sum of |v| dt along the returned path (re-propagated). "
-        "SST keeps optimising until the budget: its final cost is its best path's length by then. "
+        "SST keeps optimising until the budget: its final length is its best path's by then. RS-RRTstar "
+        "(geometric RRT* on Reeds–Shepp curves, the car's reference: no speed or steering-rate limits) "
+        "reports its first and its best length at the budget. "
         "KPIECE1 projects on (x, y) with square cells of the size shown (map units). Raw runs: "
         f"`{out.with_suffix('.csv').name}`.",
         "",
