@@ -162,6 +162,24 @@ def test_smoothing_a_car_path_keeps_it_a_car_path() -> None:
     assert smoothed.stats.duration_s <= r.stats.duration_s + 1e-9
 
 
+def test_the_animation_drives_the_car_along_its_path(tmp_path: Path) -> None:
+    from PIL import Image
+
+    from mtrrt.animation import animate
+
+    p = load_problem(CAR / "dead-end.problem.yaml")
+    r = mtrrt.plan(p, "rrt", seed=0, time_limit=60.0, max_iterations=2_000_000)
+    gif = animate(p, r, tmp_path / "car.gif", frames=12, dpi=40)
+    with Image.open(gif) as im:
+        frames = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            frames.append(np.asarray(im.convert("RGB"), dtype=np.int16))
+    # The last frames hold the final picture; only the car, at the start and then at the
+    # goal, tells them apart.
+    assert len(frames) == 12 and np.abs(frames[-1] - frames[-2]).sum() > 0
+
+
 def test_cli_plans_a_car_from_a_problem_file_and_from_flags(tmp_path: Path) -> None:
     out = subprocess.run(
         [sys.executable, "-m", "mtrrt", "plan", str(CAR / "dead-end.problem.yaml"), "--seed", "0", "--json"],

@@ -17,7 +17,17 @@ from typing import Any
 import numpy as np
 
 from mtrrt.planning import Result
-from mtrrt.plotting import PATH_COLOUR, _pyplot, arc_points, draw_map, draw_query, figure_size, tree_colour
+from mtrrt.plotting import (
+    PATH_COLOUR,
+    _pyplot,
+    arc_points,
+    draw_map,
+    draw_query,
+    figure_size,
+    footprint_outline,
+    placed_outline,
+    tree_colour,
+)
 from mtrrt.problem import Problem
 
 __all__ = ["animate"]
@@ -91,6 +101,7 @@ def animate(
     ax.add_collection(grown)
     ax.add_collection(flash)
     (route,) = ax.plot([], [], color=PATH_COLOUR, linewidth=1.6, zorder=4)
+    body = _robot_patch(ax, problem)  # drives the path in the final frames
     ends = np.searchsorted(born, cuts, side="right")
     bad_ends = np.searchsorted(invalid[:, 0], cuts, side="right") if len(invalid) else np.zeros(grow, np.int64)
     label = "solved" if result.solved else "approximate"
@@ -110,14 +121,40 @@ def animate(
             pts = arc_points(result.path, result.controls)
             route.set_data(pts[:, 0], pts[:, 1])
             route.set_linestyle("-" if result.solved else "--")
+            _place_robot(body, problem, result.path, (f - grow) / max(1, frames - grow - 1))
         it = cuts[k]
         title.set_text(
             f"{result.planner}, seed {result.seed}: iteration {it:.0f}" + (f", {label}" if f >= grow else "")
         )
-        return grown, flash, route, title
+        return grown, flash, route, body, title
 
     anim = FuncAnimation(fig, frame, frames=frames, blit=False)
     writer: Any = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
     anim.save(str(path), writer=writer, dpi=dpi)
     plt.close(fig)
     return path
+
+
+def _robot_patch(ax: Any, problem: Problem) -> Any:
+    """The robot's outline (a disk or its polygon), hidden until the path is drawn."""
+    from matplotlib.patches import Circle, Polygon
+
+    outline = footprint_outline(problem.robot)
+    if outline is None:
+        patch: Any = Circle((0.0, 0.0), problem.robot.footprint.radius or 0.0)
+    else:
+        patch = Polygon(outline, closed=True)
+    patch.set(fill=False, color=PATH_COLOUR, lw=1.2, zorder=6, visible=False)
+    ax.add_patch(patch)
+    return patch
+
+
+def _place_robot(patch: Any, problem: Problem, path: np.ndarray, share: float) -> None:
+    """Moves `patch` to the pose `share` of the way along `path` (by index)."""
+    x, y, theta = np.asarray(path)[round(min(max(share, 0.0), 1.0) * (len(path) - 1)), :3]
+    outline = footprint_outline(problem.robot)
+    if outline is None:
+        patch.set_center((x, y))
+    else:
+        patch.set_xy(placed_outline(outline, x, y, theta))
+    patch.set_visible(True)

@@ -149,20 +149,32 @@ def draw_footprints(ax: Any, robot: Any, path: np.ndarray, count: int = 30) -> N
     from matplotlib.patches import Circle, Polygon
 
     fp = robot.footprint
-    if fp.kind == "disk" or len(path) < 2:
-        outline = None
-    elif fp.kind == "rectangle":
-        hl, hw = fp.length / 2, fp.width / 2
-        outline = np.array([(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)])
-    else:
-        outline = np.asarray(fp.vertices, dtype=np.float64)
+    outline = footprint_outline(robot)
+    if len(path) < 2:
+        return
     for x, y, theta in np.asarray(path)[:: max(1, len(path) // count), :3]:
         if outline is None:
             ax.add_patch(Circle((x, y), fp.radius, fill=False, color=PATH_COLOUR, alpha=0.35, lw=0.6, zorder=3))
             continue
-        c, s = np.cos(theta), np.sin(theta)
-        placed = outline @ np.array([[c, s], [-s, c]]) + (x, y)
+        placed = placed_outline(outline, x, y, theta)
         ax.add_patch(Polygon(placed, closed=True, fill=False, color=PATH_COLOUR, alpha=0.35, lw=0.6, zorder=3))
+
+
+def footprint_outline(robot: Any) -> np.ndarray | None:
+    """The footprint's outline in the body frame, (K, 2); None for a disk."""
+    fp = robot.footprint
+    if fp.kind == "disk":
+        return None
+    if fp.kind == "rectangle":
+        hl, hw = fp.length / 2, fp.width / 2
+        return np.array([(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)])
+    return np.asarray(fp.vertices, dtype=np.float64)
+
+
+def placed_outline(outline: np.ndarray, x: float, y: float, theta: float) -> np.ndarray:
+    """`outline` (body frame) at pose (x, y, theta)."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.asarray(outline @ np.array([[c, s], [-s, c]]) + (x, y))
 
 
 def draw_query(ax: Any, problem: Any) -> None:
