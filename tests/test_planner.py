@@ -263,3 +263,25 @@ def test_cli_plan_many_keeps_its_status_when_stdout_breaks(tmp_path: Path) -> No
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=120) == 1, err
     assert re.fullmatch(r"2 queries, 0 solved, .*\n", err), err
+
+
+def test_a_planner_builds_the_warehouse_world_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    builds = []
+    native = mtrrt._core.World
+
+    def counted(*args: object, **kwargs: object) -> object:
+        builds.append(1)
+        return native(*args, **kwargs)
+
+    monkeypatch.setattr(mtrrt._core, "World", counted)
+    warehouse = MAPS / "hard" / "warehouse.problem.yaml"
+    planner = Planner(warehouse, planner="mt-rrt", **BUDGET)
+    assert len(builds) == 1
+    queries = random_queries(planner.problem, 4, seed=0, min_distance=5)
+    for k in range(3):
+        planner.plan(queries.starts[k], queries.goals[k], seed=k, keep_trees=False)
+    assert len(planner.plan_many(queries.starts, queries.goals, workers=2)) == 4
+    assert len(builds) == 1  # one build for 7 queries
+    other = mtrrt.load_problem(warehouse)  # a map loaded anew is a new world: the count sees it
+    assert mtrrt.plan(other, "rrt", seed=0, **BUDGET).planner == "rrt"
+    assert len(builds) == 2
