@@ -188,14 +188,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     fn at(x: f64, y: f64) -> State {
-        State {
-            x,
-            y,
-            theta: 0.0,
-            v: 0.0,
-            omega: 0.0,
-            steer: 0.0,
-        }
+        State::new(x, y, 0.0, 0.0, 0.0)
     }
 
     #[test]

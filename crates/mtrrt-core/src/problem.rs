@@ -3,6 +3,7 @@
 use crate::error::{check_non_negative, check_positive, check_range, invalid, Error, Result};
 use crate::model::{with_model, Propagator};
 use crate::robot::{wrap_angle, Robot, State};
+use crate::validity::{Validity, WorldValidity};
 use crate::world::World;
 
 /// Position within `radius` of `centre`; optionally a heading, a speed |v| and a
@@ -17,6 +18,8 @@ pub struct GoalRegion {
     pub speed: Option<f64>,
     /// Arrive with |omega| at most this.
     pub turn_rate: Option<f64>,
+    /// (heading, tolerance) of a towed trailer, in radians.
+    pub trailer_heading: Option<(f64, f64)>,
 }
 
 impl GoalRegion {
@@ -28,6 +31,7 @@ impl GoalRegion {
             heading: None,
             speed: None,
             turn_rate: None,
+            trailer_heading: None,
         }
     }
 
@@ -51,6 +55,9 @@ impl GoalRegion {
         }
         if let Some(tol) = self.turn_rate {
             rest += (s.omega.abs() - tol).max(0.0);
+        }
+        if let Some((h, tol)) = self.trailer_heading {
+            rest += (wrap_angle(s.trailer - h).abs() - tol).max(0.0);
         }
         (pos, rest)
     }
@@ -111,6 +118,17 @@ impl GoalRegion {
             heading,
             speed,
             turn_rate,
+            trailer_heading: None,
+        };
+        goal.check()?;
+        Ok(goal)
+    }
+
+    /// The same goal, asking a towed trailer to arrive at `heading` within `tolerance`.
+    pub fn with_trailer_heading(self, heading: f64, tolerance: f64) -> Result<GoalRegion> {
+        let goal = GoalRegion {
+            trailer_heading: Some((heading, tolerance)),
+            ..self
         };
         goal.check()?;
         Ok(goal)
@@ -140,6 +158,17 @@ impl GoalRegion {
         if let Some(tol) = self.turn_rate {
             check_non_negative("goal_turn_rate_tolerance", tol)?;
         }
+        if let Some((h, tol)) = self.trailer_heading {
+            if !h.is_finite() {
+                return Err(invalid("goal_trailer_heading", h, "must be finite"));
+            }
+            check_range(
+                "goal_trailer_heading_tolerance",
+                tol,
+                0.0,
+                std::f64::consts::PI,
+            )?;
+        }
         Ok(())
     }
 }
@@ -148,7 +177,7 @@ impl GoalRegion {
 fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
     let (turn, [_, held]) = with_model!(&robot.model, m => (m.turn_name(), m.held(s)));
     let sv = format!("[{}, {}, {}, {}, {}]", s.x, s.y, s.theta, s.v, held);
-    if ![s.x, s.y, s.theta, s.v, s.omega, s.steer]
+    if ![s.x, s.y, s.theta, s.v, s.omega, s.steer, s.trailer]
         .iter()
         .all(|v| v.is_finite())
     {
@@ -161,6 +190,19 @@ fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
             &format!("lies outside the map bounds {:?}", world.bounds()),
         ));
     }
+    if let Some(t) = &robot.trailer {
+        let psi = wrap_angle(s.theta - s.trailer);
+        if psi.abs() > t.hitch.jackknife {
+            return Err(state_error(
+                "start",
+                format!("{sv} with trailer heading {}", s.trailer),
+                &format!(
+                    "has its trailer jack-knifed: hitch angle {psi} beyond robot.trailer.jackknife = {}",
+                    t.hitch.jackknife
+                ),
+            ));
+        }
+    }
     if !robot.model.admits(s) {
         return Err(state_error(
             "start",
@@ -168,11 +210,12 @@ fn check_start(world: &World, robot: &Robot, s: &State) -> Result<()> {
             &format!("has (v, {turn}) outside the robot's limits"),
         ));
     }
-    if !world.pose_free(robot, s) {
+    let valid = WorldValidity { world, robot };
+    if !valid.pose_free(s) {
         return Err(state_error(
             "start",
             sv,
-            "puts the robot's footprint in collision",
+            "puts the robot's footprint (or its trailer's) in collision",
         ));
     }
     Ok(())
@@ -240,6 +283,7 @@ fn fitting_goal_pose(world: &World, robot: &Robot, goal: &GoalRegion) -> Option<
             .collect(),
     };
     let [cx, cy] = goal.centre;
+    let valid = WorldValidity { world, robot };
     let positions = std::iter::once((cx, cy)).chain((1..=GOAL_RINGS).flat_map(|ring| {
         // Just inside the disk on the outer ring, so the pose is in the region.
         let r = goal.radius * 0.999 * ring as f64 / GOAL_RINGS as f64;
@@ -254,8 +298,13 @@ fn fitting_goal_pose(world: &World, robot: &Robot, goal: &GoalRegion) -> Option<
             continue;
         }
         for &th in &headings {
-            let s = State::new(x, y, th, 0.0, 0.0);
-            if goal.contains(&s) && world.pose_free(robot, &s) {
+            // A trailer straight behind, or at the goal's trailer heading.
+            let trailer = goal.trailer_heading.map_or(th, |(h, _)| h);
+            let s = State {
+                trailer,
+                ..State::new(x, y, th, 0.0, 0.0)
+            };
+            if goal.contains(&s) && valid.pose_free(&s) {
                 return Some([x, y, crate::robot::wrap_angle(th)]);
             }
         }

@@ -1,15 +1,17 @@
 //! The robot: state, limits, footprint and exact constant-control arcs.
 
 use crate::error::{check_positive, check_range, invalid, Result};
-use crate::model::{Model, Unicycle};
+use crate::model::{Hitch, Model, Trailer, TrailerBody, Unicycle};
 use crate::polygon::{convex_ccw, MAX_COORDINATE};
 use nalgebra::{Isometry2, Vector2};
 use parry2d::shape::SharedShape;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// A state: position, heading, and the speed v and turn rate omega held on the edge
 /// that reached it. `steer` is the steering angle held on that edge, for models that
-/// steer (the bicycle: omega = v·tan(steer)/wheelbase); 0 for the unicycle.
+/// steer (the bicycle: omega = v·tan(steer)/wheelbase); 0 for the unicycle. `trailer`
+/// is a towed trailer's heading (0 without one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     pub x: f64,
@@ -18,6 +20,7 @@ pub struct State {
     pub v: f64,
     pub omega: f64,
     pub steer: f64,
+    pub trailer: f64,
 }
 
 impl State {
@@ -29,6 +32,7 @@ impl State {
             v,
             omega,
             steer: 0.0,
+            trailer: 0.0,
         }
     }
 
@@ -118,6 +122,7 @@ pub fn propagate(s: &State, v: f64, omega: f64, t: f64) -> State {
         v,
         omega,
         steer: 0.0,
+        trailer: 0.0,
     }
 }
 
@@ -196,6 +201,8 @@ pub struct Robot {
     bounding_radius: f64,
     /// `inscribed_radius`, computed once: every rejected pose check reads it.
     inscribed_radius: f64,
+    /// The towed trailer's body, when the model is `Model::Trailer`.
+    pub trailer: Option<Arc<TrailerBody>>,
 }
 
 /// Radius of the largest disk about the robot origin inside the footprint (0 when
@@ -235,6 +242,7 @@ impl std::fmt::Debug for Robot {
             .field("limits", &self.limits)
             .field("model", &self.model)
             .field("footprint", &self.footprint)
+            .field("trailer", &self.trailer)
             .finish()
     }
 }
@@ -288,6 +296,7 @@ impl Robot {
             shape,
             bounding_radius,
             inscribed_radius,
+            trailer: None,
         })
     }
 
@@ -313,6 +322,37 @@ impl Robot {
         model.check(&self.limits)?;
         self.model = model;
         Ok(self)
+    }
+
+    /// The same car towing a trailer on `hitch` whose body is `footprint` about the
+    /// trailer's axle (x toward the hitch).
+    pub fn with_trailer(self, hitch: Hitch, footprint: Footprint) -> Result<Robot> {
+        let Model::Bicycle(car) = self.model else {
+            return Err(invalid(
+                "robot.trailer",
+                self.model.name(),
+                "needs a car (model bicycle) to tow it",
+            ));
+        };
+        hitch.check()?;
+        let body = Robot::new(footprint, self.limits).map_err(|e| {
+            invalid(
+                "robot.trailer.footprint",
+                e.to_string(),
+                "must be a valid footprint",
+            )
+        })?;
+        let mut robot = self.with_model(Model::Trailer(Trailer { car, hitch }))?;
+        robot.trailer = Some(Arc::new(TrailerBody { hitch, body }));
+        Ok(robot)
+    }
+
+    /// The farthest any part of the robot (its trailer too) lies from its reference point.
+    pub fn reach(&self) -> f64 {
+        match &self.trailer {
+            Some(t) => self.bounding_radius.max(t.reach()),
+            None => self.bounding_radius,
+        }
     }
 }
 

@@ -17,7 +17,7 @@ pub trait Validity {
     fn clearance_bound(&self, p: [f64; 2]) -> f64;
 }
 
-/// The footprint of `robot` against the obstacles of `world`.
+/// The footprint of `robot` (and of its trailer) against the obstacles of `world`.
 #[derive(Debug, Clone, Copy)]
 pub struct WorldValidity<'a> {
     pub world: &'a World,
@@ -28,11 +28,21 @@ impl Validity for WorldValidity<'_> {
     #[inline]
     fn pose_free(&self, s: &State) -> bool {
         self.world.pose_free(self.robot, s)
+            && self
+                .robot
+                .trailer
+                .as_ref()
+                .is_none_or(|t| t.pose_free(self.world, s))
     }
 
     #[inline]
     fn arc_free(&self, from: &State, to: &State, dt: f64) -> bool {
         self.world.arc_free(self.robot, from, to, dt)
+            && self
+                .robot
+                .trailer
+                .as_ref()
+                .is_none_or(|t| t.sweep_free(self.world, from, to, dt))
     }
 
     #[inline]
@@ -42,6 +52,6 @@ impl Validity for WorldValidity<'_> {
 
     #[inline]
     fn clearance_bound(&self, p: [f64; 2]) -> f64 {
-        (self.world.distance_bound(p[0], p[1]) - self.robot.bounding_radius()).max(0.0)
+        (self.world.distance_bound(p[0], p[1]) - self.robot.reach()).max(0.0)
     }
 }

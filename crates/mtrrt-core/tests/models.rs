@@ -4,7 +4,7 @@
 #[path = "../examples/greedy.rs"]
 mod greedy;
 
-use mtrrt_core::model::{Bicycle, ControlWindow, Model, Propagator, Steering, Unicycle};
+use mtrrt_core::model::{Bicycle, ControlWindow, Hitch, Model, Propagator, Steering, Unicycle};
 use mtrrt_core::planners::Search;
 use mtrrt_core::robot::propagate;
 use mtrrt_core::smooth::certify;
@@ -226,4 +226,90 @@ fn a_car_backs_into_a_bay_that_faces_away() {
             "{planner}: never reversed"
         );
     }
+}
+
+/// The car towing a trailer 9 behind its rear axle, the trailer's body 7 long and 4
+/// wide about its axle (its front 1 short of the car's back), jack-knifing beyond 1 rad.
+fn car_and_trailer() -> Robot {
+    let hitch = Hitch {
+        length: 9.0,
+        jackknife: 1.0,
+    };
+    let body = Footprint::Polygon {
+        vertices: vec![[-2.0, -2.0], [5.0, -2.0], [5.0, 2.0], [-2.0, 2.0]],
+    };
+    car().with_trailer(hitch, body).unwrap()
+}
+
+#[test]
+fn every_planner_plans_for_a_car_and_trailer() {
+    let (robot, w) = (car_and_trailer(), world());
+    let Model::Trailer(model) = robot.model else {
+        panic!("not a trailer")
+    };
+    let trailer = robot.trailer.as_deref().unwrap();
+    let goal = GoalRegion::disk([180.0, 20.0], 8.0)
+        .with_trailer_heading(0.0, 0.5)
+        .unwrap();
+    let start = State {
+        trailer: 0.0,
+        ..State::new(20.0, 20.0, 0.0, 0.0, 0.0)
+    };
+    let p = Problem::new(&w, &robot, start, goal).unwrap();
+    for info in PLANNERS {
+        let out = car_run(&p, info.name, 2e6);
+        assert!(out.solved(), "{}: {}", info.name, out.status.name());
+        let valid = WorldValidity {
+            world: &w,
+            robot: &robot,
+        };
+        certify(&model, &valid, &p.start, &p.goal, &out.path)
+            .unwrap_or_else(|e| panic!("{}: {e}", info.name));
+        // The trailer's own body, placed from each state by hand, fits and never jack-knifes.
+        for s in &out.path {
+            let psi = mtrrt_core::robot::wrap_angle(s.theta - s.trailer);
+            assert!(psi.abs() <= 1.0 + 1e-12, "{}: {s:?}", info.name);
+            let (sb, cb) = s.trailer.sin_cos();
+            let axle = State::new(s.x - 9.0 * cb, s.y - 9.0 * sb, s.trailer, 0.0, 0.0);
+            assert!(w.pose_free(&trailer.body, &axle), "{}: {s:?}", info.name);
+        }
+        let last = out.path.last().unwrap();
+        assert!(last.trailer.abs() <= 0.5 + 1e-12, "{}: {last:?}", info.name);
+    }
+}
+
+#[test]
+fn a_trailer_needs_a_car_and_a_sound_hitch() {
+    let unicycle = Robot::new(Footprint::Disk { radius: 1.0 }, BUNDLED_LIMITS).unwrap();
+    let hitch = Hitch {
+        length: 9.0,
+        jackknife: 1.0,
+    };
+    let body = Footprint::Disk { radius: 1.0 };
+    let e = unicycle
+        .with_trailer(hitch, body.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("robot.trailer") && e.contains("unicycle"), "{e}");
+    let e = car()
+        .with_trailer(
+            Hitch {
+                length: 0.0,
+                ..hitch
+            },
+            body.clone(),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("robot.trailer.hitch"), "{e}");
+    // A start that has already jack-knifed is refused.
+    let (robot, w) = (car_and_trailer(), world());
+    let start = State {
+        trailer: 1.5,
+        ..State::new(20.0, 20.0, 0.0, 0.0, 0.0)
+    };
+    let e = Problem::new(&w, &robot, start, GoalRegion::disk([180.0, 20.0], 8.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start") && e.contains("jack-knifed"), "{e}");
 }

@@ -25,6 +25,7 @@ const GOAL: GoalRegion = GoalRegion {
     heading: None,
     speed: None,
     turn_rate: None,
+    trailer_heading: None,
 };
 const START: State = State {
     x: 20.0,
@@ -33,6 +34,7 @@ const START: State = State {
     v: 0.0,
     omega: 0.0,
     steer: 0.0,
+    trailer: 0.0,
 };
 
 /// `planner` with `pairs` on seeds 0..`seeds`, each run required to solve. The budget is

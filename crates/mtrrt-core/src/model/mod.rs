@@ -9,9 +9,11 @@
 //! unicycle's turn rate, the bicycle's steering angle).
 
 mod bicycle;
+mod trailer;
 mod unicycle;
 
 pub use bicycle::{Bicycle, Steering};
+pub use trailer::{Hitch, Trailer, TrailerBody};
 pub use unicycle::Unicycle;
 
 use crate::error::Result;
@@ -118,6 +120,7 @@ pub fn braking_distance(v: f64, dv: f64, dt: f64) -> f64 {
 pub enum Model {
     Unicycle(Unicycle),
     Bicycle(Bicycle),
+    Trailer(Trailer),
 }
 
 impl Model {
@@ -126,6 +129,7 @@ impl Model {
         match self {
             Model::Unicycle(_) => "unicycle",
             Model::Bicycle(_) => "bicycle",
+            Model::Trailer(_) => "bicycle with a trailer",
         }
     }
 
@@ -136,12 +140,21 @@ impl Model {
 
     /// True when a state's steering angle is part of it (a sixth column in the APIs).
     pub fn steers(&self) -> bool {
-        matches!(self, Model::Bicycle(_))
+        matches!(self, Model::Bicycle(_) | Model::Trailer(_))
+    }
+
+    /// True when a state's trailer heading is part of it (a seventh column).
+    pub fn tows(&self) -> bool {
+        matches!(self, Model::Trailer(_))
     }
 
     /// The robot's limits, which the model carries.
     pub fn limits(&self) -> &Limits {
-        with_model!(self, m => &m.limits)
+        match self {
+            Model::Unicycle(m) => &m.limits,
+            Model::Bicycle(m) => &m.limits,
+            Model::Trailer(m) => &m.car.limits,
+        }
     }
 
     /// Validates the model's own parameters, and that it carries the robot's limits.
@@ -156,6 +169,7 @@ impl Model {
         match self {
             Model::Unicycle(_) => Ok(()),
             Model::Bicycle(b) => b.steering.check(limits),
+            Model::Trailer(t) => t.car.steering.check(limits).and(t.hitch.check()),
         }
     }
 
@@ -172,6 +186,7 @@ macro_rules! with_model {
         match $model {
             $crate::model::Model::Unicycle($m) => $body,
             $crate::model::Model::Bicycle($m) => $body,
+            $crate::model::Model::Trailer($m) => $body,
         }
     };
 }

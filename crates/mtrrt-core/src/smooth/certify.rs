@@ -44,6 +44,7 @@ pub fn certify<P: Propagator, V: Validity>(
             && near(a.v, b.v)
             && near(a.omega, b.omega)
             && near(a.steer, b.steer)
+            && wrap_angle(a.trailer - b.trailer).abs() <= TOLERANCE
     };
     if !same(first, start) {
         return Err(format!(

@@ -24,6 +24,12 @@ impl World {
             .max(0.0)
     }
 
+    /// The clearance field's spacing: below it, its lower bound is too small to advance by.
+    #[inline]
+    pub fn field_spacing(&self) -> f64 {
+        self.field.spacing
+    }
+
     /// A lower bound of the distance from (x, y) to the nearest obstacle (the field's).
     #[inline]
     pub fn distance_bound(&self, x: f64, y: f64) -> f64 {
