@@ -8,13 +8,18 @@ Conventions (docs/INTERFACES.md): state = (x, y, theta, v, omega); a control
 (v, omega, duration) is held constant over the segment, so the state at the end of a
 segment carries that control's v and omega. A bicycle's state has a sixth column, the
 steering angle phi, and its control is (v, phi, duration): the rear axle then follows
-the arc of turn rate v·tan(phi)/wheelbase, which this checker derives itself. Touching an obstacle (distance exactly 0)
-is not a collision; overlapping it by any amount is.
+the arc of turn rate v·tan(phi)/wheelbase, which this checker derives itself. A car towing
+a trailer has a seventh column, the trailer's heading beta; the checker integrates
+beta' = (v / hitch)·sin(theta − beta) on its own (RK4, with x, y and theta), holds the
+hitch angle within the jack-knife limit and sweeps the trailer's body, its axle `hitch`
+behind the car's rear axle. Touching an obstacle (distance exactly 0) is not a collision;
+overlapping it by any amount is.
 """
 
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -371,6 +376,58 @@ def _turn_controls(robot: Robot, path: np.ndarray, controls: np.ndarray) -> tupl
     return controls, messages + _accel_messages(robot, path[:-1, 3:], path[1:, 3:], labels)
 
 
+def state_columns(robot: Robot) -> int:
+    """5 for a unicycle, 6 for a car (its steering angle), 7 towing a trailer (its heading)."""
+    return 5 if robot.model != "bicycle" else 6 if robot.trailer is None else 7
+
+
+TRAILER_SUBSTEPS = 4  # RK4 steps between two trailer samples
+
+
+def _trailer_flow(q: np.ndarray, v: np.ndarray, omega: np.ndarray, hitch: float) -> np.ndarray:
+    """d/dt of (x, y, theta, beta) for a car at (v, omega) towing on `hitch`."""
+    return np.stack([v * np.cos(q[:, 2]), v * np.sin(q[:, 2]), omega, v / hitch * np.sin(q[:, 2] - q[:, 3])], axis=1)
+
+
+def _trailer_messages(
+    map: MapData, robot: Robot, starts: np.ndarray, ends: np.ndarray, turns: np.ndarray, labels: list[str]
+) -> list[str]:
+    """Edges from `starts` to `ends` (E, 7) holding `turns` (E, 3: v, omega, duration): the
+    trailer's heading integrated on its own lands on the end's, the hitch angle stays within
+    the jack-knife limit and the trailer's body stays free, at samples along each edge."""
+    t = robot.trailer
+    assert t is not None
+    v, omega, dt = turns[:, 0], turns[:, 1], turns[:, 2]
+    samples = int(min(400, max(MIN_SAMPLES, np.max(_sample_counts(v * dt * (1 + 1 / t.hitch), omega * dt), initial=0))))
+    q = starts[:, [0, 1, 2, 6]].copy()
+    h = dt / (samples * TRAILER_SUBSTEPS)
+    trail = [q]
+    for _ in range(samples):
+        for _ in range(TRAILER_SUBSTEPS):
+            k1 = _trailer_flow(q, v, omega, t.hitch)
+            k2 = _trailer_flow(q + 0.5 * h[:, None] * k1, v, omega, t.hitch)
+            k3 = _trailer_flow(q + 0.5 * h[:, None] * k2, v, omega, t.hitch)
+            k4 = _trailer_flow(q + h[:, None] * k3, v, omega, t.hitch)
+            q = q + h[:, None] / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        trail.append(q)
+    along = np.stack(trail, axis=1)  # (E, samples + 1, 4)
+    messages = []
+    for i in np.nonzero(np.abs(wrap_angle(along[:, -1, 3] - ends[:, 6])) > END_TOL)[0]:
+        messages.append(f"{labels[i]}: the trailer's heading ends at {along[i, -1, 3]:.9g}, not at {ends[i, 6]:.9g}")
+    psi = np.abs(wrap_angle(along[:, :, 2] - along[:, :, 3]))
+    for i in np.nonzero(np.any(psi > t.jackknife + SLACK, axis=1))[0]:
+        messages.append(f"{labels[i]}: hitch angle {psi[i].max():.6g} beyond the jack-knife limit {t.jackknife:g}")
+    flat = along.reshape(-1, 4)
+    beta = flat[:, 3]
+    poses = np.column_stack([flat[:, 0] - t.hitch * np.cos(beta), flat[:, 1] - t.hitch * np.sin(beta), beta])
+    hit, out = collision_mask(map, SimpleNamespace(footprint=t.footprint), poses)  # type: ignore[arg-type]
+    edge = np.repeat(np.arange(len(starts)), samples + 1)
+    for mask, what in ((hit, "collides with an obstacle"), (out, "leaves the map bounds")):
+        for e in np.unique(edge[mask]):
+            messages.append(f"{labels[e]}: the trailer's footprint {what}")
+    return messages
+
+
 def _landing_messages(ends: np.ndarray, targets: np.ndarray, labels: list[str], names: list[str]) -> list[str]:
     messages = []
     dpos = np.hypot(ends[:, 0] - targets[:, 0], ends[:, 1] - targets[:, 1])
@@ -397,7 +454,7 @@ def check_path(
     turn_rate_tolerance): the tolerances bound the final state's heading, |v| and |omega|."""
     path = np.asarray(path, dtype=np.float64)
     controls = np.asarray(controls, dtype=np.float64)
-    columns = 6 if robot.model == "bicycle" else 5
+    columns = state_columns(robot)
     if path.ndim != 2 or path.shape[1] != columns or len(path) < 1:
         return [f"path must have shape (N >= 1, {columns}), got {path.shape}"]
     if controls.shape != (len(path) - 1, 3):
@@ -419,8 +476,13 @@ def check_path(
         edge, frac = _fractions(counts)
         poses = arc_end(path[edge, :3], controls[edge, 0], controls[edge, 1], frac * controls[edge, 2])
         messages += _collision_messages(map, robot, poses, edge, frac, "segment")
+        if robot.trailer is not None:
+            messages += _trailer_messages(map, robot, path[:-1], path[1:], controls, labels)
     else:
         messages += _collision_messages(map, robot, path[:, :3], np.zeros(1, dtype=np.int64), np.zeros(1), "state")
+        if robot.trailer is not None:
+            still = np.array([[0.0, 0.0, robot.dt]])
+            messages += _trailer_messages(map, robot, path, path, still, ["state 0"])
     return messages + _goal_messages(path[-1], goal)
 
 
@@ -431,9 +493,14 @@ def _start_messages(path: np.ndarray, start: object) -> list[str]:
     s = np.asarray(start, dtype=np.float64)
     if np.max(np.abs(path[0, :2] - s[:2])) > START_TOL or abs(wrap_angle(path[0, 2] - s[2])) > START_TOL:
         messages.append(f"path[0] {_fmt(path[0, :3])} does not equal start {_fmt(s)}")
-    held = path[0, [3, 5]] if path.shape[1] == 6 else path[0, 3:]
-    if len(s) == 5 and np.max(np.abs(held - s[3:])) > START_TOL:
-        messages.append(f"path[0] controls {_fmt(held)} do not equal the start's {_fmt(s[3:])}")
+    held = path[0, [3, 5]] if path.shape[1] >= 6 else path[0, 3:]
+    if len(s) >= 5 and np.max(np.abs(held - s[3:5])) > START_TOL:
+        messages.append(f"path[0] controls {_fmt(held)} do not equal the start's {_fmt(s[3:5])}")
+    # A trailer starts straight behind the car unless the start gives its heading.
+    if path.shape[1] == 7:
+        beta = s[5] if len(s) == 6 else s[2]
+        if abs(wrap_angle(path[0, 6] - beta)) > START_TOL:
+            messages.append(f"path[0] trailer heading {path[0, 6]:.9g} does not equal the start's {beta:.9g}")
     return messages
 
 
@@ -452,6 +519,14 @@ def _goal_messages(end: np.ndarray, goal: Any) -> list[str]:
             messages.append(
                 f"goal: final heading {end[2]:.6g} is {err:.6g} from the goal heading "
                 f"{goal.heading:g}, more than the tolerance {goal.heading_tolerance}"
+            )
+    trailer_heading = getattr(goal, "trailer_heading", None)
+    if trailer_heading is not None:
+        err = abs(float(wrap_angle(end[6] - trailer_heading)))
+        if err > (goal.trailer_heading_tolerance or 0.0) + SLACK:
+            messages.append(
+                f"goal: final trailer heading {end[6]:.6g} is {err:.6g} from {trailer_heading:g}, "
+                f"more than the tolerance {goal.trailer_heading_tolerance}"
             )
     for name, tol, value in (
         ("speed |v|", goal.speed_tolerance, end[3]),
@@ -474,7 +549,7 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
         raise ValueError(f"kind must be rooted, heuristic or goal, got {kind!r}")
     nodes = np.asarray(nodes, dtype=np.float64)
     parents = np.asarray(parents)
-    columns = 6 if robot.model == "bicycle" else 5
+    columns = state_columns(robot)
     if nodes.ndim != 2 or nodes.shape[1] != columns:
         return [f"nodes must have shape (M, {columns}), got {nodes.shape}"]
     m = len(nodes)
@@ -523,6 +598,11 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
         messages += _landing_messages(ends, nodes[child], labels, [f"node {c}" for c in child])
         edge, frac = _fractions(_sample_counts(v * robot.dt, w * robot.dt))
         poses = arc_end(nodes[par[edge], :3], v[edge], w[edge], frac * robot.dt)
+        if robot.trailer is not None:
+            turns = np.column_stack([v, w, np.full(len(v), robot.dt)])
+            for a in range(0, len(child), 256):  # chunks bound the integration's memory
+                cut = slice(a, a + 256)
+                messages += _trailer_messages(map, robot, nodes[par[cut]], nodes[child[cut]], turns[cut], labels[cut])
     else:
         delta = nodes[child, :2] - nodes[par, :2]
         along = np.arctan2(delta[:, 1], delta[:, 0])

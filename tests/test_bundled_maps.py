@@ -80,7 +80,7 @@ def test_package_copies_match_the_repository() -> None:
     for name in ("room", "clutter", "maze"):
         for suffix in (".png", ".problem.yaml"):
             assert (data / "maps" / f"{name}{suffix}").read_bytes() == (root / "maps" / f"{name}{suffix}").read_bytes()
-    for suite in ("paper", "hard", "dynamics", "car"):
+    for suite in ("paper", "hard", "dynamics", "car", "trailer"):
         assert (data / "benches" / f"{suite}.yaml").read_bytes() == (root / "benches" / f"{suite}.yaml").read_bytes()
     for scenes in ("dynamics", "car"):
         names = sorted(p.name for p in (root / "maps" / scenes).iterdir())

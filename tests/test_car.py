@@ -3,6 +3,7 @@ the car suite (benches/car.yaml), every path re-checked by the independent check
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import math
@@ -23,10 +24,11 @@ from conftest import ROOT
 
 DRAWN = ("parallel", "bay", "dead-end", "bugtrap")  # scenes the generator draws
 CAR_SCENES = (*DRAWN, "depot", "warehouse")  # and a forklift on two Nav2 maps
+TOWING = ("bugtrap-trailer", "bay-trailer")  # the trailer suite's scenes
 CAR = ROOT / "maps" / "car"
 
 
-def car(**changes: float) -> Robot:
+def car(**changes: object) -> Robot:
     given = {"wheelbase": 2.6, "steer_max": 0.6, "v_min": -1.5, "v_max": 3.0, "dt": 0.5, "a_v": 1.0, "steer_rate": 0.8}
     return Robot.bicycle(Footprint.rectangle(4.0, 1.8, rear=0.9), **{**given, **changes})  # type: ignore[arg-type]
 
@@ -111,10 +113,10 @@ def test_car_suite_validates_and_matches_its_generator(tmp_path: Path) -> None:
     assert [m.path.name for m in suite.maps] == [f"{n}.problem.yaml" for n in CAR_SCENES]
     gen = _generator()
     gen.OUT = tmp_path  # type: ignore[attr-defined]
-    for name in CAR_SCENES:
+    for name in (*CAR_SCENES, *TOWING):
         (tmp_path / f"{name}.problem.yaml").write_text((CAR / f"{name}.problem.yaml").read_text())
     gen.main([])  # type: ignore[attr-defined]
-    for name in CAR_SCENES:
+    for name in (*CAR_SCENES, *TOWING):
         for suffix in (".yaml", ".problem.yaml") if name in DRAWN else (".problem.yaml",):
             assert (tmp_path / f"{name}{suffix}").read_bytes() == (CAR / f"{name}{suffix}").read_bytes(), name
         assert "# Proven solvable: rrt seed" in (CAR / f"{name}.problem.yaml").read_text()
@@ -217,3 +219,85 @@ def test_cli_plans_a_car_from_a_problem_file_and_from_flags(tmp_path: Path) -> N
         check=False,
     )
     assert out.returncode == 2 and "--omega-max is the unicycle's" in out.stderr
+
+
+def test_trailer_suite_lists_the_trailer_scenes() -> None:
+    suite = load_suite(ROOT / "benches" / "trailer.yaml")
+    assert [m.path.name for m in suite.maps] == [f"{n}.problem.yaml" for n in TOWING]
+    for name in TOWING:
+        robot = load_problem(CAR / f"{name}.problem.yaml").robot
+        assert robot.trailer is not None and robot.trailer.hitch == 2.5
+
+
+@pytest.mark.parametrize("name", TOWING)
+@pytest.mark.parametrize("planner", mtrrt.PLANNERS)
+def test_every_planner_tows_through_every_trailer_scene(name: str, planner: str) -> None:
+    p = load_problem(CAR / f"{name}.problem.yaml")
+    budget = 150_000 if planner == "sst" else 2_000_000
+    trees = planner in ("mt-rrt", "rrt") and name == "bugtrap-trailer"
+    # Backing a trailer into the bay defeats the RRTs on most seeds (the trailer suite
+    # measures how often); seed 1 is one each solves within the budget.
+    seed = 1 if name == "bay-trailer" else 0
+    r = mtrrt.plan(p, planner, seed=seed, time_limit=120.0, max_iterations=budget, keep_trees=trees)
+    assert r.solved, f"{planner} on {name}: {r.status}"
+    assert r.path.shape[1] == 7  # x, y, theta, v, omega, phi, the trailer's heading
+    assert check_path(p.map, p.robot, r.path, r.controls, p.start, p.goal) == []
+    for tree in r.trees:
+        assert check_tree(p.map, p.robot, tree.nodes, tree.parents, tree.kind) == [], tree.kind
+
+
+def test_the_checker_catches_what_a_trailer_cannot_do() -> None:
+    p = load_problem(CAR / "bugtrap-trailer.problem.yaml")
+    r = mtrrt.plan(p, "kpiece", seed=0, time_limit=60.0)
+    assert r.solved and check_path(p.map, p.robot, r.path, r.controls, p.start, p.goal) == []
+    k = len(r.path) // 2
+    swung = r.path.copy()
+    swung[k:, 6] += 0.2  # the trailer's heading jumps
+    msgs = check_path(p.map, p.robot, swung, r.controls, p.start, p.goal)
+    assert any("trailer's heading ends at" in s for s in msgs), msgs
+    folded = r.path.copy()
+    folded[:, 6] = folded[:, 2] + 1.2  # every state past the 1 rad jack-knife limit
+    msgs = check_path(p.map, p.robot, folded, r.controls, p.start, p.goal)
+    assert any("jack-knife" in s for s in msgs), msgs
+    # A longer hitch puts the trailer through the cup's wall behind the start.
+    from mtrrt.problem import Trailer
+
+    assert p.robot.trailer is not None
+    long = Trailer(hitch=8.0, footprint=p.robot.trailer.footprint, jackknife=1.0)
+    robot = dataclasses.replace(p.robot, trailer=long)
+    msgs = check_path(p.map, robot, r.path, r.controls, p.start, p.goal)
+    assert any("trailer's footprint collides" in s or "leaves the map" in s for s in msgs), msgs
+
+
+def test_bad_trailers_and_trailer_goals_are_named() -> None:
+    from mtrrt.problem import Trailer
+
+    body = Footprint.rectangle(2.3, 1.6, rear=0.8)
+    with pytest.raises(ProblemError, match=r"robot\.trailer\.hitch.*-1"):
+        car(trailer=Trailer(hitch=-1.0, footprint=body))  # type: ignore[arg-type]
+    with pytest.raises(ProblemError, match=r"robot\.trailer\.jackknife"):
+        car(trailer=Trailer(hitch=2.0, footprint=body, jackknife=4.0))  # type: ignore[arg-type]
+    with pytest.raises(ProblemError, match="needs a car"):
+        Robot(Footprint.disk(1.0), 0.0, 1.0, 1.0, 1.0, 1.0, 0.5, trailer=Trailer(hitch=2.0, footprint=body))
+    with pytest.raises(ProblemError, match="unknown robot trailer key 'length'"):
+        Trailer.from_dict({"hitch": 2.0, "footprint": {"type": "disk", "radius": 1.0}, "length": 3})
+    with pytest.raises(ProblemError, match="goal_trailer_heading_tolerance must be given"):
+        Goal(1.0, 1.0, radius=1.0, trailer_heading=0.5)
+    with pytest.raises(ProblemError, match="goal_trailer_heading_tolerance"):
+        Goal(1.0, 1.0, radius=1.0, trailer_heading=0.5, trailer_heading_tolerance=-1.0)
+    # A start that has already jack-knifed: the trailer's heading given as a sixth value.
+    p = load_problem(CAR / "bugtrap-trailer.problem.yaml")
+    folded = p.replace(start=(18.0, 12.0, 0.0, 0.0, 0.0, 1.4))
+    with pytest.raises(ValueError, match="jack-knifed"):
+        mtrrt.plan(folded, "rrt", seed=0)
+    # The trailer round-trips through its problem file's form.
+    assert Robot.from_dict(p.robot.to_dict()) == p.robot
+
+
+def test_cli_plans_a_trailer_and_plots_it(tmp_path: Path) -> None:
+    problem = CAR / "bugtrap-trailer.problem.yaml"
+    cmd = [sys.executable, "-m", "mtrrt", "plan", str(problem), "--planner", "kpiece", "--seed", "0", "--json"]
+    out = subprocess.run([*cmd, "--plot", str(tmp_path / "t.png")], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert np.asarray(json.loads(out.stdout)["path"]).shape[1] == 7
+    assert (tmp_path / "t.png").stat().st_size > 0

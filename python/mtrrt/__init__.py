@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from mtrrt.maps import MapData, MapError, load_map, load_scen
     from mtrrt.planner import Planner
     from mtrrt.planning import PLANNERS, PRESETS, Result, Stats, Tree, default_parameters, plan, planner_info
-    from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, load_problem
+    from mtrrt.problem import Footprint, Goal, Problem, ProblemError, Robot, Trailer, load_problem
     from mtrrt.provenance import COMMIT as __commit__
     from mtrrt.provenance import VERSION as __version__
     from mtrrt.smoothing import smooth
@@ -43,6 +43,7 @@ __all__ = [
     "Planner",
     "Problem",
     "ProblemError",
+    "Trailer",
     "Result",
     "Robot",
     "Stats",
@@ -70,7 +71,7 @@ _SOURCES: dict[str, tuple[str, str]] = {
     },
     **{
         name: ("mtrrt.problem", name)
-        for name in ("Footprint", "Goal", "Problem", "ProblemError", "Robot", "load_problem")
+        for name in ("Footprint", "Goal", "Problem", "ProblemError", "Robot", "Trailer", "load_problem")
     },
     "smooth": ("mtrrt.smoothing", "smooth"),
 }

@@ -78,6 +78,7 @@ class Robot:
         dt: float,
         model: str = "unicycle",
         steering: tuple[float | None, float | None, float | None] | None = None,
+        trailer: tuple[float, float, dict[str, Any]] | None = None,
     ) -> Self: ...
     @property
     def bounding_radius(self) -> float: ...
@@ -93,6 +94,7 @@ class Goal:
         heading_tolerance: float | None = None,
         speed_tolerance: float | None = None,
         turn_rate_tolerance: float | None = None,
+        trailer_heading: tuple[float, float | None] | None = None,
     ) -> Self: ...
     def contains(self, x: float, y: float, theta: float, v: float, omega: float) -> bool: ...
 

@@ -26,6 +26,7 @@ from mtrrt.plotting import (
     figure_size,
     footprint_outline,
     placed_outline,
+    trailer_outlines,
     tree_colour,
 )
 from mtrrt.problem import Problem
@@ -102,6 +103,7 @@ def animate(
     ax.add_collection(flash)
     (route,) = ax.plot([], [], color=PATH_COLOUR, linewidth=1.6, zorder=4)
     body = _robot_patch(ax, problem)  # drives the path in the final frames
+    towed = _trailer_patch(ax, problem)
     ends = np.searchsorted(born, cuts, side="right")
     bad_ends = np.searchsorted(invalid[:, 0], cuts, side="right") if len(invalid) else np.zeros(grow, np.int64)
     label = "solved" if result.solved else "approximate"
@@ -121,12 +123,17 @@ def animate(
             pts = arc_points(result.path, result.controls)
             route.set_data(pts[:, 0], pts[:, 1])
             route.set_linestyle("-" if result.solved else "--")
-            _place_robot(body, problem, result.path, (f - grow) / max(1, frames - grow - 1))
+            share = (f - grow) / max(1, frames - grow - 1)
+            _place_robot(body, problem, result.path, share)
+            if towed is not None:
+                state = result.path[round(min(max(share, 0.0), 1.0) * (len(result.path) - 1))]
+                towed.set_xy(trailer_outlines(problem.robot, state[None, :])[0])
+                towed.set_visible(True)
         it = cuts[k]
         title.set_text(
             f"{result.planner}, seed {result.seed}: iteration {it:.0f}" + (f", {label}" if f >= grow else "")
         )
-        return grown, flash, route, body, title
+        return grown, flash, route, body, title, *([towed] if towed is not None else [])
 
     anim = FuncAnimation(fig, frame, frames=frames, blit=False)
     writer: Any = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
@@ -145,6 +152,17 @@ def _robot_patch(ax: Any, problem: Problem) -> Any:
     else:
         patch = Polygon(outline, closed=True)
     patch.set(fill=False, color=PATH_COLOUR, lw=1.2, zorder=6, visible=False)
+    ax.add_patch(patch)
+    return patch
+
+
+def _trailer_patch(ax: Any, problem: Problem) -> Any:
+    """The towed trailer's outline, hidden until the path is drawn; None without one."""
+    from matplotlib.patches import Polygon
+
+    if problem.robot.trailer is None:
+        return None
+    patch = Polygon(np.zeros((3, 2)), closed=True, fill=False, color=PATH_COLOUR, lw=1.0, zorder=6, visible=False)
     ax.add_patch(patch)
     return patch
 

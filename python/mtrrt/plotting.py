@@ -145,7 +145,7 @@ def draw_path(ax: Any, path: np.ndarray, controls: np.ndarray) -> None:
 
 def draw_footprints(ax: Any, robot: Any, path: np.ndarray, count: int = 30) -> None:
     """The robot's outline at about `count` poses along the path (a car's body about its
-    rear axle, say), in light red."""
+    rear axle, say, and the trailer it tows), in light red."""
     from matplotlib.patches import Circle, Polygon
 
     fp = robot.footprint
@@ -158,6 +158,25 @@ def draw_footprints(ax: Any, robot: Any, path: np.ndarray, count: int = 30) -> N
             continue
         placed = placed_outline(outline, x, y, theta)
         ax.add_patch(Polygon(placed, closed=True, fill=False, color=PATH_COLOUR, alpha=0.35, lw=0.6, zorder=3))
+    for placed in trailer_outlines(robot, np.asarray(path)[:: max(1, len(path) // count)]):
+        ax.add_patch(Polygon(placed, closed=True, fill=False, color=PATH_COLOUR, alpha=0.25, lw=0.6, zorder=3))
+
+
+def trailer_outlines(robot: Any, states: np.ndarray) -> list[np.ndarray]:
+    """The towed trailer's outline at each state (x, y, theta, v, omega, phi, beta); none
+    without a trailer. Its axle trails the car's rear axle by the hitch along beta."""
+    trailer = getattr(robot, "trailer", None)
+    if trailer is None or len(states) == 0:
+        return []
+    outline = footprint_outline(trailer)
+    if outline is None:
+        a = np.linspace(0, 2 * np.pi, 24)
+        outline = trailer.footprint.radius * np.column_stack([np.cos(a), np.sin(a)])
+    out = []
+    for s in states:
+        beta, d = s[6], trailer.hitch
+        out.append(placed_outline(outline, s[0] - d * np.cos(beta), s[1] - d * np.sin(beta), beta))
+    return out
 
 
 def footprint_outline(robot: Any) -> np.ndarray | None:

@@ -43,6 +43,8 @@ PROBLEM_KEYS = frozenset(
         "goal_heading_tolerance",
         "goal_speed_tolerance",
         "goal_turn_rate_tolerance",
+        "goal_trailer_heading",
+        "goal_trailer_heading_tolerance",
         "robot",
         "planner",
         "preset",
@@ -54,6 +56,8 @@ GOAL_KEYS = (
     "goal_heading_tolerance",
     "goal_speed_tolerance",
     "goal_turn_rate_tolerance",
+    "goal_trailer_heading",
+    "goal_trailer_heading_tolerance",
 )
 ROBOT_LIMITS = ("v_min", "v_max", "omega_max", "a_v", "a_omega", "dt")
 STEERING = ("wheelbase", "steer_max", "steer_rate")
@@ -156,6 +160,46 @@ class Footprint:
         return {"type": "polygon", "vertices": [list(v) for v in self.vertices or ()]}
 
 
+TRAILER_KEYS = ("hitch", "footprint", "jackknife")
+
+
+@dataclass(frozen=True)
+class Trailer:
+    """A trailer a car tows, hitched at the car's rear axle: its axle trails the hitch by
+    `hitch`; `footprint` is its body about that axle, x pointing to the hitch; beyond a
+    hitch angle (car heading minus trailer heading) of `jackknife` radians the two
+    jack-knife. Collisions between car and trailer are the jack-knife limit's to prevent."""
+
+    hitch: float
+    footprint: Footprint
+    jackknife: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.footprint, Footprint):
+            raise ProblemError(f"robot trailer footprint must be a Footprint, got {shown(self.footprint)}")
+        for key in ("hitch", "jackknife"):
+            object.__setattr__(self, key, _finite(getattr(self, key), f"robot trailer {key}"))
+
+    def native(self) -> tuple[float, float, dict[str, Any]]:
+        return (self.hitch, self.jackknife, self.footprint.to_dict())
+
+    @classmethod
+    def from_dict(cls, data: object) -> Trailer:
+        """Parse a `trailer: {hitch, footprint, jackknife}` mapping."""
+        if not isinstance(data, Mapping):
+            raise ProblemError(f"robot trailer must be a mapping, got {shown(data)}")
+        unknown = sorted(set(data) - set(TRAILER_KEYS), key=str)
+        if unknown:
+            raise ProblemError(f"unknown robot trailer key {shown(unknown[0])}; allowed: {', '.join(TRAILER_KEYS)}")
+        for key in ("hitch", "footprint"):
+            if key not in data:
+                raise ProblemError(f"robot trailer {key} is missing: a trailer needs hitch and footprint")
+        return cls(data["hitch"], Footprint.from_dict(data["footprint"]), data.get("jackknife", 1.0))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"hitch": self.hitch, "footprint": self.footprint.to_dict(), "jackknife": self.jackknife}
+
+
 @dataclass(frozen=True)
 class Robot:
     """A robot: its footprint, limits and time step, and the model it moves by.
@@ -182,6 +226,7 @@ class Robot:
     wheelbase: float | None = None
     steer_max: float | None = None
     steer_rate: float | None = None
+    trailer: Trailer | None = None  # a car's only
 
     def __post_init__(self) -> None:
         if not isinstance(self.footprint, Footprint):
@@ -191,6 +236,10 @@ class Robot:
         own = {key for key in STEERING if getattr(self, key) is not None}
         if self.model == "unicycle" and own:
             raise ProblemError(f"robot {sorted(own)[0]} is a bicycle's; the unicycle has none")
+        if self.trailer is not None and not isinstance(self.trailer, Trailer):
+            raise ProblemError(f"robot trailer must be a mtrrt.Trailer, got {shown(self.trailer)}")
+        if self.trailer is not None and self.model != "bicycle":
+            raise ProblemError("robot trailer needs a car to tow it (model bicycle); the unicycle tows none")
         for key in ROBOT_LIMITS:
             object.__setattr__(self, key, _finite(getattr(self, key), f"robot {key}"))
         if self.model == "bicycle":
@@ -227,11 +276,13 @@ class Robot:
         dt: float,
         a_v: float | None = None,
         steer_rate: float | None = None,
+        trailer: Trailer | None = None,
     ) -> Robot:
-        """A car. Leave out `a_v` and `steer_rate` and it is first order: any speed and
-        any steering angle next step (a_v = (v_max - v_min)/dt, steer_rate = 2·steer_max/dt)."""
+        """A car, towing `trailer` if given. Leave out `a_v` and `steer_rate` and it is
+        first order: any speed and any steering angle next step (a_v = (v_max - v_min)/dt,
+        steer_rate = 2·steer_max/dt)."""
         a_v = _finite(a_v, "robot a_v") if a_v is not None else _first_order_accel(v_min, v_max, dt)
-        return cls(footprint, v_min, v_max, 0.0, a_v, 0.0, dt, "bicycle", wheelbase, steer_max, steer_rate)
+        return cls(footprint, v_min, v_max, 0.0, a_v, 0.0, dt, "bicycle", wheelbase, steer_max, steer_rate, trailer)
 
     def native(self) -> _core.Robot:
         """The robot as the native core holds it (checked there)."""
@@ -248,6 +299,7 @@ class Robot:
             self.dt,
             model=self.model,
             steering=steering,
+            trailer=None if self.trailer is None else self.trailer.native(),
         )
 
     @classmethod
@@ -261,7 +313,7 @@ class Robot:
         model = data.get("model", "unicycle")
         if model not in ROBOT_MODELS:
             raise ProblemError(f"robot model must be one of {', '.join(ROBOT_MODELS)}, got {shown(model)}")
-        allowed = ("footprint", "model", *(BICYCLE_KEYS if model == "bicycle" else ROBOT_LIMITS))
+        allowed = ("footprint", "model", *((*BICYCLE_KEYS, "trailer") if model == "bicycle" else ROBOT_LIMITS))
         unknown = sorted(set(data) - set(allowed), key=str)
         if unknown:
             kind = "" if model == "unicycle" else f"{model} "
@@ -273,14 +325,16 @@ class Robot:
                 raise ProblemError(
                     f"robot {missing[0]} is missing: a bicycle needs v_min, v_max, dt, wheelbase, steer_max"
                 )
-            return cls.bicycle(footprint, **{key: data[key] for key in BICYCLE_KEYS if key in data})
+            trailer = Trailer.from_dict(data["trailer"]) if "trailer" in data else None
+            return cls.bicycle(footprint, trailer=trailer, **{key: data[key] for key in BICYCLE_KEYS if key in data})
         limits = {key: data.get(key, getattr(base, key)) for key in ROBOT_LIMITS}
         return cls(footprint, **limits)
 
     def to_dict(self) -> dict[str, Any]:
         if self.model == "bicycle":
             keys: tuple[str, ...] = BICYCLE_KEYS
-            return {"model": "bicycle", "footprint": self.footprint.to_dict(), **{k: getattr(self, k) for k in keys}}
+            car = {"model": "bicycle", "footprint": self.footprint.to_dict(), **{k: getattr(self, k) for k in keys}}
+            return car if self.trailer is None else {**car, "trailer": self.trailer.to_dict()}
         return {"footprint": self.footprint.to_dict(), **{key: getattr(self, key) for key in ROBOT_LIMITS}}
 
 
@@ -320,6 +374,8 @@ class Goal:
     heading_tolerance: float | None = None
     speed_tolerance: float | None = None  # arrive with |v| <= this
     turn_rate_tolerance: float | None = None  # arrive with |omega| <= this
+    trailer_heading: float | None = None  # a towed trailer's, within its tolerance
+    trailer_heading_tolerance: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("x", "y", "radius"):
@@ -327,8 +383,12 @@ class Goal:
             if not _is_number(value):
                 raise ProblemError(f"{_FIELD[name]} must be a number, got {shown(value)}")
             object.__setattr__(self, name, float(value))
-        for name in ("heading", "heading_tolerance", "speed_tolerance", "turn_rate_tolerance"):
+        for name in _GOAL_ATTRS[1:]:
             object.__setattr__(self, name, _optional_number(getattr(self, name), _FIELD[name]))
+        given = [name for name in ("trailer_heading", "trailer_heading_tolerance") if getattr(self, name) is not None]
+        if len(given) == 1:
+            other = "trailer_heading_tolerance" if given[0] == "trailer_heading" else "trailer_heading"
+            raise ProblemError(f"{_FIELD[other]} must be given with {_FIELD[given[0]]} ({getattr(self, given[0])})")
         self.native()
 
     def native(self) -> _core.Goal:
@@ -342,6 +402,9 @@ class Goal:
                 heading_tolerance=self.heading_tolerance,
                 speed_tolerance=self.speed_tolerance,
                 turn_rate_tolerance=self.turn_rate_tolerance,
+                trailer_heading=None
+                if self.trailer_heading is None
+                else (self.trailer_heading, self.trailer_heading_tolerance),
             )
         except ValueError as exc:
             raise ProblemError(str(exc)) from None
@@ -371,7 +434,15 @@ class Goal:
 
 
 # The problem file's name of each Goal field (what errors name).
-_GOAL_ATTRS = ("radius", "heading", "heading_tolerance", "speed_tolerance", "turn_rate_tolerance")
+_GOAL_ATTRS = (
+    "radius",
+    "heading",
+    "heading_tolerance",
+    "speed_tolerance",
+    "turn_rate_tolerance",
+    "trailer_heading",
+    "trailer_heading_tolerance",
+)
 _FIELD = {"x": "goal", "y": "goal", **{k: f"goal_{k}" for k in _GOAL_ATTRS}}
 
 
@@ -397,8 +468,10 @@ class Problem:
         if not isinstance(self.robot, Robot):
             raise ProblemError(f"robot must be a Robot, got {shown(self.robot)}")
         if self.start is not None:
-            full = isinstance(self.start, (list, tuple, np.ndarray)) and len(self.start) == 5
-            set_(self, "start", _vector(self.start, "x, y, theta, v, omega" if full else "x, y, theta", "start"))
+            size = len(self.start) if isinstance(self.start, (list, tuple, np.ndarray)) else 0
+            towed = size == 6 and self.robot.trailer is not None
+            names = {5: "x, y, theta, v, omega", 6: "x, y, theta, v, phi, trailer heading"}
+            set_(self, "start", _vector(self.start, names[size] if size == 5 or towed else "x, y, theta", "start"))
         if self.goal is not None and not isinstance(self.goal, Goal):
             raise ProblemError(f"goal must be a mtrrt.Goal (e.g. Goal(x, y, radius=10)), got {shown(self.goal)}")
         if self.preset not in _core.PRESETS:

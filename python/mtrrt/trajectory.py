@@ -26,7 +26,7 @@ def write_trajectory(result: Result, path: str | os.PathLike[str]) -> None:
     (`{"columns": [...], "rows": [[...], ...], "approximate": bool}`), by the file's suffix."""
     p = check_file(path)
     rows = result.trajectory().tolist()
-    columns = COLUMNS if not rows or len(rows[0]) == len(COLUMNS) else (*COLUMNS, "phi")
+    columns = (*COLUMNS, "phi", "beta")[: len(rows[0]) if rows else len(COLUMNS)]
     suffix = p.suffix.lower()
     if suffix == ".csv":
         with p.open("w", newline="") as f:

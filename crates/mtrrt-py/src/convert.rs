@@ -31,25 +31,33 @@ pub fn rows<const N: usize>(
         .collect())
 }
 
-/// States as an (N, 5) array: x, y, theta, v, omega; with `steers`, (N, 6) with the
-/// steering angle last.
+/// States as an (N, `columns`) array: x, y, theta, v, omega, then the steering angle
+/// (6 columns) and the trailer's heading (7), as `Model::state_columns` gives.
 pub fn states_array<'py>(
     py: Python<'py>,
     states: &[State],
-    steers: bool,
+    columns: usize,
 ) -> Bound<'py, PyArray2<f64>> {
-    let columns = if steers { 6 } else { 5 };
     let flat: Vec<f64> = states
         .iter()
         .flat_map(|s| {
-            [s.x, s.y, s.theta, s.v, s.omega, s.steer]
+            [s.x, s.y, s.theta, s.v, s.omega, s.steer, s.trailer]
                 .into_iter()
                 .take(columns)
         })
         .collect();
     Array2::from_shape_vec((states.len(), columns), flat)
-        .expect("5 or 6 columns")
+        .expect("5 to 7 columns")
         .into_pyarray(py)
+}
+
+/// A state from a row of `columns` values (as `states_array` writes them).
+pub fn state_of(r: &[f64], columns: usize) -> State {
+    State {
+        steer: if columns > 5 { r[5] } else { 0.0 },
+        trailer: if columns > 6 { r[6] } else { 0.0 },
+        ..State::new(r[0], r[1], r[2], r[3], r[4])
+    }
 }
 
 /// Rows as an (n, N) array.
@@ -123,7 +131,7 @@ pub struct PyGoal {
 #[pymethods]
 impl PyGoal {
     #[new]
-    #[pyo3(signature = (x, y, radius, heading=None, heading_tolerance=None, speed_tolerance=None, turn_rate_tolerance=None))]
+    #[pyo3(signature = (x, y, radius, heading=None, heading_tolerance=None, speed_tolerance=None, turn_rate_tolerance=None, trailer_heading=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         x: f64,
@@ -133,16 +141,21 @@ impl PyGoal {
         heading_tolerance: Option<f64>,
         speed_tolerance: Option<f64>,
         turn_rate_tolerance: Option<f64>,
+        trailer_heading: Option<(f64, f64)>,
     ) -> PyResult<Self> {
         let goal = guarded("Goal", || {
-            GoalRegion::new(
+            let goal = GoalRegion::new(
                 [x, y],
                 radius,
                 heading,
                 heading_tolerance,
                 speed_tolerance,
                 turn_rate_tolerance,
-            )
+            )?;
+            match trailer_heading {
+                Some((h, tol)) => goal.with_trailer_heading(h, tol),
+                None => Ok(goal),
+            }
         })?;
         Ok(PyGoal {
             inner: goal.map_err(value_error)?,
@@ -234,13 +247,13 @@ fn extras_dict<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>
     Ok(d)
 }
 
-/// The outcome as Python sees it; `steers` adds the steering angle to its states.
-pub fn outcome_object(py: Python<'_>, o: Outcome, steers: bool) -> PyResult<PyOutcome> {
+/// The outcome as Python sees it, its states of `columns` values.
+pub fn outcome_object(py: Python<'_>, o: Outcome, columns: usize) -> PyResult<PyOutcome> {
     let mut trees = Vec::with_capacity(o.trees.len());
     for t in &o.trees {
         let tree = PyTree {
             kind: t.kind.name(),
-            nodes: states_array(py, &t.states, steers).unbind(),
+            nodes: states_array(py, &t.states, columns).unbind(),
             parents: PyArray1::from_slice(py, &t.parents).unbind(),
             born: PyArray1::from_slice(py, &t.born).unbind(),
         };
@@ -250,7 +263,7 @@ pub fn outcome_object(py: Python<'_>, o: Outcome, steers: bool) -> PyResult<PyOu
         status: o.status.name(),
         solved: o.solved(),
         approximate: o.approximate,
-        path: states_array(py, &o.path, steers).unbind(),
+        path: states_array(py, &o.path, columns).unbind(),
         controls: rows_array(py, &o.controls).unbind(),
         trees,
         invalid_log: rows_array(py, &o.invalid_log).unbind(),

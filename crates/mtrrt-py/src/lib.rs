@@ -25,12 +25,20 @@ use world::{PyRobot, PyWorld};
 /// omega, the bicycle's steering angle.
 pub(crate) fn start_state(start: &Bound<'_, PyAny>, robot: &PyRobot) -> PyResult<State> {
     let l = robot.inner.limits;
+    let tows = robot.inner.model.tows();
+    // A trailer starts straight behind the car unless its heading is given.
+    let pose = |x: f64, y: f64, th: f64, beta: f64| State {
+        trailer: if tows { beta } else { 0.0 },
+        ..State::new(x, y, th, 0.0, 0.0)
+    };
     with_model!(&robot.inner.model, m => match start.extract::<Vec<f64>>().as_deref() {
-        Ok(&[x, y, th]) => Ok(State::new(x, y, th, 0.0f64.clamp(l.v_min, l.v_max), 0.0)),
-        Ok(&[x, y, th, v, turn]) => Ok(m.holding(&State::new(x, y, th, 0.0, 0.0), v, turn)),
+        Ok(&[x, y, th]) => Ok(State { v: 0.0f64.clamp(l.v_min, l.v_max), ..pose(x, y, th, th) }),
+        Ok(&[x, y, th, v, turn]) => Ok(m.holding(&pose(x, y, th, th), v, turn)),
+        Ok(&[x, y, th, v, turn, beta]) if tows => Ok(m.holding(&pose(x, y, th, beta), v, turn)),
         _ => Err(errors::problem_error(format!(
-            "start must be [x, y, theta] or [x, y, theta, v, {}] numbers, got {start}",
-            m.turn_name()
+            "start must be [x, y, theta] or [x, y, theta, v, {}]{} numbers, got {start}",
+            m.turn_name(),
+            if tows { ", the trailer's heading after," } else { "" }
         ))),
     })
 }
@@ -81,7 +89,11 @@ fn plan(
     let result = interruptible(py, "plan", |cancel| {
         mtrrt_core::solve(&problem, &params, options, cancel)
     })?;
-    outcome_object(py, result.map_err(value_error)?, robot.inner.model.steers())
+    outcome_object(
+        py,
+        result.map_err(value_error)?,
+        robot.inner.model.state_columns(),
+    )
 }
 
 /// Shortcuts a solved path (N, 5; a bicycle's (N, 6)) from `start` by re-running the control grid as a
@@ -107,8 +119,7 @@ fn smooth<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let cost = cost_of(objective, effort_weight)?;
     let a = path.as_array();
-    let steers = robot.inner.model.steers();
-    let columns = if steers { 6 } else { 5 };
+    let columns = robot.inner.model.state_columns();
     if a.ncols() != columns || a.nrows() == 0 {
         return Err(PyValueError::new_err(format!(
             "path must have shape (N >= 1, {columns}) for a {}, got {:?}",
@@ -125,10 +136,7 @@ fn smooth<'py>(
     let states: Vec<State> = a
         .rows()
         .into_iter()
-        .map(|r| State {
-            steer: if steers { r[5] } else { 0.0 },
-            ..State::new(r[0], r[1], r[2], r[3], r[4])
-        })
+        .map(|r| convert::state_of(r.as_slice().expect("a row of a 2-D array"), columns))
         .collect();
     let w = world.inner.clone();
     let valid = mtrrt_core::validity::WorldValidity {
@@ -156,7 +164,7 @@ fn smooth<'py>(
         })
     })?;
     match out {
-        Ok(out) => Ok(states_array(py, &out, steers)),
+        Ok(out) => Ok(states_array(py, &out, columns)),
         Err(Refused::Input(why)) => Err(PyValueError::new_err(format!(
             "path cannot be smoothed: it {why}"
         ))),

@@ -84,7 +84,7 @@ pub fn plan_many(
         out.push(outcome_object(
             py,
             outcome.map_err(|e| query_error(k, value_error(e)))?,
-            robot.inner.model.steers(),
+            robot.inner.model.state_columns(),
         )?);
     }
     Ok(out)

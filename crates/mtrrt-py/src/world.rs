@@ -2,7 +2,7 @@
 
 use crate::convert::rows;
 use crate::errors::{guarded, interruptible, value_error};
-use mtrrt_core::model::{Bicycle, Model, Steering, Unicycle};
+use mtrrt_core::model::{Bicycle, Hitch, Model, Steering, Unicycle};
 use mtrrt_core::{Footprint, Limits, Raster, Robot, Shapes, State, World};
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTimeoutError, PyValueError};
@@ -210,7 +210,8 @@ fn footprint_from(d: &Bound<'_, PyDict>) -> PyResult<Footprint> {
 }
 
 /// A robot: footprint, velocity and acceleration limits, time step, and the model it
-/// moves by: `unicycle`, or `bicycle` with `steering` = (wheelbase, steer_max, steer_rate).
+/// moves by: `unicycle`, or `bicycle` with `steering` = (wheelbase, steer_max, steer_rate),
+/// towing a trailer with `trailer` = (hitch length, jack-knife limit, its footprint).
 #[pyclass(name = "Robot", module = "mtrrt._core", frozen)]
 pub struct PyRobot {
     pub inner: Robot,
@@ -243,7 +244,7 @@ fn model_from(name: &str, limits: Limits, steering: Option<[f64; 3]>) -> PyResul
 #[pymethods]
 impl PyRobot {
     #[new]
-    #[pyo3(signature = (footprint, v_min, v_max, omega_max, a_v, a_omega, dt, model="unicycle", steering=None))]
+    #[pyo3(signature = (footprint, v_min, v_max, omega_max, a_v, a_omega, dt, model="unicycle", steering=None, trailer=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         footprint: &Bound<'_, PyDict>,
@@ -255,6 +256,7 @@ impl PyRobot {
         dt: f64,
         model: &str,
         steering: Option<[f64; 3]>,
+        trailer: Option<(f64, f64, Bound<'_, PyDict>)>,
     ) -> PyResult<Self> {
         let limits = Limits {
             v_min,
@@ -266,8 +268,22 @@ impl PyRobot {
         };
         let footprint = footprint_from(footprint)?;
         let model = model_from(model, limits, steering)?;
+        let towed = match &trailer {
+            Some((length, jackknife, body)) => Some((
+                Hitch {
+                    length: *length,
+                    jackknife: *jackknife,
+                },
+                footprint_from(body)?,
+            )),
+            None => None,
+        };
         let robot = guarded("Robot", || {
-            Robot::new(footprint, limits).and_then(|r| r.with_model(model))
+            let car = Robot::new(footprint, limits).and_then(|r| r.with_model(model))?;
+            match towed {
+                Some((hitch, body)) => car.with_trailer(hitch, body),
+                None => Ok(car),
+            }
         })?;
         Ok(PyRobot {
             inner: robot.map_err(value_error)?,

@@ -148,6 +148,12 @@ impl Model {
         matches!(self, Model::Trailer(_))
     }
 
+    /// Columns of a state in the APIs: x, y, theta, v, omega, then the steering angle
+    /// (a car) and the trailer's heading (a car towing one).
+    pub fn state_columns(&self) -> usize {
+        5 + usize::from(self.steers()) + usize::from(self.tows())
+    }
+
     /// The robot's limits, which the model carries.
     pub fn limits(&self) -> &Limits {
         match self {
