@@ -428,6 +428,19 @@ def _trailer_messages(
     return messages
 
 
+def _trailer_edge_messages(
+    map: MapData, robot: Robot, starts: np.ndarray, ends: np.ndarray, labels: list[str]
+) -> list[str]:
+    """`_trailer_messages` for tree edges (each end holding its (v, omega) for dt), in
+    chunks that bound the integration's memory."""
+    turns = np.column_stack([ends[:, 3], ends[:, 4], np.full(len(ends), robot.dt)])
+    messages = []
+    for a in range(0, len(ends), 256):
+        cut = slice(a, a + 256)
+        messages += _trailer_messages(map, robot, starts[cut], ends[cut], turns[cut], labels[cut])
+    return messages
+
+
 def _landing_messages(ends: np.ndarray, targets: np.ndarray, labels: list[str], names: list[str]) -> list[str]:
     messages = []
     dpos = np.hypot(ends[:, 0] - targets[:, 0], ends[:, 1] - targets[:, 1])
@@ -599,10 +612,7 @@ def check_tree(map: MapData, robot: Robot, nodes: np.ndarray, parents: np.ndarra
         edge, frac = _fractions(_sample_counts(v * robot.dt, w * robot.dt))
         poses = arc_end(nodes[par[edge], :3], v[edge], w[edge], frac * robot.dt)
         if robot.trailer is not None:
-            turns = np.column_stack([v, w, np.full(len(v), robot.dt)])
-            for a in range(0, len(child), 256):  # chunks bound the integration's memory
-                cut = slice(a, a + 256)
-                messages += _trailer_messages(map, robot, nodes[par[cut]], nodes[child[cut]], turns[cut], labels[cut])
+            messages += _trailer_edge_messages(map, robot, nodes[par], nodes[child], labels)
     else:
         delta = nodes[child, :2] - nodes[par, :2]
         along = np.arctan2(delta[:, 1], delta[:, 0])

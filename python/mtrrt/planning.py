@@ -319,15 +319,20 @@ def _time_limit(problem: Problem, planner: str, preset: str, params: dict[str, A
 
 
 def start_state(problem: Problem) -> list[float]:
-    """The problem's start as a full state (x, y, theta, v, omega): a pose alone starts at
-    rest, or creeping at the slowest speed allowed (as the core's `start_state`)."""
+    """The problem's start as a full state, a path row (x, y, theta, v, omega; a car's
+    steering angle phi and a trailer's heading after): a pose alone starts at rest, or
+    creeping at the slowest speed allowed (as the core's `start_state`); a trailer not
+    given starts straight behind the car."""
     assert problem.start is not None
     robot = problem.robot
-    return (
-        list(problem.start)
-        if len(problem.start) == 5
-        else [*problem.start, min(max(0.0, robot.v_min), robot.v_max), 0.0]
-    )
+    s = list(problem.start)
+    if len(s) == 3:
+        s += [min(max(0.0, robot.v_min), robot.v_max), 0.0]
+    if robot.model != "bicycle" or robot.wheelbase is None:
+        return s[:5]
+    v, phi = s[3], s[4]
+    car = [*s[:3], v, v * math.tan(phi) / robot.wheelbase, phi]
+    return car if robot.trailer is None else [*car, s[5] if len(s) == 6 else s[2]]
 
 
 def _not_built(

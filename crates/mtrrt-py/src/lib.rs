@@ -196,7 +196,8 @@ fn cost_of(objective: &str, effort_weight: f64) -> PyResult<Cost> {
     })
 }
 
-/// (duration, length, control effort) of a path (N, 5) of one-step edges of `dt`.
+/// (duration, length, control effort) of a path (N, 5) of one-step edges of `dt` (a
+/// car's (N, 6), one towing a trailer (N, 7): the extra columns play no part).
 #[pyfunction]
 fn path_measures(path: PyReadonlyArray2<'_, f64>, dt: f64) -> PyResult<(f64, f64, f64)> {
     if !(dt.is_finite() && dt > 0.0) {
@@ -205,9 +206,9 @@ fn path_measures(path: PyReadonlyArray2<'_, f64>, dt: f64) -> PyResult<(f64, f64
         )));
     }
     let a = path.as_array();
-    if !(5..=6).contains(&a.ncols()) {
+    if !(5..=7).contains(&a.ncols()) {
         return Err(PyValueError::new_err(format!(
-            "path must have shape (N, 5) or a car's (N, 6), got {:?}",
+            "path must have shape (N, 5), a car's (N, 6) or with its trailer (N, 7), got {:?}",
             a.shape()
         )));
     }
