@@ -24,7 +24,7 @@ pub static BUDGETS: GroupSpec = GroupSpec {
         ),
         ParamSpec::whole(
             "max_nodes",
-            "budget of nodes over all trees, the roots included (memory while searching: ~110 bytes a node, ~155 for SST and KPIECE1; ~55 more when the trees are copied out)",
+            "budget of nodes over all trees, the roots included (memory while searching: ~120 bytes a node, ~160 for SST and KPIECE1; ~60 more when the trees are copied out)",
             5_000_000,
             2,
             1 << 32,
