@@ -301,3 +301,11 @@ def test_cli_plans_a_trailer_and_plots_it(tmp_path: Path) -> None:
     assert out.returncode == 0, out.stderr
     assert np.asarray(json.loads(out.stdout)["path"]).shape[1] == 7
     assert (tmp_path / "t.png").stat().st_size > 0
+
+
+def test_a_trailer_goal_reads_the_trailers_heading() -> None:
+    goal = Goal(0.0, 0.0, radius=1.0, trailer_heading=math.pi, trailer_heading_tolerance=0.3)
+    assert goal.contains((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.pi - 0.2))
+    assert not goal.contains((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(ProblemError, match="needs it seventh"):
+        goal.contains((0.0, 0.0, 0.0, 0.0, 0.0))

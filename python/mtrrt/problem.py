@@ -418,9 +418,17 @@ class Goal:
         return (self.x, self.y)
 
     def contains(self, state: Sequence[float]) -> bool:
-        """True when (x, y, theta, v, omega) lies in the region."""
-        x, y, theta, v, omega = (float(c) for c in state)
-        return bool(self.native().contains(x, y, theta, v, omega))
+        """True when the state lies in the region: (x, y, theta, v, omega), or a path row
+        of a car (phi sixth) or of a car towing a trailer (its heading seventh; needed
+        when the goal bounds the trailer's heading)."""
+        values = [float(c) for c in state]
+        if len(values) not in (5, 6, 7):
+            raise ProblemError(f"state must have 5 to 7 numbers (a path row), got {shown(state)}")
+        if self.trailer_heading is not None and len(values) < 7:
+            raise ProblemError("this goal bounds the trailer's heading: the state needs it seventh (a path row)")
+        x, y, theta, v, omega = values[:5]
+        trailer = values[6] if len(values) == 7 else 0.0
+        return bool(self.native().contains(x, y, theta, v, omega, trailer=trailer))
 
     @classmethod
     def from_fields(cls, centre: object, fields: Mapping[str, Any]) -> Goal:

@@ -162,9 +162,14 @@ impl PyGoal {
         })
     }
 
-    /// True when the state (x, y, theta, v, omega) lies in the region.
-    fn contains(&self, x: f64, y: f64, theta: f64, v: f64, omega: f64) -> bool {
-        self.inner.contains(&State::new(x, y, theta, v, omega))
+    /// True when the state (x, y, theta, v, omega), towing a trailer at heading `trailer`,
+    /// lies in the region.
+    #[pyo3(signature = (x, y, theta, v, omega, trailer=0.0))]
+    fn contains(&self, x: f64, y: f64, theta: f64, v: f64, omega: f64, trailer: f64) -> bool {
+        self.inner.contains(&State {
+            trailer,
+            ..State::new(x, y, theta, v, omega)
+        })
     }
 }
 
