@@ -199,4 +199,7 @@ def setup() -> None:
 
 
 if __name__ == "__main__":
-    sys.exit({"budgets": budgets, "ctrl-c": ctrl_c, "memory": memory, "setup": setup}[sys.argv[1]]())
+    commands = {"budgets": budgets, "ctrl-c": ctrl_c, "memory": memory, "setup": setup}
+    if len(sys.argv) != 2 or sys.argv[1] not in commands:
+        sys.exit(f"usage: python tools/reliability_measure.py {'|'.join(commands)}")
+    sys.exit(commands[sys.argv[1]]())
