@@ -217,7 +217,7 @@ impl TrailerBody {
             });
             let mut d = world.distance_bound(at.x, at.y) - radius;
             if d < world.field_spacing() {
-                d = d.max(world.clearance(&self.body, &at));
+                d = d.max(world.clearance_lower_bound(&self.body, &at));
                 if d <= CONTACT_EPS {
                     return false;
                 }

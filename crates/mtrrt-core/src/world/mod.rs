@@ -25,6 +25,7 @@
 mod boxes;
 mod build;
 mod field;
+mod gap;
 mod outline;
 mod queries;
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! clearance at a pose, and whether poses, arcs and segments are free.
 
 use super::boxes::box_box_distance;
+use super::gap::PlacedPolygon;
 use super::{World, CONTACT_EPS};
 use crate::robot::{propagate, Robot, State, Turn};
 use nalgebra::{Isometry2, Point2, Vector2};
@@ -108,6 +109,17 @@ impl World {
     /// Exact distance from the footprint at `s` to the nearest obstacle or the map's
     /// outside (0 when touching).
     pub fn clearance(&self, robot: &Robot, s: &State) -> f64 {
+        self.footprint_distance(robot, s, true)
+    }
+
+    /// A lower bound of `clearance`, 0 exactly when the footprint touches something:
+    /// what the collision checks need. Boxes are measured by their separating-axis gap
+    /// (`gap`), a fraction of parry's exact distance query in cost.
+    pub fn clearance_lower_bound(&self, robot: &Robot, s: &State) -> f64 {
+        self.footprint_distance(robot, s, false)
+    }
+
+    fn footprint_distance(&self, robot: &Robot, s: &State, exact: bool) -> f64 {
         if !(s.x.is_finite() && s.y.is_finite() && s.theta.is_finite()) {
             return 0.0; // no pose at all: contact, conservatively, before a query can loop on a NaN
         }
@@ -137,6 +149,11 @@ impl World {
             let lb = self.field.lower_bound(s.x, s.y) - robot.bounding_radius();
             let mut m = lb.max(0.0) + self.field.spacing;
             let mut ids = Vec::new();
+            let placed = if exact {
+                None
+            } else {
+                PlacedPolygon::new(robot.shape(), &iso)
+            };
             // Each round widens the reach 4x: 64 rounds outgrow any map the checks admit.
             for _ in 0..64 {
                 let before = d;
@@ -152,6 +169,10 @@ impl World {
                 for &k in &ids {
                     let r = &ix.boxes[k as usize];
                     if box_box_distance(&foot, r) >= d {
+                        continue;
+                    }
+                    if let Some(p) = &placed {
+                        d = d.min(p.box_gap(r));
                         continue;
                     }
                     let half = Vector2::new(0.5 * (r[2] - r[0]), 0.5 * (r[3] - r[1]));
@@ -196,7 +217,7 @@ impl World {
         if inscribed > 0.0 && self.distance_upper_bound(s.x, s.y) <= inscribed {
             return false;
         }
-        self.clearance(robot, s) > CONTACT_EPS
+        self.clearance_lower_bound(robot, s) > CONTACT_EPS
     }
 
     /// True when holding (v, omega) for `duration` from `s` keeps the footprint free.
@@ -236,7 +257,7 @@ impl World {
             if d < self.field.spacing {
                 // Too near for the field to vouch for a useful step: the exact distance.
                 let p = State::new(x, y, s.theta + omega * t, v, omega);
-                d = d.max(self.clearance(robot, &p));
+                d = d.max(self.clearance_lower_bound(robot, &p));
                 if d <= CONTACT_EPS {
                     return false;
                 }
