@@ -401,3 +401,17 @@ def test_a_shape_the_core_refuses_is_named_as_the_file_names_it(tmp_path: Path) 
     with pytest.raises(MapError, match=r"^shapes\[1\] must be \[cx, cy, r\]") as info:
         native_world(load_map(path))
     assert "circles[" not in str(info.value) and str(path) in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "bounds: [0, 0, 1, 1]\nshapes:\n  - {type: circle, no}",  # a YAML key that is a boolean
+        "bounds: [0, 0, 1, 1]\n1: x",  # a top-level key that is a number
+    ],
+)
+def test_keys_that_are_not_strings_are_named_in_a_map_error(tmp_path: Path, text: str) -> None:
+    path = tmp_path / "odd.yaml"
+    path.write_text(text)
+    with pytest.raises(MapError, match="False|'1'|1"):
+        load_map(path)

@@ -341,7 +341,7 @@ def load_map(path: PathLike) -> MapData:
 
 def _load_ros_yaml(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
-    unknown_keys = sorted(set(data) - ROS_KEYS)
+    unknown_keys = sorted(set(data) - ROS_KEYS, key=str)
     if unknown_keys:
         raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: {', '.join(sorted(ROS_KEYS))}")
     for key in ("image", "resolution", "origin"):
@@ -508,7 +508,7 @@ def _load_movingai(path: Path) -> MapData:
 
 def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
     where = f" in {path}"
-    unknown_keys = sorted(set(data) - VECTOR_KEYS)
+    unknown_keys = sorted(set(data) - VECTOR_KEYS, key=str)
     if unknown_keys:
         raise MapError(f"unknown key {shown(unknown_keys[0])}{where}; allowed: bounds, shapes")
     if "bounds" not in data:
@@ -532,7 +532,8 @@ def _load_vector(path: Path, data: dict[str, Any]) -> MapData:
         if keys is None:
             raise MapError(f"{field}.type must be rectangle, circle or polygon, got {shown(kind)}{where}")
         if set(shape) - {"type"} != keys:
-            raise MapError(f"{field} ({kind}) needs exactly the keys {sorted(keys)}, got {sorted(shape)}{where}")
+            given = sorted(map(str, shape))  # YAML keys may be numbers or booleans
+            raise MapError(f"{field} ({kind}) needs exactly the keys {sorted(keys)}, got {given}{where}")
         if kind == "rectangle":
             lo = _finite_vector(shape["min"], 2, f"{field}.min", where)
             hi = _finite_vector(shape["max"], 2, f"{field}.max", where)
