@@ -10,8 +10,10 @@ use parry2d::shape::SharedShape;
 
 /// A convex footprint placed at a pose: its world vertices and unit edge normals.
 pub struct PlacedPolygon {
-    vertices: Vec<[f64; 2]>,
-    normals: Vec<[f64; 2]>,
+    /// The polygon's extent along x and y: [x0, y0, x1, y1].
+    aabb: [f64; 4],
+    /// Each unit edge normal with the polygon's own extent [lo, hi] along it.
+    axes: Vec<([f64; 2], [f64; 2])>,
 }
 
 impl PlacedPolygon {
@@ -32,45 +34,42 @@ impl PlacedPolygon {
                 [w.x, w.y]
             })
             .collect();
-        let n = vertices.len();
-        let normals = (0..n)
+        let extent = |n: [f64; 2]| {
+            vertices
+                .iter()
+                .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], v| {
+                    let p = v[0] * n[0] + v[1] * n[1];
+                    [lo.min(p), hi.max(p)]
+                })
+        };
+        let [x0, x1] = extent([1.0, 0.0]);
+        let [y0, y1] = extent([0.0, 1.0]);
+        let k = vertices.len();
+        let axes = (0..k)
             .map(|i| {
-                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                let (a, b) = (vertices[i], vertices[(i + 1) % k]);
                 let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
                 let len = ex.hypot(ey).max(f64::MIN_POSITIVE);
-                [ey / len, -ex / len] // either orientation: both sides are tested below
+                let n = [ey / len, -ex / len]; // either orientation: both sides are tested
+                (n, extent(n))
             })
             .collect();
-        Some(PlacedPolygon { vertices, normals })
+        Some(PlacedPolygon {
+            aabb: [x0, y0, x1, y1],
+            axes,
+        })
     }
 
     /// A lower bound of the distance to the box [x0, y0, x1, y1] (0 when they meet).
     pub fn box_gap(&self, b: &[f64; 4]) -> f64 {
-        let (mut lo_x, mut hi_x, mut lo_y, mut hi_y) = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for v in &self.vertices {
-            lo_x = lo_x.min(v[0]);
-            hi_x = hi_x.max(v[0]);
-            lo_y = lo_y.min(v[1]);
-            hi_y = hi_y.max(v[1]);
-        }
-        let mut gap = (b[0] - hi_x)
-            .max(lo_x - b[2])
-            .max(b[1] - hi_y)
-            .max(lo_y - b[3]);
+        let p = &self.aabb;
+        let mut gap = (b[0] - p[2])
+            .max(p[0] - b[2])
+            .max(b[1] - p[3])
+            .max(p[1] - b[3]);
         let (cx, cy) = (0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3]));
         let (hx, hy) = (0.5 * (b[2] - b[0]), 0.5 * (b[3] - b[1]));
-        for n in &self.normals {
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for v in &self.vertices {
-                let p = v[0] * n[0] + v[1] * n[1];
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
+        for (n, [lo, hi]) in &self.axes {
             let c = cx * n[0] + cy * n[1];
             let r = hx * n[0].abs() + hy * n[1].abs();
             gap = gap.max((c - r) - hi).max(lo - (c + r));
