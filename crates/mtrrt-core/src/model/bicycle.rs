@@ -137,6 +137,10 @@ impl Propagator for Bicycle {
     }
 
     #[inline]
+    fn acceleration(&self) -> f64 {
+        self.limits.a_v
+    }
+
     fn stopping_distance(&self, s: &State) -> f64 {
         let l = &self.limits;
         if l.v_min > 0.0 || l.v_max < 0.0 {

@@ -92,6 +92,17 @@ pub trait Propagator {
         f64::INFINITY
     }
 
+    /// The fastest speed at which the model can follow a path of `curvature` (1 / its
+    /// radius): a speed profile's cap (`smooth::profile`).
+    fn speed_limit(&self, _curvature: f64) -> f64 {
+        self.max_speed()
+    }
+
+    /// The largest change of speed per second (infinite for a first-order model).
+    fn acceleration(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// True when `s` may stand still (v = 0 and turn = 0 are in its window).
     fn may_stand_still(&self, s: &State) -> bool {
         let w = self.window(s);

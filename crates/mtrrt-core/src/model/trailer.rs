@@ -149,6 +149,14 @@ impl Propagator for Trailer {
         self.car.agility()
     }
 
+    fn speed_limit(&self, curvature: f64) -> f64 {
+        self.car.speed_limit(curvature)
+    }
+
+    fn acceleration(&self) -> f64 {
+        self.car.acceleration()
+    }
+
     fn stopping_distance(&self, s: &State) -> f64 {
         self.car.stopping_distance(s)
     }

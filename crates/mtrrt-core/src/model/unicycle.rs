@@ -77,6 +77,19 @@ impl Propagator for Unicycle {
     }
 
     #[inline]
+    fn speed_limit(&self, curvature: f64) -> f64 {
+        let turn = curvature.abs() * self.max_speed();
+        if turn > self.limits.omega_max {
+            self.limits.omega_max / curvature.abs()
+        } else {
+            self.max_speed()
+        }
+    }
+
+    fn acceleration(&self) -> f64 {
+        self.limits.a_v
+    }
+
     fn stopping_distance(&self, s: &State) -> f64 {
         let l = &self.limits;
         if l.v_min > 0.0 || l.v_max < 0.0 {

@@ -17,7 +17,9 @@
 //! which a goal at rest it reaches by braking into it (`braking::braking_into`).
 
 mod certify;
+mod profile;
 mod route;
+mod track;
 
 pub use certify::certify;
 
@@ -29,25 +31,42 @@ use crate::model::Propagator;
 use crate::problem::GoalRegion;
 use crate::robot::State;
 use crate::validity::Validity;
+use profile::{speed_profile, Capped};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use route::{around, shortest_route};
 use std::time::{Duration, Instant};
 
-/// Attempts cycle through (pursue the taut path?, lookahead in steps of v_max·dt):
-/// the taut path gains most where it succeeds, short lookaheads succeed most often.
-const SCHEDULE: [(bool, f64); 6] = [
-    (true, 1.5),
-    (true, 1.0),
-    (false, 1.5),
-    (true, 1.0),
-    (true, 2.0),
-    (false, 1.0),
+/// Attempts cycle through (pursue the taut path?, lookahead in steps of v_max·dt, track
+/// the speed profile?): the taut path gains most where it succeeds, short lookaheads
+/// succeed most often, and tracking (`track`, for the duration objective) keeps the
+/// heading from swinging where the nearest-end choice cannot.
+const SCHEDULE: [(bool, f64, bool); 8] = [
+    (true, 1.5, true),
+    (true, 1.5, false),
+    (true, 1.0, true),
+    (false, 1.5, false),
+    (true, 1.0, false),
+    (false, 1.5, true),
+    (true, 2.0, false),
+    (false, 1.0, false),
 ];
 
-/// Lookaheads (in steps of v_max·dt) of the pursuits of the route through free space,
-/// in turn until one reaches the goal shorter (`route_attempt`).
-const ROUTE_LOOKAHEADS: [f64; 2] = [1.5, 1.0];
+/// (lookahead in steps of v_max·dt, track?) of the pursuits of the route through free
+/// space, in turn until one reaches the goal cheaper (`route_attempt`).
+const ROUTE_PURSUITS: [(f64, bool); 3] = [(1.5, true), (1.5, false), (1.0, false)];
+
+/// Seconds of look-ahead per unit of speed, over the model's agility in steps: a robot
+/// that needs twenty steps to change its turn rate looks ten steps' travel ahead.
+const LOOK_TIME: f64 = 0.5;
+
+/// What one pursuit follows: the reference points, the lookahead, and whether it tracks
+/// the speed profile (`track`) or takes the Extend's cheapest control.
+struct Attempt<'r> {
+    reference: &'r [[f64; 2]],
+    lookahead: f64,
+    track: bool,
+}
 
 /// Turns in place one attempt may make to get unstuck.
 const MAX_SPINS: usize = 6;
@@ -151,6 +170,16 @@ fn pulled<V: Validity>(
     Some(dense)
 }
 
+/// The reference point nearest `p`, searching forward from `from` while points get nearer.
+fn nearest_ahead(reference: &[[f64; 2]], from: usize, p: [f64; 2]) -> usize {
+    let gap = |q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+    let mut i = from;
+    while i + 1 < reference.len() && gap(reference[i + 1]) <= gap(reference[i]) {
+        i += 1;
+    }
+    i
+}
+
 fn positions(path: &[State]) -> Vec<[f64; 2]> {
     path.iter().map(State::position).collect()
 }
@@ -173,13 +202,17 @@ struct Pursuit<'a, P, V> {
     /// The robot can stand still (else it never brakes to rest and is not filtered).
     stoppable: bool,
     cost: Cost,
+    /// Pursuits draw their speeds below the reference's speed profile (`profile`): set
+    /// for the duration objective, whose pursuits at full speed overshoot every corner
+    /// under tight accelerations.
+    timed: bool,
     deadline: Instant,
 }
 
 impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
-    /// A pursuit with `options`' control grid from paths starting at `start`, its cost
-    /// scaled to the distance from there to the goal, until `options`' time limit after
-    /// `started`.
+    /// A pursuit with `options`' control grid from paths starting at `start`, its cost's
+    /// distances in steps (its targets are a few steps ahead), until `options`' time
+    /// limit after `started`.
     fn new(
         model: &'a P,
         valid: &'a V,
@@ -189,10 +222,6 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
         started: Instant,
     ) -> Self {
         let reach = model.max_speed() * model.dt();
-        let scale = {
-            let (a, b) = (start, goal.centre);
-            1.0 / (a.x - b[0]).hypot(a.y - b[1]).max(reach)
-        };
         Pursuit {
             model,
             valid,
@@ -203,7 +232,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             weights: CostWeights {
                 w1: 1.0,
                 w2: 0.3,
-                inv_scale: scale,
+                inv_scale: 1.0 / reach,
             },
             candidates: Vec::new(),
             braking: Vec::new(),
@@ -214,13 +243,20 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 ..start
             }),
             cost: options.cost,
+            timed: options.cost.objective == crate::cost::Objective::Duration,
             deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
         }
     }
 
     /// The cheapest admissible candidate after the cheapest (which was not); a turn in
     /// place only when nothing that moves is admissible.
-    fn fallback<R: Rng>(&mut self, rng: &mut R, at: &State, target: [f64; 2]) -> Option<State> {
+    fn fallback<R: Rng>(
+        &mut self,
+        rng: &mut R,
+        at: &State,
+        target: [f64; 2],
+        cap: f64,
+    ) -> Option<State> {
         let mut out = std::mem::take(&mut self.candidates);
         let mut found = None;
         for spin in [false, true] {
@@ -232,7 +268,11 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             } else {
                 &mut self.grid
             };
-            ranked(self.model, grid, rng, at, target, &self.weights, &mut out);
+            let capped = Capped {
+                model: self.model,
+                cap,
+            };
+            ranked(&capped, grid, rng, at, target, &self.weights, &mut out);
             // A state pressed against a wall fails every candidate: mind the deadline.
             let deadline = self.deadline;
             found = out
@@ -250,6 +290,30 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
         found
     }
 
+    /// The best-tracking admissible candidate (`track`) below the speed `cap`.
+    fn tracked<R: Rng>(
+        &mut self,
+        rng: &mut R,
+        at: &State,
+        target: [f64; 2],
+        cap: f64,
+    ) -> Option<State> {
+        let mut out = std::mem::take(&mut self.candidates);
+        let capped = Capped {
+            model: self.model,
+            cap,
+        };
+        track::ranked(&capped, &mut self.grid, rng, at, target, &mut out);
+        let deadline = self.deadline;
+        let found = out
+            .iter()
+            .map(|c| c.1)
+            .take_while(|_| Instant::now() < deadline)
+            .find(|c| self.admissible(at, c));
+        self.candidates = out;
+        found
+    }
+
     /// The step is free and its end can still brake to rest.
     fn admissible(&mut self, from: &State, to: &State) -> bool {
         self.valid.arc_free(from, to, self.model.dt())
@@ -263,31 +327,48 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 ))
     }
 
-    /// The states after `from` of a pursuit of `reference` that reaches the goal for less
-    /// than `budget` cost; None when it collides, stalls or runs out of budget.
+    /// The states after `from` of a pursuit of `attempt`'s reference that reaches the
+    /// goal for less than `budget` cost; None when it collides, stalls or runs out of
+    /// budget.
     fn run<R: Rng>(
         &mut self,
         rng: &mut R,
         from: State,
-        reference: &[[f64; 2]],
-        lookahead: f64,
+        attempt: &Attempt<'_>,
         budget: f64,
         max_steps: usize,
     ) -> Option<Vec<State>> {
+        let (reference, lookahead) = (attempt.reference, attempt.lookahead);
         let dt = self.model.dt();
         let mut tail: Vec<State> = Vec::with_capacity(max_steps.min(1024));
         let mut at = from;
-        let mut k = 0;
+        let (mut k, mut near) = (0, 0); // the target, and the reference point nearest
         let mut spent = 0.0;
         let max_speed = self.model.max_speed();
         self.spins_left = MAX_SPINS;
+        let profile = self.timed.then(|| {
+            // The goal's speed from the first reference point inside the goal disk on.
+            let (c, r) = (self.goal.centre, self.goal.radius);
+            let inside = reference
+                .iter()
+                .position(|p| (p[0] - c[0]).hypot(p[1] - c[1]) <= r)
+                .unwrap_or(reference.len() - 1);
+            let end = (inside, self.goal.speed.unwrap_or(max_speed));
+            speed_profile(self.model, reference, lookahead, from.v, end)
+        });
+        // Under tight accelerations a turn takes many steps to build up and unwind: the
+        // faster the pursuer, the farther ahead it looks.
+        let look_time = LOOK_TIME * dt / self.model.agility().max(f64::EPSILON);
         for _ in 0..max_steps {
             if Instant::now() >= self.deadline {
                 return None;
             }
-            // The first reference point beyond the lookahead, never going back.
+            // The first reference point beyond the lookahead and past the nearest one,
+            // never going back.
+            near = nearest_ahead(reference, near, at.position());
+            let ahead = lookahead + at.v.abs() * look_time;
             while k + 1 < reference.len()
-                && (reference[k][0] - at.x).hypot(reference[k][1] - at.y) < lookahead
+                && (k <= near || (reference[k][0] - at.x).hypot(reference[k][1] - at.y) < ahead)
             {
                 k += 1;
             }
@@ -296,13 +377,15 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             } else {
                 reference[k]
             };
-            // The cheapest control first; the others in cost order only when it collides
-            // or leads where braking cannot avoid a wall (the pursuit would get stuck).
-            let first = cheapest(self.model, &mut self.grid, rng, &at, target, &self.weights);
-            let next = if self.admissible(&at, &first) {
-                first
+            // The profile's speed at the next reference point (half a step ahead at
+            // full speed): its backward pass already brakes for what lies beyond.
+            let cap = profile
+                .as_ref()
+                .map_or(f64::INFINITY, |caps| caps[(near + 1).min(caps.len() - 1)]);
+            let next = if attempt.track && profile.is_some() {
+                self.tracked(rng, &at, target, cap)?
             } else {
-                self.fallback(rng, &at, target)?
+                self.greedy(rng, &at, target, cap)?
             };
             spent += self.cost.edge(&at, &next, dt);
             // The goal is at least its distance away: stop as soon as no cheaper is possible.
@@ -317,26 +400,46 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             if self.goal.contains(&next) {
                 return Some(tail);
             }
-            // A goal at rest is reached by braking into it, as the planners do.
-            if self.stoppable {
-                let (model, valid, goal) = (self.model, self.valid, self.goal);
-                if let Some(k) = braking_into(
-                    model,
-                    valid,
-                    goal,
-                    &next,
-                    &mut self.braking,
-                    &mut self.checks,
-                ) {
-                    let braked = self.cost.chain(&next, &self.braking[..k], dt);
-                    if spent + braked < budget - 1e-9 {
-                        tail.extend_from_slice(&self.braking[..k]);
-                        return Some(tail);
-                    }
-                }
+            if let Some(braked) = self.braked_into_goal(&next, budget - spent) {
+                tail.extend_from_slice(braked);
+                return Some(tail);
             }
         }
         None
+    }
+
+    /// A goal at rest is reached by braking into it, as the planners do: the braking
+    /// from `s` when it ends in the goal for less than `budget`.
+    fn braked_into_goal(&mut self, s: &State, budget: f64) -> Option<&[State]> {
+        if !self.stoppable {
+            return None;
+        }
+        let (model, valid, goal) = (self.model, self.valid, self.goal);
+        let k = braking_into(model, valid, goal, s, &mut self.braking, &mut self.checks)?;
+        let braked = self.cost.chain(s, &self.braking[..k], model.dt());
+        (braked < budget - 1e-9).then_some(&self.braking[..k])
+    }
+
+    /// The cheapest control below `cap` by the Extend's cost toward `target`; the
+    /// others in cost order only when it collides or leads where braking cannot avoid a
+    /// wall (the pursuit would get stuck).
+    fn greedy<R: Rng>(
+        &mut self,
+        rng: &mut R,
+        at: &State,
+        target: [f64; 2],
+        cap: f64,
+    ) -> Option<State> {
+        let capped = Capped {
+            model: self.model,
+            cap,
+        };
+        let first = cheapest(&capped, &mut self.grid, rng, at, target, &self.weights);
+        if self.admissible(at, &first) {
+            Some(first)
+        } else {
+            self.fallback(rng, at, target, cap)
+        }
     }
 }
 
@@ -360,9 +463,14 @@ fn route_attempt<P: Propagator, V: Validity, R: Rng>(
         .and_then(|r| pulled(valid, &r, 0.5 * reach, reach, deadline))?;
     let old = pursuit.cost.of_path(path, pursuit.model.dt());
     let max_steps = 2 * path.len() + 10;
-    ROUTE_LOOKAHEADS
-        .iter()
-        .find_map(|steps| pursuit.run(rng, path[0], &route, reach * steps, old, max_steps))
+    ROUTE_PURSUITS.iter().find_map(|&(steps, track)| {
+        let attempt = Attempt {
+            reference: &route,
+            lookahead: reach * steps,
+            track,
+        };
+        pursuit.run(rng, path[0], &attempt, old, max_steps)
+    })
 }
 
 /// A cheaper path (by `options.cost`) with the same start that still ends in `goal`;
@@ -420,14 +528,22 @@ fn shortcuts<P: Propagator, V: Validity, R: Rng>(
         } else {
             rng.random_range(0..best.len() - 2)
         };
-        let (use_taut, steps) = SCHEDULE[attempt % SCHEDULE.len()];
+        let (use_taut, steps, track) = SCHEDULE[attempt % SCHEDULE.len()];
+        if track && !pursuit.timed {
+            continue; // the same pursuit as its untracked neighbour
+        }
         let lookahead = reach * steps;
         let Some(reference) = reference(pursuit, best, i, use_taut, reach, &mut taut) else {
             break;
         };
         let old = pursuit.cost.of_path(&best[i..], dt);
         let max_steps = 2 * (best.len() - i) + 10;
-        if let Some(tail) = pursuit.run(rng, best[i], &reference, lookahead, old, max_steps) {
+        let attempt = Attempt {
+            reference: &reference,
+            lookahead,
+            track,
+        };
+        if let Some(tail) = pursuit.run(rng, best[i], &attempt, old, max_steps) {
             best.truncate(i + 1);
             best.extend(tail);
             taut = None;
@@ -544,7 +660,12 @@ mod tests {
         assert!(measure(&shorter, dt).length < bound * old.length);
         // The default objective: the path driven at up to v_max, not 12, takes less time.
         let quicker = shortcut(&model, &valid, &goal, &path, &SmoothOptions::default());
-        assert!(measure(&quicker, dt).duration < 0.8 * old.duration);
+        assert!(
+            measure(&quicker, dt).duration < 0.8 * old.duration,
+            "{} vs {}",
+            measure(&quicker, dt).duration,
+            old.duration
+        );
         for out in [shorter, quicker] {
             assert_eq!(out[0], path[0]);
             assert!(goal.contains(out.last().unwrap()));
