@@ -18,6 +18,55 @@ pub fn in_disk<R: Rng>(rng: &mut R, centre: [f64; 2], radius: f64) -> [f64; 2] {
     [centre[0] + r * a.cos(), centre[1] + r * a.sin()]
 }
 
+/// The informed set of a path budget: the points `p` with |p - f1| + |p - f2| < `sum`,
+/// an ellipse with foci `f1` and `f2` (Gammell et al., Informed RRT*). None when the
+/// foci are `sum` or more apart (the set is empty).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ellipse {
+    centre: [f64; 2],
+    /// Unit vector along the major axis.
+    axis: [f64; 2],
+    semi_major: f64,
+    semi_minor: f64,
+}
+
+impl Ellipse {
+    pub fn new(f1: [f64; 2], f2: [f64; 2], sum: f64) -> Option<Self> {
+        let (dx, dy) = (f2[0] - f1[0], f2[1] - f1[1]);
+        let focal = dx.hypot(dy);
+        if sum.is_nan() || sum <= focal {
+            return None;
+        }
+        let axis = if focal > 0.0 {
+            [dx / focal, dy / focal]
+        } else {
+            [1.0, 0.0]
+        };
+        let semi_major = 0.5 * sum;
+        Some(Ellipse {
+            centre: [0.5 * (f1[0] + f2[0]), 0.5 * (f1[1] + f2[1])],
+            axis,
+            semi_major,
+            semi_minor: (semi_major * semi_major - 0.25 * focal * focal).sqrt(),
+        })
+    }
+
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.semi_major * self.semi_minor
+    }
+
+    /// Uniform inside the ellipse.
+    pub fn sample<R: Rng>(&self, rng: &mut R) -> [f64; 2] {
+        let [u, v] = in_disk(rng, [0.0, 0.0], 1.0);
+        let (a, b) = (u * self.semi_major, v * self.semi_minor);
+        let [ex, ey] = self.axis;
+        [
+            self.centre[0] + a * ex - b * ey,
+            self.centre[1] + a * ey + b * ex,
+        ]
+    }
+}
+
 /// Equal-weight Gaussian mixture with one diagonal covariance for all components.
 #[derive(Debug, Clone)]
 pub struct Gmm {
@@ -98,5 +147,32 @@ mod tests {
         assert!(((sxx / n - mx * mx) - c[0][0]).abs() < 0.03 * c[0][0]);
         assert!(((syy / n - my * my) - c[1][1]).abs() < 0.03 * c[1][1]);
         assert!(((sxy / n - mx * my) - c[0][1]).abs() < 0.03 * c[0][0].max(c[1][1]));
+    }
+
+    #[test]
+    fn ellipse_samples_fill_the_informed_set_and_nothing_else() {
+        let (f1, f2, sum) = ([1.0, 2.0], [7.0, -6.0], 14.0);
+        let e = Ellipse::new(f1, f2, sum).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let n = 100_000;
+        let d = |p: [f64; 2], f: [f64; 2]| (p[0] - f[0]).hypot(p[1] - f[1]);
+        let mut inner = 0;
+        for _ in 0..n {
+            let p = e.sample(&mut rng);
+            assert!(d(p, f1) + d(p, f2) <= sum + 1e-9, "{p:?}");
+            // Uniform: the similar ellipse of half the area holds half the samples.
+            let (x, y) = (p[0] - e.centre[0], p[1] - e.centre[1]);
+            let a = (x * e.axis[0] + y * e.axis[1]) / e.semi_major;
+            let b = (-x * e.axis[1] + y * e.axis[0]) / e.semi_minor;
+            if a * a + b * b <= 0.5 {
+                inner += 1;
+            }
+        }
+        let share = f64::from(inner) / f64::from(n);
+        assert!((share - 0.5).abs() < 0.01, "{share}");
+        // Semi-axes 7 and sqrt(49 - 25) = sqrt(24).
+        assert!((e.area() - std::f64::consts::PI * 7.0 * 24f64.sqrt()).abs() < 1e-9);
+        assert!(Ellipse::new(f1, f2, 10.0).is_none());
+        assert!(Ellipse::new(f1, f2, f64::NAN).is_none());
     }
 }

@@ -24,6 +24,7 @@ fn world() -> World {
 
 /// A unicycle that only drives forward at no more than half the bundled speed: a model
 /// written here, outside the crate, as a new model would be written in its own file.
+#[derive(Clone, Copy)]
 struct HalfSpeed;
 
 impl Propagator for HalfSpeed {

@@ -9,7 +9,7 @@
 //! sight; the paper uses the whole tree. No two-point boundary value problem is solved:
 //! the start tree must drive the whole way.
 
-use super::groups::{Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING};
+use super::groups::{Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING, ANYTIME, OBJECTIVE};
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -23,7 +23,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "b2u-rrt",
     reference: "MT-RRT paper, Section V baseline (bidirectional-to-unidirectional RRT)",
     summary: "start and goal trees until they meet, then the goal tree guides the start tree",
-    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING, &OBJECTIVE, &ANYTIME],
     params: &[
         ParamSpec::length(
             "goal_tree_step",

@@ -401,3 +401,26 @@ impl Group for Cost {
         Cost::default()
     }
 }
+
+/// Anytime improvement for the planners that stop at their first solution (`anytime`).
+pub static ANYTIME: GroupSpec = GroupSpec {
+    name: "anytime",
+    specs: &[ParamSpec::switch(
+        "anytime",
+        "on: after the first solution, spend the rest of time_limit lowering the objective (restarts bounded by the best cost, with informed sampling and pruning, and smoothing between them); off: stop at the first solution",
+        false,
+    )],
+};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Anytime(pub bool);
+
+impl Group for Anytime {
+    const NAME: &'static str = "anytime";
+    fn read(p: &Params) -> Self {
+        Anytime(p.on("anytime"))
+    }
+    fn absent() -> Self {
+        Anytime(false)
+    }
+}

@@ -15,7 +15,7 @@
 //! their turn (OMPL's CloseSamples). Unlike the other planners' `approach_bias`, it acts
 //! from the first iteration, not only once the tree is near the goal.
 
-use super::groups::{BUDGETS, MOTION, STOPPING};
+use super::groups::{BUDGETS, MOTION, STOPPING, ANYTIME, OBJECTIVE};
 use super::{groups::Motion, PlannerInfo, Search};
 use crate::cells::{new_cell_score, CellGrid, BAD_SCORE, BORDER_FRACTION, GOOD_SCORE};
 use crate::controls::RandomControls;
@@ -31,7 +31,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "kpiece",
     reference: "Sucan & Kavraki, WAFR 2008 (KPIECE1, as in OMPL's control::KPIECE1)",
     summary: "grid-guided exploration: expands from the least covered border cells of a projection",
-    groups: &[&BUDGETS, &STOPPING, &MOTION],
+    groups: &[&BUDGETS, &STOPPING, &MOTION, &OBJECTIVE, &ANYTIME],
     params: &[
         ParamSpec::real(
             "close_bias",

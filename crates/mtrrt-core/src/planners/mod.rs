@@ -5,6 +5,7 @@
 //! `solve` is where the robot model is chosen: it hands the problem's model to
 //! `solve_with`, which runs the planner's loop monomorphised for that model.
 
+mod anytime;
 mod budget;
 pub mod groups;
 mod search;
@@ -149,8 +150,9 @@ pub fn solve(
     })
 }
 
-/// `solve` for any robot model and validity check.
-pub fn solve_with<P: Propagator, V: Validity>(
+/// `solve` for any robot model and validity check; with `anytime = on`, a solved run
+/// is improved until its time budget ends (`anytime`).
+pub fn solve_with<P: Propagator + Copy, V: Validity + Copy>(
     problem: &Problem,
     model: P,
     valid: V,
@@ -159,7 +161,15 @@ pub fn solve_with<P: Propagator, V: Validity>(
     cancel: &mut dyn FnMut() -> bool,
 ) -> Result<Outcome> {
     planner(params.planner())?;
-    Ok(run(Search::new(
-        problem, model, valid, params, options, cancel,
-    )))
+    let options = Options {
+        started: Some(options.started.unwrap_or_else(Instant::now)),
+        ..options
+    };
+    let first = run(Search::new(problem, model, valid, params, options, cancel));
+    if !anytime::wanted(params) || !first.solved() {
+        return Ok(first);
+    }
+    Ok(anytime::improve(
+        problem, model, valid, params, options, cancel, first,
+    ))
 }

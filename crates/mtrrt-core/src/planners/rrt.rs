@@ -1,6 +1,6 @@
 //! RRT with the control-grid Extend (paper Alg. 1).
 
-use super::groups::{APPROACH, BUDGETS, EXTEND, GOAL_BIAS, STOPPING};
+use super::groups::{APPROACH, BUDGETS, EXTEND, GOAL_BIAS, STOPPING, ANYTIME, OBJECTIVE};
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -10,7 +10,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "rrt",
     reference: "MT-RRT paper, Alg. 1 (RRT with the control-grid Extend and Cost, Alg. 2-3)",
     summary: "one tree from the start, extended toward uniform samples",
-    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &STOPPING, &OBJECTIVE, &ANYTIME],
     params: &[],
     overrides: &[],
     anytime: false,

@@ -28,9 +28,7 @@ mod gate;
 mod guidance;
 mod route;
 
-use super::groups::{
-    ExtendSettings, Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING,
-};
+use super::groups::{ExtendSettings, Guidance, APPROACH, BUDGETS, EXTEND, GOAL_BIAS, GUIDANCE, STOPPING, ANYTIME, OBJECTIVE};
 use super::{PlannerInfo, Search};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, TreeDump, TreeKind};
@@ -46,7 +44,7 @@ pub static INFO: PlannerInfo = PlannerInfo {
     name: "mt-rrt",
     reference: "MT-RRT paper, Alg. 4, Section IV (multi-tree guided RRT)",
     summary: "a rooted tree guided by many geometric heuristic trees met on the way",
-    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING],
+    groups: &[&BUDGETS, &GOAL_BIAS, &EXTEND, &APPROACH, &GUIDANCE, &STOPPING, &OBJECTIVE, &ANYTIME],
     params: &[
         ParamSpec::choice(
             "contact",

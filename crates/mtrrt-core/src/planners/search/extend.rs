@@ -75,12 +75,17 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         let near = tree.state(near_id);
         self.stats.extend_calls += 1;
         let first = self.cheapest_from(&near, target);
-        self.stats.collision_checks += 1;
-        if self.admissible(&near, &first) {
+        // A step past an anytime restart's bound fails the node as a collision would,
+        // so that a node that can only lead past it retires.
+        let pruned = !self.within_bound(tree, near_id, &near, &first);
+        self.stats.collision_checks += u64::from(!pruned);
+        if !pruned && self.admissible(&near, &first) {
             return Some(self.grow(tree, near_id, first, target));
         }
-        self.stats.rooted_invalid += 1;
-        self.invalid(near.position(), first.position());
+        if !pruned {
+            self.stats.rooted_invalid += 1;
+            self.invalid(near.position(), first.position());
+        }
         let f = &mut tree.failures[near_id as usize];
         *f = f.saturating_add(1);
         let retire_after = self.extender.retire_after;
@@ -173,7 +178,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
                 break;
             }
             self.stats.collision_checks += 1;
-            if !self.admissible(&s, &next) {
+            if !self.within_bound(tree, at, &s, &next) || !self.admissible(&s, &next) {
                 break;
             }
             at = self.add_node(tree, next, at);

@@ -3,6 +3,7 @@
 //! Monte-Carlo motions and goal approach (`motion.rs`), each set up from the planner's
 //! parameter groups.
 
+mod bound;
 mod extend;
 mod motion;
 
@@ -11,6 +12,7 @@ use super::groups::{Approach, Budgets, ExtendSettings, GoalBias, Metric, Stoppin
 use super::Options;
 use crate::close::CloseSamples;
 use crate::controls::GridControls;
+use crate::cost::Cost;
 use crate::extend::CostWeights;
 use crate::model::Propagator;
 use crate::outcome::{Outcome, Stats, Status, TreeDump};
@@ -71,6 +73,10 @@ pub struct Search<'a, P, V> {
     /// Scratch states of braking manoeuvres and Monte-Carlo motions.
     braking: Vec<State>,
     motion: Vec<State>,
+    /// The objective (`objective` group): what an anytime restart's bound bounds.
+    cost: Cost,
+    /// An anytime restart's cost bound (`bounded`).
+    bound: Option<bound::CostBound>,
 }
 
 /// A radian of heading in map units for the nearest-node choice (0 = by position): one
@@ -169,6 +175,8 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             invalid_log: Vec::new(),
             braking: Vec::new(),
             motion: Vec::new(),
+            cost: params.group::<Cost>(),
+            bound: None,
         }
     }
 
@@ -218,6 +226,10 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             return sampling::in_disk(&mut self.rng, goal.centre, goal.radius);
         }
         let world = self.problem.world;
+        if self.bound.is_some() {
+            let (free, clearance) = (s.free_sampling, s.centre_clearance);
+            return self.informed_sample(|p| !free || world.point_clears(p[0], p[1], clearance));
+        }
         let bounds = world.bounds();
         let mut p = sampling::uniform(&mut self.rng, bounds);
         if s.free_sampling {
@@ -236,6 +248,7 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
     pub fn add_node(&mut self, tree: &mut KinoTree, s: State, parent: u32) -> u32 {
         self.stats.nodes += 1;
         let n = tree.push(s, parent, self.stats.iterations);
+        self.note_cost_to_come(tree, parent, n);
         let e = self.problem.goal.excess(&s);
         self.close.consider(e.0 + e.1 * self.reach, n);
         if e.0 < self.closest.0 .0 || (e.0 == self.closest.0 .0 && e.1 < self.closest.0 .1) {
