@@ -55,3 +55,26 @@ def test_smoothing_reports_ratios_to_the_bounds() -> None:
     solved, ratios = int(row[0]), [float(x) for x in row[1:]]
     assert solved == 2 and all(x >= 1.0 for x in ratios)
     assert ratios[1] <= ratios[0]  # smoothed for duration: never slower
+
+
+def test_improvement_reports_first_and_budget_ratios() -> None:
+    out = run(
+        "improvement.py",
+        str(MAPS / "dynamics" / "door.problem.yaml"),
+        "--planners",
+        "rrt",
+        "sst",
+        "--seeds",
+        "2",
+        "--budgets",
+        "0.5",
+        "1",
+    )
+    rows = re.findall(
+        r"\| \S+door\.problem\.yaml \| (rrt|sst) \| (\d)/2 \| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \|", out
+    )
+    assert [r[0] for r in rows] == ["rrt", "sst"], out
+    for _, solved, *ratios in rows:
+        first, by_half, by_one, length = (float(x) for x in ratios)
+        assert int(solved) == 2 and min(first, by_half, by_one, length) >= 1.0
+        assert first >= by_half >= by_one  # the best so far never gets worse

@@ -10,8 +10,10 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+import mtrrt
 from mtrrt.maps import load_map
 from mtrrt.problem import Footprint, Goal, Robot
 
@@ -52,7 +54,6 @@ def test_plan_json_rechecks_without_the_planner(tmp_path: Path) -> None:
     fp = doc["robot"]["footprint"]
     assert fp == {"type": "disk", "radius": 4.0}
     robot = Robot(Footprint.disk(fp["radius"]), **{k: v for k, v in doc["robot"].items() if k != "footprint"})
-    import numpy as np
 
     bad = check_path(
         load_map(doc["map"]["source"]),
@@ -105,6 +106,28 @@ def test_overrides_and_errors(tmp_path: Path) -> None:
     assert bad.returncode == 2 and "none.png" in bad.stderr and "Traceback" not in bad.stderr
     bad = subprocess.run([*CLI, "plan", str(MAPS / "room.png"), "--time-limit", "-3"], capture_output=True, text=True)
     assert bad.returncode == 2 and "time_limit" in bad.stderr and "-3" in bad.stderr
+
+
+def test_improve_keeps_improving_and_the_path_checks_out() -> None:
+    problem = MAPS / "dynamics" / "kinked.problem.yaml"
+    out = subprocess.run(
+        [*CLI, "plan", str(problem), "--planner", "rrt", "--improve", "1.5", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    doc = json.loads(out.stdout)
+    assert doc["solved"] and doc["params"]["anytime"] == "on" and doc["params"]["time_limit"] == 1.5
+    history = doc["cost_history"]
+    assert len(history) > 1 and all(b[1] < a[1] for a, b in zip(history, history[1:], strict=False))
+    assert doc["stats"]["duration_s"] == history[-1][1]
+    p = mtrrt.load_problem(problem)
+    bad = check_path(p.map, p.robot, np.array(doc["path"]), np.array(doc["controls"]), p.start, p.goal)
+    assert not bad, bad[:3]
+    text = subprocess.run(
+        [*CLI, "plan", str(problem), "--planner", "sst", "--improve", "0.5"], capture_output=True, text=True
+    )
+    assert text.returncode == 0 and "improved" in text.stdout
 
 
 def test_ctrl_c_stops_a_long_plan() -> None:
@@ -234,6 +257,9 @@ def test_params_that_are_no_planner_parameters_or_come_twice_are_refused(monkeyp
     assert "give it with --seed" in _refused(capsys, ["plan", "maze", "--param", "seed=5"])
     err = _refused(capsys, ["plan", "maze", "--param", "time_limit=abc", "--time-limit", "5"])
     assert "time_limit is given twice" in err and "abc" in err
+    err = _refused(capsys, ["plan", "maze", "--improve", "2", "--time-limit", "5"])
+    assert "--improve 2.0 sets time_limit" in err and "5.0" in err
+    assert "sets anytime" in _refused(capsys, ["plan", "maze", "--improve", "2", "--param", "anytime=off"])
     assert "connect_radius is given twice" in _refused(
         capsys, ["plan", "maze", "--param", "connect_radius=1", "--param", "connect_radius=2"]
     )

@@ -80,6 +80,13 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument("--goal-speed", type=float, metavar="TOL", help="also require |v| <= TOL at the goal")
     p.add_argument("--goal-turn-rate", type=float, metavar="TOL", help="also require |omega| <= TOL at the goal")
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget in seconds")
+    p.add_argument(
+        "--improve",
+        type=float,
+        metavar="S",
+        help="keep improving the solution by the objective (--param objective=...) until S seconds in all: "
+        "the time limit becomes S and the planner runs with anytime=on (SST always improves)",
+    )
     p.add_argument("--max-iterations", type=int, metavar="N", help="budget of samples")
     p.add_argument("--radius", type=float, metavar="R", help="robot disk footprint radius")
     p.add_argument("--v-min", type=float)
@@ -187,6 +194,14 @@ def planner_params(args: argparse.Namespace) -> dict[str, Any]:
                 "give it once"
             )
         params[name] = value
+    improve = getattr(args, "improve", None)
+    if improve is not None:
+        for name in ("time_limit", "anytime"):
+            if name in params:
+                raise ValueError(f"--improve {improve} sets {name}; it is also given as {params[name]}: give one")
+        params["time_limit"] = improve
+        if args.planner != "sst":
+            params["anytime"] = "on"
     return params
 
 
@@ -243,6 +258,12 @@ def _report(args: argparse.Namespace, problem: Problem, result: Result) -> None:
             print(f"  trajectory length       {s.trajectory_length or 0.0:.2f}")
             print(f"  duration                {s.duration_s or 0.0:.2f} s")
             print(f"  control effort          {s.control_effort or 0.0:.4g}")
+            history = result.cost_history
+            if len(history) > 1:
+                print(
+                    f"  improved {len(history) - 1} times    cost {history[0, 1]:.4g} at "
+                    f"{history[0, 0] * 1e3:.0f} ms -> {history[-1, 1]:.4g} at {history[-1, 0] * 1e3:.0f} ms"
+                )
         else:
             # No solution: no time to one and no length; how long it searched, and how near it came.
             print(f"  no solution after       {s.elapsed_s * 1e3:.2f} ms")
