@@ -73,3 +73,18 @@ def test_the_unicycle_rejects_the_reeds_shepp_reference(driver: Path, tmp_path: 
     header = export(ROOT / "maps" / "maze.png", tmp_path / "maze")
     proc = subprocess.run([str(driver), str(header), "--planner", "RS-RRTstar"], capture_output=True, text=True)
     assert proc.returncode != 0 and "needs a car" in proc.stderr
+
+
+def test_sst_costs_the_time_driven_under_the_duration_objective(driver: Path, tmp_path: Path) -> None:
+    path = ROOT / "maps" / "room.problem.yaml"
+    header = export(path, tmp_path / "room")
+    problem = mtrrt.load_problem(path)
+    dump = tmp_path / "path.txt"
+    row = run_driver(driver, header, "SST", "--time-limit", "3", "--objective", "duration", "--path", str(dump))
+    assert row["objective"] == "duration" and row["solved"] == "1", row
+    steps = len(np.loadtxt(dump)) - 1  # one state a step
+    assert float(row["cost"]) == pytest.approx(steps * problem.robot.dt, rel=1e-6)
+    assert float(row["final_cost"]) <= float(row["cost"])
+    # Under the default objective the cost is the length, as before.
+    row = run_driver(driver, header, "SST", "--time-limit", "3")
+    assert row["objective"] == "length" and float(row["cost"]) == pytest.approx(float(row["length"]), rel=1e-3)

@@ -3,7 +3,7 @@
 //
 //   driver PROBLEM.txt --planner KPIECE1|RRT|SST|RS-RRTstar --seed N [--time-limit S] [--runs K]
 //          [--cell C] [--selection R] [--pruning R] [--min-steps 1] [--max-steps 10]
-//          [--clock cpu|wall] [--path FILE]
+//          [--clock cpu|wall] [--objective length|duration] [--path FILE]
 //
 // Prints one line per run, `key=value` fields:
 //   planner seed solved exact approximate time_s wall_s clock length cost final_length final_cost budget_s
@@ -11,8 +11,9 @@
 // time_s (the solving thread's CPU time, or wall time with --clock wall; wall_s always wall),
 // length and cost belong to the first exact solution; SST keeps optimising until the
 // budget, final_length and final_cost are its best path's then. length = sum |v| dt along a path,
-// re-propagated step by step; cost = the path's cost under SST's objective, the same travel
-// (an odometer carried in the state). --path FILE writes the first exact path re-propagated,
+// re-propagated step by step; cost = the path's cost under SST's objective: with --objective
+// length (the default) the same travel, with duration the time driven (an odometer of both
+// carried in the state). --path FILE writes the first exact path re-propagated,
 // one state a step: `x y theta v omega` (the car: `x y theta v omega phi`), for tests/checker.py.
 //
 // Two models (the same as mtrrt's), both with state (x, y, theta, v, u) in SE(2) x R^2 plus an
@@ -285,8 +286,13 @@ const SE2 &pose(const ob::State *s) { return *s->as<ob::CompoundState>()->as<SE2
 SE2 &pose(ob::State *s) { return *s->as<ob::CompoundState>()->as<SE2>(0); }
 const RV &vel(const ob::State *s) { return *s->as<ob::CompoundState>()->as<RV>(1); }
 RV &vel(ob::State *s) { return *s->as<ob::CompoundState>()->as<RV>(1); }
-double odometer(const ob::State *s) { return (*s->as<ob::CompoundState>()->as<RV>(2))[0]; }
-void set_odometer(ob::State *s, double v) { (*s->as<ob::CompoundState>()->as<RV>(2))[0] = v; }
+// The odometer: [0] the distance travelled, [1] the time driven.
+double odometer(const ob::State *s, int k = 0) { return (*s->as<ob::CompoundState>()->as<RV>(2))[k]; }
+void set_odometer(ob::State *s, double distance, double time = 0.0) {
+    auto &odo = *s->as<ob::CompoundState>()->as<RV>(2);
+    odo[0] = distance;
+    odo[1] = time;
+}
 constexpr double kMaxOdometer = 1e12;
 
 // Exact unicycle arc under constant (v, w) for time t (chord form, stable for w -> 0).
@@ -323,7 +329,7 @@ public:
         o.setYaw(wrap(nth));
         vel(out)[0] = ok ? v : kNone;  // an invalid step: the validity checker rejects NaN
         vel(out)[1] = w;
-        set_odometer(out, odometer(s) + std::abs(v) * duration);
+        set_odometer(out, odometer(s) + std::abs(v) * duration, odometer(s, 1) + duration);
     }
     bool canPropagateBackward() const override { return false; }
 
@@ -360,7 +366,7 @@ public:
         o.setYaw(wrap(nth));
         vel(out)[0] = ok ? v : kNone;  // an invalid step: the validity checker rejects NaN
         vel(out)[1] = phi;
-        set_odometer(out, odometer(s) + std::abs(v) * duration);
+        set_odometer(out, odometer(s) + std::abs(v) * duration, odometer(s, 1) + duration);
     }
     bool canPropagateBackward() const override { return false; }
 
@@ -426,17 +432,21 @@ private:
     double cell_;
 };
 
-// SST's objective: distance travelled, sum |v| dt, exact from the odometer (OMPL 1.5's SST
-// costs a motion from its two end states only).
+// SST's objective: distance travelled, sum |v| dt, or time driven, sum dt, exact from the
+// odometer (OMPL 1.5's SST costs a motion from its two end states only).
 class Travel : public ob::OptimizationObjective {
 public:
-    explicit Travel(const ob::SpaceInformationPtr &si) : ob::OptimizationObjective(si) {
-        description_ = "distance travelled";
+    Travel(const ob::SpaceInformationPtr &si, bool duration)
+        : ob::OptimizationObjective(si), k_(duration ? 1 : 0) {
+        description_ = duration ? "time driven" : "distance travelled";
     }
     ob::Cost stateCost(const ob::State *) const override { return identityCost(); }
     ob::Cost motionCost(const ob::State *a, const ob::State *b) const override {
-        return ob::Cost(odometer(b) - odometer(a));
+        return ob::Cost(odometer(b, k_) - odometer(a, k_));
     }
+
+private:
+    int k_;
 };
 
 // Seconds since construction on the calling thread's CPU clock (or the wall clock).
@@ -472,7 +482,7 @@ struct Options {
     unsigned long seed = 1;
     int runs = 1, min_steps = 1, max_steps = 10;
     double time_limit = 2.0, cell = 0, selection = 0, pruning = 0;
-    bool wall_clock = false;
+    bool wall_clock = false, duration = false;
 };
 
 Options parse(int argc, char **argv) {
@@ -493,6 +503,11 @@ Options parse(int argc, char **argv) {
         else if (a == "--min-steps") o.min_steps = std::stoi(next());
         else if (a == "--max-steps") o.max_steps = std::stoi(next());
         else if (a == "--path") o.path_file = next();
+        else if (a == "--objective") {
+            std::string c = next();
+            if (c != "length" && c != "duration") fail("--objective must be length or duration");
+            o.duration = c == "duration";
+        }
         else if (a == "--clock") {
             std::string c = next();
             if (c != "cpu" && c != "wall") fail("--clock must be cpu or wall");
@@ -570,7 +585,7 @@ ob::StateSpacePtr make_space(const Problem &p, const World &world, double cell) 
     auto space = std::make_shared<ob::CompoundStateSpace>();
     space->addSubspace(se2, 1.0);
     space->addSubspace(vw, p.dt);  // a speed difference counts as one step's travel
-    auto odo = std::make_shared<ob::RealVectorStateSpace>(1);
+    auto odo = std::make_shared<ob::RealVectorStateSpace>(2);
     odo->setBounds(0.0, kMaxOdometer);
     space->addSubspace(odo, 0.0);
     space->registerDefaultProjection(std::make_shared<XYProjection>(space.get(), cell));
@@ -636,7 +651,7 @@ Run make_run(const Options &opt, const Problem &p, const World &world, const Rad
     ss.addStartState(start);
     run.goal = std::make_shared<Goal>(si, p);
     ss.setGoal(run.goal);
-    run.objective = std::make_shared<Travel>(si);
+    run.objective = std::make_shared<Travel>(si, opt.duration);
     ss.setOptimizationObjective(run.objective);
     run.planner = make_planner(opt, si, radii.selection, radii.pruning);
     ss.setPlanner(run.planner);
@@ -706,12 +721,12 @@ void solve_and_report(const Options &opt, const Problem &p, const Run &run, cons
     std::printf(
         "planner=%s seed=%lu run=%d solved=%d exact=%d approximate=%d time_s=%.6f wall_s=%.6f clock=%s length=%.6g cost=%.6g "
         "final_length=%.6g final_cost=%.6g budget_s=%.3f checked=%d states=%u cell=%.6g selection=%.6g pruning=%.6g "
-        "status=%s problem=%s\n",
+        "objective=%s status=%s problem=%s\n",
         opt.planner.c_str(), opt.seed, index, exact ? 1 : 0, exact ? 1 : 0, approximate ? 1 : 0, first, first_wall,
         opt.wall_clock ? "wall" : "cpu", paths.length, paths.cost, paths.final_length, paths.final_cost, opt.time_limit,
         paths.checked ? 1 : 0, pd.numVertices(), opt.planner == "KPIECE1" ? radii.cell : NAN,
-        opt.planner == "SST" ? radii.selection : NAN, opt.planner == "SST" ? radii.pruning : NAN, status_text.c_str(),
-        p.name.c_str());
+        opt.planner == "SST" ? radii.selection : NAN, opt.planner == "SST" ? radii.pruning : NAN,
+        opt.duration ? "duration" : "length", status_text.c_str(), p.name.c_str());
     std::fflush(stdout);
 }
 

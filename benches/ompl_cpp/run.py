@@ -1,14 +1,16 @@
 """Run the C++ OMPL driver on every problem of a suite and write a Markdown table.
 
     python benches/ompl_cpp/run.py benches/hard.yaml [--variant disk] [--runs 20]
-        [--time-limit S] [--planners KPIECE1 RRT SST] [--out FILE] [--work DIR]
+        [--time-limit S] [--planners KPIECE1 RRT SST] [--objective length|duration]
+        [--out FILE] [--work DIR]
 
 For each problem of the suite: export it (export.py), run `driver` once per planner and
 seed (seeds 1..runs, one process each, so every run is seeded by itself), keep the raw
 lines in FILE.csv and write FILE (default out/ompl-cpp/<suite>[-<variant>].md): per
 problem and planner the success rate, the median time to the first solution (solved runs;
 and over all runs, counting a failure as the budget), the median path length (sum |v| dt),
-and for SST the median final cost at the budget. `--variant disk` runs NAME-disk.problem.yaml
+and for SST the median final length and cost (under `--objective`: length, or duration in
+seconds) at the budget. `--variant disk` runs NAME-disk.problem.yaml
 in place of each NAME.problem.yaml (the dynamics suite's OMPL variants). The car suite
 (benches/car.yaml, `model: bicycle`) runs as it is: the driver checks the car's own footprint.
 The budget is the suite's `peers.params.time_limit`, else its `params.time_limit` (car: 5 s).
@@ -86,8 +88,8 @@ def _fmt(x: float | None, digits: int = 3) -> str:
 def table(rows: list[dict[str, str]], budget: float) -> list[str]:
     out = [
         "| problem | planner | solved | median time (solved) s | median time (all) s | median length | "
-        "final length (SST, RS-RRTstar) | KPIECE1 cell |",
-        "|---|---|---|---|---|---|---|---|",
+        "final length (SST, RS-RRTstar) | final cost (SST) | KPIECE1 cell |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     problems = list(dict.fromkeys(r["problem"] for r in rows))
     for prob in problems:
@@ -100,10 +102,12 @@ def table(rows: list[dict[str, str]], budget: float) -> list[str]:
             t_all = _median([float(r["time_s"]) if r["solved"] == "1" else budget for r in runs])
             length = _median([float(r["length"]) for r in solved])
             final = _median([float(r["final_length"]) for r in solved]) if planner in ("SST", "RS-RRTstar") else None
+            cost = _median([float(r["final_cost"]) for r in solved]) if planner == "SST" else None
             cell = runs[0].get("cell", "nan")
             out.append(
                 f"| {prob} | {planner} | {len(solved)}/{len(runs)} | {_fmt(t_solved)} | {_fmt(t_all)} | "
                 f"{_fmt(length, 4)} | {_fmt(final, 4) if final is not None else ''} | "
+                f"{_fmt(cost, 4) if cost is not None else ''} | "
                 f"{cell if planner == 'KPIECE1' else ''} |"
             )
     return out
@@ -119,6 +123,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--driver", type=Path, default=HERE / "driver")
     parser.add_argument("--work", type=Path, default=Path("/tmp/mtrrt-ompl-cpp"), help="where exports go")
     parser.add_argument("--out", type=Path, help="the Markdown file (default out/ompl-cpp/<suite>.md)")
+    parser.add_argument(
+        "--objective", choices=("length", "duration"), default="length", help="SST's cost (default length)"
+    )
     parser.add_argument("--driver-args", default="", help="extra driver options, e.g. '--cell 20'")
     parser.add_argument("--table-only", action="store_true", help="rewrite the table from the CSV of an earlier run")
     args = parser.parse_args(argv)
@@ -140,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
         for planner in args.planners:
             for seed in range(1, args.runs + 1):
                 cmd = [str(args.driver), str(header), "--planner", planner, "--seed", str(seed)]
-                cmd += ["--time-limit", str(budget), *extra]
+                cmd += ["--time-limit", str(budget), "--objective", args.objective, *extra]
                 line = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip()
                 row = parse_line(line)
                 if row["solved"] == "1" and row["checked"] != "1":
@@ -164,7 +171,8 @@ def main(argv: list[str] | None = None) -> int:
         "(the machine is shared, so wall time would measure the neighbours; the CSV has both); a failed "
         "run counts as the "
         "budget in the 'all' median. Length = sum of |v| dt along the returned path (re-propagated). "
-        "SST keeps optimising until the budget: its final length is its best path's by then. RS-RRTstar "
+        f"SST keeps optimising its {args.objective} until the budget: its final length and cost are its best "
+        "path's by then. RS-RRTstar "
         "(geometric RRT* on Reeds–Shepp curves, the car's reference: no speed or steering-rate limits) "
         "reports its first and its best length at the budget. "
         "KPIECE1 projects on (x, y) with square cells of the size shown (map units). Raw runs: "
