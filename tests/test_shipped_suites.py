@@ -12,7 +12,7 @@ import pytest
 
 from mtrrt.bench.suite import load_suite
 
-SUITES = ("paper", "hard", "dynamics", "car", "trailer")
+SUITES = ("paper", "hard", "dynamics", "car", "trailer", "improve")
 OUTPUTS = ("table.md", "table.csv", "solved.png", "boxplots.png", "fig2.png", "fig3.png")
 
 
