@@ -79,15 +79,7 @@ def _add_plan_parser(sub: Any) -> None:
     )
     p.add_argument("--goal-speed", type=float, metavar="TOL", help="also require |v| <= TOL at the goal")
     p.add_argument("--goal-turn-rate", type=float, metavar="TOL", help="also require |omega| <= TOL at the goal")
-    p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget in seconds")
-    p.add_argument(
-        "--improve",
-        type=float,
-        metavar="S",
-        help="keep improving the solution by the objective (--param objective=...) until S seconds in all: "
-        "the time limit becomes S and the planner runs with anytime=on (SST always improves)",
-    )
-    p.add_argument("--max-iterations", type=int, metavar="N", help="budget of samples")
+    _add_budget_arguments(p)
     p.add_argument("--radius", type=float, metavar="R", help="robot disk footprint radius")
     p.add_argument("--v-min", type=float)
     p.add_argument("--v-max", type=float)
@@ -130,6 +122,19 @@ def _add_plan_parser(sub: Any) -> None:
         metavar="FILE",
         help="write the time-stamped trajectory (t, x, y, theta, v, omega) as .csv or .json",
     )
+
+
+def _add_budget_arguments(p: argparse.ArgumentParser) -> None:
+    """`plan`'s budgets: wall time, samples, and the time to keep improving."""
+    p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget in seconds")
+    p.add_argument(
+        "--improve",
+        type=float,
+        metavar="S",
+        help="keep improving the solution by the objective (--param objective=...) until S seconds in all: "
+        "the time limit becomes S and the planner runs with anytime=on (SST always improves)",
+    )
+    p.add_argument("--max-iterations", type=int, metavar="N", help="budget of samples")
 
 
 def robot_from_args(args: argparse.Namespace, problem: Problem) -> Problem:
