@@ -273,14 +273,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 cap,
             };
             ranked(&capped, grid, rng, at, target, &self.weights, &mut out);
-            // A state pressed against a wall fails every candidate: mind the deadline.
-            let deadline = self.deadline;
-            found = out
-                .iter()
-                .skip(usize::from(!spin))
-                .map(|c| c.1)
-                .take_while(|_| Instant::now() < deadline)
-                .find(|c| (!spin || c.v == 0.0) && self.admissible(at, c));
+            found = self.first_admissible(at, &out, usize::from(!spin), |c| !spin || c.v == 0.0);
             if found.is_some() {
                 self.spins_left -= usize::from(spin);
                 break;
@@ -304,14 +297,27 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             cap,
         };
         track::ranked(&capped, &mut self.grid, rng, at, target, &mut out);
-        let deadline = self.deadline;
-        let found = out
-            .iter()
-            .map(|c| c.1)
-            .take_while(|_| Instant::now() < deadline)
-            .find(|c| self.admissible(at, c));
+        let found = self.first_admissible(at, &out, 0, |_| true);
         self.candidates = out;
         found
+    }
+
+    /// The first of the candidates `out` after `skip` that `keep` takes and that is
+    /// admissible, looked at while the deadline lasts (a state pressed against a wall
+    /// fails every candidate).
+    fn first_admissible(
+        &mut self,
+        at: &State,
+        out: &[(f64, State)],
+        skip: usize,
+        keep: impl Fn(&State) -> bool,
+    ) -> Option<State> {
+        let deadline = self.deadline;
+        out.iter()
+            .skip(skip)
+            .map(|c| c.1)
+            .take_while(|_| Instant::now() < deadline)
+            .find(|c| keep(c) && self.admissible(at, c))
     }
 
     /// The step is free and its end can still brake to rest.
