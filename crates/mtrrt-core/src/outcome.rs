@@ -1,5 +1,6 @@
 //! What a planner returns: path, controls, trees and statistics.
 
+use crate::cost::Measures;
 use crate::robot::State;
 use crate::tree::{Forest, KinoTree, NO_PARENT};
 
@@ -172,6 +173,15 @@ stats! {
     nodes: u64,
     /// Motion and pose checks asked of the validity checker.
     collision_checks: u64,
+}
+
+impl Stats {
+    /// Records a solved path's measures.
+    pub fn record_solution(&mut self, m: &Measures) {
+        self.trajectory_length = Some(m.length);
+        self.duration_s = Some(m.duration);
+        self.control_effort = Some(m.effort);
+    }
 }
 
 /// Why a planner stopped.

@@ -41,11 +41,17 @@ impl GoalRegion {
         pos == 0.0 && rest == 0.0
     }
 
+    /// How far `p` is from the goal disk (0 inside it).
+    #[inline]
+    pub fn distance(&self, p: [f64; 2]) -> f64 {
+        ((p[0] - self.centre[0]).hypot(p[1] - self.centre[1]) - self.radius).max(0.0)
+    }
+
     /// How far `s` is outside the region: (distance beyond the disk, and the sum of the
     /// heading (rad), speed and turn-rate excesses). Both 0 inside.
     #[inline]
     pub fn excess(&self, s: &State) -> (f64, f64) {
-        let pos = ((s.x - self.centre[0]).hypot(s.y - self.centre[1]) - self.radius).max(0.0);
+        let pos = self.distance(s.position());
         let mut rest = 0.0;
         if let Some((h, tol)) = self.heading {
             rest += (wrap_angle(s.theta - h).abs() - tol).max(0.0);

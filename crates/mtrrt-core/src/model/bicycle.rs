@@ -141,6 +141,7 @@ impl Propagator for Bicycle {
         self.limits.a_v
     }
 
+    #[inline]
     fn stopping_distance(&self, s: &State) -> f64 {
         let l = &self.limits;
         if l.v_min > 0.0 || l.v_max < 0.0 {

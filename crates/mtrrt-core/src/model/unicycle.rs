@@ -90,6 +90,7 @@ impl Propagator for Unicycle {
         self.limits.a_v
     }
 
+    #[inline]
     fn stopping_distance(&self, s: &State) -> f64 {
         let l = &self.limits;
         if l.v_min > 0.0 || l.v_max < 0.0 {

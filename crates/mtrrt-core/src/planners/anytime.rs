@@ -11,7 +11,7 @@
 //! loop and does not read the switch.
 
 use super::groups::{Anytime, Budgets};
-use super::{run, Options, Search};
+use super::{controls_of, run, Options, Search};
 use crate::cost::{measure, Cost};
 use crate::model::Propagator;
 use crate::outcome::{Outcome, Stats, Status};
@@ -134,8 +134,7 @@ pub(super) fn improve<P: Propagator + Copy, V: Validity + Copy>(
 
 /// No path costs less than this: the bound of the straight way into the goal disk.
 fn cost_floor<P: Propagator>(problem: &Problem, model: &P, cost: &Cost) -> f64 {
-    let (s, g) = (problem.start.position(), &problem.goal);
-    let d = ((s[0] - g.centre[0]).hypot(s[1] - g.centre[1]) - g.radius).max(0.0);
+    let d = problem.goal.distance(problem.start.position());
     cost.lower_bound(d, model.max_speed())
 }
 
@@ -159,19 +158,9 @@ fn take_if_cheaper<P: Propagator>(
     if c.is_nan() || c >= *best_cost * (1.0 - EPS) {
         return false;
     }
-    let m = measure(&path, dt);
-    best.controls = path
-        .iter()
-        .skip(1)
-        .map(|s| {
-            let [v, turn] = model.held(s);
-            [v, turn, dt]
-        })
-        .collect();
+    best.controls = controls_of(model, &path);
+    best.stats.record_solution(&measure(&path, dt));
     best.path = path;
-    best.stats.trajectory_length = Some(m.length);
-    best.stats.duration_s = Some(m.duration);
-    best.stats.control_effort = Some(m.effort);
     *best_cost = c;
     let t = started.elapsed().as_secs_f64();
     best.stats.cost_history.push([t, c]);

@@ -18,6 +18,7 @@ use crate::model::{with_model, Model, Propagator};
 use crate::outcome::Outcome;
 use crate::params::{GroupSpec, Override, ParamSpec, ParamValue, Params, Preset};
 use crate::problem::Problem;
+use crate::robot::State;
 use crate::validity::{Validity, WorldValidity};
 use std::time::Instant;
 
@@ -106,6 +107,18 @@ pub fn params_for<'a>(
         p.set(k, &v)?;
     }
     Ok(p)
+}
+
+/// The (v, turn, dt) of each segment of `path`: what each state after the first holds.
+fn controls_of<P: Propagator>(model: &P, path: &[State]) -> Vec<[f64; 3]> {
+    let dt = model.dt();
+    path.iter()
+        .skip(1)
+        .map(|s| {
+            let [v, turn] = model.held(s);
+            [v, turn, dt]
+        })
+        .collect()
 }
 
 /// How a run reports beyond its path and statistics.

@@ -202,10 +202,6 @@ struct Pursuit<'a, P, V> {
     /// The robot can stand still (else it never brakes to rest and is not filtered).
     stoppable: bool,
     cost: Cost,
-    /// Pursuits draw their speeds below the reference's speed profile (`profile`): set
-    /// for the duration objective, whose pursuits at full speed overshoot every corner
-    /// under tight accelerations.
-    timed: bool,
     deadline: Instant,
 }
 
@@ -243,7 +239,6 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
                 ..start
             }),
             cost: options.cost,
-            timed: options.cost.objective == crate::cost::Objective::Duration,
             deadline: started + Duration::from_secs_f64(options.time_limit.max(0.0)),
         }
     }
@@ -302,6 +297,13 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
         found
     }
 
+    /// Pursuits draw their speeds below the reference's speed profile (`profile`) for the
+    /// duration objective: at full speed they overshoot every corner under tight
+    /// accelerations.
+    fn timed(&self) -> bool {
+        self.cost.objective == crate::cost::Objective::Duration
+    }
+
     /// The first of the candidates `out` after `skip` that `keep` takes and that is
     /// admissible, looked at while the deadline lasts (a state pressed against a wall
     /// fails every candidate).
@@ -352,12 +354,11 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
         let mut spent = 0.0;
         let max_speed = self.model.max_speed();
         self.spins_left = MAX_SPINS;
-        let profile = self.timed.then(|| {
+        let profile = self.timed().then(|| {
             // The goal's speed from the first reference point inside the goal disk on.
-            let (c, r) = (self.goal.centre, self.goal.radius);
             let inside = reference
                 .iter()
-                .position(|p| (p[0] - c[0]).hypot(p[1] - c[1]) <= r)
+                .position(|&p| self.goal.distance(p) == 0.0)
                 .unwrap_or(reference.len() - 1);
             let end = (inside, self.goal.speed.unwrap_or(max_speed));
             speed_profile(self.model, reference, lookahead, from.v, end)
@@ -395,9 +396,7 @@ impl<'a, P: Propagator, V: Validity> Pursuit<'a, P, V> {
             };
             spent += self.cost.edge(&at, &next, dt);
             // The goal is at least its distance away: stop as soon as no cheaper is possible.
-            let to_goal = ((next.x - self.goal.centre[0]).hypot(next.y - self.goal.centre[1])
-                - self.goal.radius)
-                .max(0.0);
+            let to_goal = self.goal.distance(next.position());
             if spent + self.cost.lower_bound(to_goal, max_speed) >= budget - 1e-9 {
                 return None;
             }
@@ -535,7 +534,7 @@ fn shortcuts<P: Propagator, V: Validity, R: Rng>(
             rng.random_range(0..best.len() - 2)
         };
         let (use_taut, steps, track) = SCHEDULE[attempt % SCHEDULE.len()];
-        if track && !pursuit.timed {
+        if track && !pursuit.timed() {
             continue; // the same pursuit as its untracked neighbour
         }
         let lookahead = reach * steps;

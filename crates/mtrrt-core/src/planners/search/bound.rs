@@ -62,9 +62,9 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
 
     /// A lower bound of the cost from `p` into the goal disk.
     fn cost_to_goal(&self, bound: &CostBound, p: [f64; 2]) -> f64 {
-        let g = &self.problem.goal;
-        let d = ((p[0] - g.centre[0]).hypot(p[1] - g.centre[1]) - g.radius).max(0.0);
-        bound.cost.lower_bound(d, bound.max_speed)
+        bound
+            .cost
+            .lower_bound(self.problem.goal.distance(p), bound.max_speed)
     }
 
     /// True when a path through `p` may beat the bound (always, without one).

@@ -323,23 +323,14 @@ impl<'a, P: Propagator, V: Validity> Search<'a, P, V> {
             ),
         };
         let path = tree.branch(end);
-        let controls: Vec<[f64; 3]> = path
-            .iter()
-            .skip(1)
-            .map(|s| {
-                let [v, turn] = self.model.held(s);
-                [v, turn, dt]
-            })
-            .collect();
+        let controls = super::controls_of(&self.model, &path);
         let m = crate::cost::measure(&path, dt);
         self.stats.elapsed_s = elapsed;
         if approximate {
             self.stats.approximate_length = Some(m.length);
             self.stats.goal_distance = self.problem.goal.excess(&tree.state(end)).0;
         } else {
-            self.stats.trajectory_length = Some(m.length);
-            self.stats.duration_s = Some(m.duration);
-            self.stats.control_effort = Some(m.effort);
+            self.stats.record_solution(&m);
             self.stats.solution_time_s.get_or_insert(elapsed);
         }
         self.stats.nodes += 1; // the root
