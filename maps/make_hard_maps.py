@@ -7,6 +7,9 @@ Deterministic: `python maps/make_hard_maps.py` writes the same bytes every time.
   the copies already there, so a clone can re-run it;
 * generates narrow-corridor mazes (`maze-short`, `maze-long`): perfect mazes with
   corridors 10 px wide (2.5 diameters of the radius-2 disk, one v_max * dt step);
+* generates short open mazes (`maze-open-20`, `-25`, `-30`): corridors 20-30 px wide,
+  a fifth of the inner walls knocked down for loops, and geodesics of 350-700 px, where a
+  planner should finish in a few milliseconds;
 * for every problem picks the start and goal (a far-apart pair along the free space, a
   long MovingAI scenario, or the maze pair whose geodesic is nearest the target), proves
   it solvable for the robot and writes `NAME.problem.yaml` with the geodesic length;
@@ -47,12 +50,31 @@ OUT = Path(__file__).resolve().parent / "hard"
 PACKAGE_COPY = Path(__file__).resolve().parent.parent / "python" / "mtrrt" / "data" / "maps" / "hard"
 DEFAULT_SOURCE = Path("/work/shared/maps")
 
-# Maze geometry (px): corridors 10 wide, inner walls 4, outer border 2 -> 23 cells = 322 px.
-MAZE_CELLS = 23
-MAZE_CORRIDOR = 10
-MAZE_WALL = 4
-MAZE_BORDER = 2
-MAZE_SIZE = MAZE_CELLS * MAZE_CORRIDOR + (MAZE_CELLS - 1) * MAZE_WALL + 2 * MAZE_BORDER
+
+@dataclass(frozen=True)
+class MazeShape:
+    """A maze's geometry in px: `cells` x `cells` corridors `corridor` wide between walls
+    `wall` thick, inside a border; `loops` is the share of the remaining inner walls
+    knocked down after the perfect maze is carved (0: a perfect maze, one way between any
+    two cells)."""
+
+    cells: int
+    corridor: int
+    wall: int
+    border: int = 2
+    loops: float = 0.0
+
+    @property
+    def size(self) -> int:
+        return self.cells * self.corridor + (self.cells - 1) * self.wall + 2 * self.border
+
+    @property
+    def pitch(self) -> int:
+        return self.corridor + self.wall
+
+
+# Narrow mazes: corridors 10 wide, inner walls 4, outer border 2 -> 23 cells = 322 px.
+NARROW = MazeShape(cells=23, corridor=10, wall=4)
 
 # Chamfer weights of the 8-connected distance (orthogonal 12, diagonal 17: 17/12 = 1.4167).
 W_ORTHO, W_DIAG = 12, 17
@@ -237,52 +259,71 @@ def long_scenario(map_data: MapData, scen: Path, radius: float, refine: int, cap
 # --------------------------------------------------------------------------- mazes
 
 
-def maze(seed: int) -> np.ndarray:
-    """A perfect maze (randomised depth-first search); True = obstacle, row 0 = top."""
-    occ = np.ones((MAZE_SIZE, MAZE_SIZE), dtype=bool)
-    pitch = MAZE_CORRIDOR + MAZE_WALL
+def maze(shape: MazeShape, seed: int) -> np.ndarray:
+    """A maze (randomised depth-first search, then `shape.loops` of the walls left knocked
+    down); True = obstacle, row 0 = top."""
+    n, corridor = shape.cells, shape.corridor
+    occ = np.ones((shape.size, shape.size), dtype=bool)
 
     def box(i: int, j: int) -> tuple[int, int]:  # top-left pixel of cell (column i, row j from the top)
-        return MAZE_BORDER + j * pitch, MAZE_BORDER + i * pitch
+        return shape.border + j * shape.pitch, shape.border + i * shape.pitch
+
+    def join(a: tuple[int, int], b: tuple[int, int]) -> None:
+        (ra, ca), (rb, cb) = box(*a), box(*b)
+        occ[min(ra, rb) : max(ra, rb) + corridor, min(ca, cb) : max(ca, cb) + corridor] = False
 
     rng = np.random.default_rng(seed)
-    visited = np.zeros((MAZE_CELLS, MAZE_CELLS), dtype=bool)
+    visited = np.zeros((n, n), dtype=bool)
     visited[0, 0] = True
     stack = [(0, 0)]
+    joined = set()
     r0, c0 = box(0, 0)
-    occ[r0 : r0 + MAZE_CORRIDOR, c0 : c0 + MAZE_CORRIDOR] = False
+    occ[r0 : r0 + corridor, c0 : c0 + corridor] = False
     while stack:
         i, j = stack[-1]
         options = [
             (i + di, j + dj)
             for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))
-            if 0 <= i + di < MAZE_CELLS and 0 <= j + dj < MAZE_CELLS and not visited[i + di, j + dj]
+            if 0 <= i + di < n and 0 <= j + dj < n and not visited[i + di, j + dj]
         ]
         if not options:
             stack.pop()
             continue
         ni, nj = options[int(rng.integers(len(options)))]
         visited[ni, nj] = True
-        (ra, ca), (rb, cb) = box(i, j), box(ni, nj)
-        occ[min(ra, rb) : max(ra, rb) + MAZE_CORRIDOR, min(ca, cb) : max(ca, cb) + MAZE_CORRIDOR] = False
+        join((i, j), (ni, nj))
+        joined.add(frozenset(((i, j), (ni, nj))))
         stack.append((ni, nj))
+    if shape.loops > 0:
+        walls = [
+            ((i, j), (i + di, j + dj))
+            for j in range(n)
+            for i in range(n)
+            for di, dj in ((1, 0), (0, 1))
+            if i + di < n and j + dj < n and frozenset(((i, j), (i + di, j + dj))) not in joined
+        ]
+        for k in rng.permutation(len(walls))[: round(shape.loops * len(walls))]:
+            join(*walls[int(k)])
     return occ
 
 
-def maze_cell_centres() -> Iterator[Point]:
-    pitch = MAZE_CORRIDOR + MAZE_WALL
-    for j in range(MAZE_CELLS):
-        for i in range(MAZE_CELLS):
-            yield (MAZE_BORDER + i * pitch + MAZE_CORRIDOR / 2, MAZE_BORDER + j * pitch + MAZE_CORRIDOR / 2)
+def maze_cell_centres(shape: MazeShape) -> Iterator[Point]:
+    for j in range(shape.cells):
+        for i in range(shape.cells):
+            yield (
+                shape.border + i * shape.pitch + shape.corridor / 2,
+                shape.border + j * shape.pitch + shape.corridor / 2,
+            )
 
 
-def maze_pair(map_data: MapData, radius: float, refine: int, target: float) -> tuple[Point, Point]:
+def maze_pair(map_data: MapData, shape: MazeShape, radius: float, refine: int, target: float) -> tuple[Point, Point]:
     """Start in the bottom-left cell; the goal is the cell centre whose geodesic is nearest `target`."""
     free, cell = safe_cells(map_data, radius, refine)
     rows = free.shape[0]
-    start = next(iter(maze_cell_centres()))
+    centres = list(maze_cell_centres(shape))
+    start = centres[0]
     dist = distances(free, cell_of(map_data, cell, start, rows)) * cell
-    goal = min(maze_cell_centres(), key=lambda p: abs(dist[cell_of(map_data, cell, p, rows)] - target))
+    goal = min(centres, key=lambda p: abs(dist[cell_of(map_data, cell, p, rows)] - target))
     return start, goal
 
 
@@ -302,6 +343,7 @@ class Hard:
     clearance: float = 0.0  # far: endpoints at least this far from obstacles
     target: float = 0.0  # maze: the geodesic to aim for
     seed: int = 0  # maze: generator seed
+    shape: MazeShape = NARROW  # maze: its geometry
     planner: dict[str, Any] = field(default_factory=dict)
 
 
@@ -344,6 +386,21 @@ PROBLEMS = (
         refine=2,
         target=2150.0,
         seed=12,
+    ),
+    *(
+        Hard(
+            f"maze-open-{corridor}",
+            f"maze-open-{corridor}.png",
+            f"generated by maps/make_hard_maps.py: maze with loops, {corridor} px corridors, 4 px walls",
+            _disk(2.0, 20.0, 1.5, 20.0, 3.0, 0.5),
+            5.0,
+            "maze",
+            refine=2,
+            target=target,
+            seed=seed,
+            shape=MazeShape(cells=cells, corridor=corridor, wall=4, loops=0.2),
+        )
+        for corridor, cells, target, seed in ((20, 13, 350.0, 21), (25, 11, 500.0, 22), (30, 11, 700.0, 23))
     ),
     Hard(
         "depot",
@@ -447,7 +504,7 @@ def build(spec: Hard) -> tuple[str, Proof]:
     map_data = load_map(OUT / spec.map)
     note = ""
     if spec.query == "maze":
-        start, goal = maze_pair(map_data, radius, spec.refine, spec.target)
+        start, goal = maze_pair(map_data, spec.shape, radius, spec.refine, spec.target)
     elif spec.query == "scen":
         start, goal, note = long_scenario(map_data, OUT / f"{spec.map}.scen", radius, spec.refine, spec.cap)
     else:
@@ -493,7 +550,8 @@ def main(argv: list[str] | None = None) -> None:
     copy_sources(args.source)
     for spec in PROBLEMS:
         if spec.query == "maze":
-            Image.fromarray(np.where(maze(spec.seed), 0, 255).astype(np.uint8)).save(OUT / spec.map, optimize=True)
+            pixels = np.where(maze(spec.shape, spec.seed), 0, 255).astype(np.uint8)
+            Image.fromarray(pixels).save(OUT / spec.map, optimize=True)
     for spec in PROBLEMS:
         if args.only and spec.name not in args.only:
             continue

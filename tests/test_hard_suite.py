@@ -29,7 +29,18 @@ from conftest import ROOT
 
 HARD = ROOT / "maps" / "hard"
 DYNAMICS = ROOT / "maps" / "dynamics"
-HARD_NAMES = ("maze-short", "maze-long", "depot", "warehouse", "tb3_sandbox", "8room", "berlin")
+HARD_NAMES = (
+    "maze-short",
+    "maze-long",
+    "maze-open-20",
+    "maze-open-25",
+    "maze-open-30",
+    "depot",
+    "warehouse",
+    "tb3_sandbox",
+    "8room",
+    "berlin",
+)
 SCENES = ("bugtrap", "kinked", "parking", "door")
 FULL_STATE_FIELDS = ("goal_speed_tolerance", "goal_turn_rate_tolerance")
 
@@ -91,8 +102,22 @@ def test_hard_mazes_match_the_generator() -> None:
         if spec.query != "maze":
             continue
         occ = load_map(HARD / spec.map).occupancy
-        assert occ is not None and occ.shape == (gen.MAZE_SIZE, gen.MAZE_SIZE) == (322, 322)
-        assert np.array_equal(occ, gen.maze(spec.seed))
+        assert occ is not None and occ.shape == (spec.shape.size, spec.shape.size)
+        assert np.array_equal(occ, gen.maze(spec.shape, spec.seed))
+    assert gen.NARROW.size == 322
+
+
+def test_open_mazes_have_loops_and_short_wide_corridors() -> None:
+    gen = _script("make_hard_maps")
+    opened = [s for s in gen.PROBLEMS if s.name.startswith("maze-open-")]
+    assert [s.shape.corridor for s in opened] == [20, 25, 30]
+    for spec in opened:
+        text = (HARD / f"{spec.name}.problem.yaml").read_text(encoding="utf-8")
+        match = re.search(r"^# Geodesic start -> goal: ([0-9.]+) map units", text, re.M)
+        assert match and 300 <= float(match.group(1)) <= 700
+        # Knocking walls down leaves more free pixels than the perfect maze of the same seed.
+        perfect = gen.maze(gen.MazeShape(spec.shape.cells, spec.shape.corridor, spec.shape.wall), spec.seed)
+        assert (~gen.maze(spec.shape, spec.seed)).sum() > (~perfect).sum()
 
 
 def test_maze_short_is_proven_solvable_and_the_proof_can_fail() -> None:
