@@ -37,6 +37,7 @@ use crate::validity::Validity;
 use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
 use rand::Rng;
+use crate::trig::sin_cos;
 
 pub static INFO: PlannerInfo = PlannerInfo {
     name: "sst",
@@ -124,7 +125,7 @@ impl Sparse {
 
     /// A state in the witness metric.
     fn key(&self, s: &State) -> [f64; 5] {
-        let (sn, cs) = s.theta.sin_cos();
+        let (sn, cs) = sin_cos(s.theta);
         [s.x, s.y, self.reach * cs, self.reach * sn, self.speed_scale * s.v]
     }
 
@@ -165,6 +166,21 @@ impl Sparse {
         })
     }
 
+    /// Counts a new child of `parent`. A pruned node can be extended again (the goal
+    /// approach picks among all states), and is then revived with its pruned ancestors.
+    fn add_child(&mut self, parent: u32) {
+        let mut n = parent;
+        while self.children[n as usize] == PRUNED {
+            self.children[n as usize] = 1;
+            self.pruned -= 1;
+            n = self.tree.parent[n as usize];
+            if n == NO_PARENT {
+                return;
+            }
+        }
+        self.children[n as usize] += 1;
+    }
+
     /// The node `beaten` turns inactive; inactive leaves go, up the branch.
     fn prune(&mut self, beaten: u32) {
         self.active[beaten as usize] = false;
@@ -173,7 +189,7 @@ impl Sparse {
         while !self.active[n as usize] && self.children[n as usize] == 0 && n != 0 {
             let up = self.tree.parent[n as usize];
             self.children[up as usize] -= 1;
-            self.children[n as usize] = u32::MAX; // pruned: never a leaf again
+            self.children[n as usize] = PRUNED;
             self.pruned += 1;
             if up == NO_PARENT {
                 break;
@@ -182,6 +198,9 @@ impl Sparse {
         }
     }
 }
+
+/// The child count of a pruned node: it is never a leaf again, unless revived.
+const PRUNED: u32 = u32::MAX;
 
 /// The grid SST explores from, kept only when it is used (the paper's SST pays nothing).
 struct Explorer {
@@ -321,7 +340,7 @@ fn keep_motion<P: Propagator, V: Validity>(
             let score = cell_score(search, search.stats.iterations, s);
             explorer.grid.add(n, s, dt, score);
         }
-        sparse.children[parent as usize] += 1;
+        sparse.add_child(parent);
         let before = sparse.tree.state(parent);
         let c = sparse.cost[parent as usize] + objective.edge(&before, s, dt);
         sparse.cost.push(c);
@@ -333,4 +352,34 @@ fn keep_motion<P: Propagator, V: Validity>(
         parent = n;
     }
     parent
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain 0 → 1 → 2 with node `n`'s child counted as `keep_motion` counts it.
+    fn chain() -> Sparse {
+        let mut s = Sparse::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0), 1.0, 1.0);
+        for k in 1..3u32 {
+            s.tree.push(State::new(f64::from(k), 0.0, 0.0, 0.0, 0.0), k - 1, 0);
+            s.add_child(k - 1);
+            s.cost.push(f64::from(k));
+            s.children.push(0);
+            s.active.push(k == 2);
+        }
+        s
+    }
+
+    #[test]
+    fn pruning_walks_up_the_inactive_branch_and_extending_revives_it() {
+        let mut s = chain();
+        s.prune(2);
+        assert_eq!(s.children, vec![0, PRUNED, PRUNED]);
+        assert_eq!(s.pruned, 2);
+        // The goal approach may extend the pruned node 2 again: 2 and 1 come back.
+        s.add_child(2);
+        assert_eq!(s.children, vec![1, 1, 1]);
+        assert_eq!(s.pruned, 0);
+    }
 }
