@@ -10,6 +10,7 @@
 use crate::controls::ControlSampler;
 use crate::model::Propagator;
 use crate::robot::State;
+use crate::trig::sin_cos;
 use rand::Rng;
 
 /// The cost weights of Alg. 3 and the distance scale 1 / ‖start − goal‖.
@@ -23,7 +24,7 @@ pub struct CostWeights {
 /// Alg. 3: w1·‖x_new − x_rand‖ / ‖start − goal‖ + w2·|bearing error|.
 #[inline]
 pub fn cost(candidate: &State, target: [f64; 2], w: &CostWeights) -> f64 {
-    let (s, c) = candidate.theta.sin_cos();
+    let (s, c) = sin_cos(candidate.theta);
     let flip = if candidate.v < 0.0 { -1.0 } else { 1.0 };
     scored(candidate, [flip * c, flip * s], target, w, f64::INFINITY).unwrap_or(f64::INFINITY)
 }
@@ -127,7 +128,7 @@ pub fn cheapest<P: Propagator, C: ControlSampler, R: Rng>(
     w: &CostWeights,
 ) -> State {
     let window = model.window(near);
-    let (sin_t, cos_t) = near.theta.sin_cos();
+    let (sin_t, cos_t) = sin_cos(near.theta);
     let mut best = *near;
     let mut best_cost = f64::INFINITY;
     controls.columns(&window, rng, |omega, vs| {
@@ -155,7 +156,7 @@ pub fn ranked<P: Propagator, C: ControlSampler, R: Rng>(
 ) {
     out.clear();
     let window = model.window(near);
-    let (sin_t, cos_t) = near.theta.sin_cos();
+    let (sin_t, cos_t) = sin_cos(near.theta);
     controls.columns(&window, rng, |omega, vs| {
         model.successors(near, [cos_t, sin_t], omega, vs, |e, heading| {
             let c = scored(e, motion_dir(e, heading), target, w, f64::INFINITY)

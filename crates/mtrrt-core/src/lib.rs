@@ -21,6 +21,7 @@ pub mod robot;
 pub mod sampling;
 pub mod smooth;
 pub mod tree;
+pub mod trig;
 pub mod validity;
 pub mod world;
 

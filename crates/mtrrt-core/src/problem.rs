@@ -44,7 +44,8 @@ impl GoalRegion {
     /// How far `p` is from the goal disk (0 inside it).
     #[inline]
     pub fn distance(&self, p: [f64; 2]) -> f64 {
-        ((p[0] - self.centre[0]).hypot(p[1] - self.centre[1]) - self.radius).max(0.0)
+        let (dx, dy) = (p[0] - self.centre[0], p[1] - self.centre[1]);
+        ((dx * dx + dy * dy).sqrt() - self.radius).max(0.0)
     }
 
     /// How far `s` is outside the region: (distance beyond the disk, and the sum of the

@@ -3,6 +3,7 @@
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::model::{Hitch, Model, Trailer, TrailerBody, Unicycle};
 use crate::polygon::{convex_ccw, MAX_COORDINATE};
+use crate::trig::sin_cos;
 use nalgebra::{Isometry2, Vector2};
 use parry2d::shape::SharedShape;
 use std::f64::consts::PI;
@@ -86,7 +87,7 @@ impl Turn {
     #[inline]
     pub fn new(cos0: f64, sin0: f64, omega: f64, t: f64) -> Turn {
         let half = 0.5 * omega * t;
-        let (sh, ch) = half.sin_cos();
+        let (sh, ch) = sin_cos(half);
         let sinc = if half.abs() < 1e-4 {
             1.0 - half * half / 6.0
         } else {
@@ -113,7 +114,7 @@ impl Turn {
 /// Holds (v, omega) for time `t` from `s`: the exact arc (a line when omega = 0).
 #[inline]
 pub fn propagate(s: &State, v: f64, omega: f64, t: f64) -> State {
-    let (sin0, cos0) = s.theta.sin_cos();
+    let (sin0, cos0) = sin_cos(s.theta);
     let (dx, dy) = Turn::new(cos0, sin0, omega, t).offset(v);
     State {
         x: s.x + dx,

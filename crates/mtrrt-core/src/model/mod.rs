@@ -18,6 +18,7 @@ pub use unicycle::Unicycle;
 
 use crate::error::Result;
 use crate::robot::{Limits, Robot, State};
+use crate::trig::sin_cos;
 
 /// The controls reachable in one step: `v` in [v[0], v[1]], the model's turn control
 /// in [turn[0], turn[1]].
@@ -71,7 +72,7 @@ pub trait Propagator {
     ) {
         for &v in vs {
             let e = self.propagate(s, v, turn);
-            let (sn, cs) = e.theta.sin_cos();
+            let (sn, cs) = sin_cos(e.theta);
             f(&e, [cs, sn]);
         }
     }

@@ -9,6 +9,7 @@
 use super::{Bicycle, ControlWindow, Propagator};
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::robot::{propagate, wrap_angle, Robot, State};
+use crate::trig::sin_cos;
 use crate::world::{World, CONTACT_EPS};
 use std::f64::consts::PI;
 
@@ -50,7 +51,7 @@ impl Hitch {
         let b = 0.5 * omega * t;
         let k2 = a * a - b * b;
         let (c, s) = even_odd(k2);
-        let (p0, q0) = (0.5 * psi).sin_cos();
+        let (p0, q0) = sin_cos(0.5 * psi);
         let p = c * p0 + s * (-a * p0 + b * q0);
         let q = c * q0 + s * (-b * p0 + a * q0);
         wrap_angle(2.0 * p.atan2(q))
@@ -179,7 +180,7 @@ impl TrailerBody {
     /// The trailer's axle pose when the car is at `s`.
     #[inline]
     pub fn pose(&self, s: &State) -> State {
-        let (sb, cb) = s.trailer.sin_cos();
+        let (sb, cb) = sin_cos(s.trailer);
         State::new(
             s.x - self.hitch.length * cb,
             s.y - self.hitch.length * sb,

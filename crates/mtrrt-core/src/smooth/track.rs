@@ -9,6 +9,7 @@
 use crate::controls::ControlSampler;
 use crate::model::Propagator;
 use crate::robot::{wrap_angle, State};
+use crate::trig::sin_cos;
 use rand::Rng;
 
 /// The slowest share of the top speed a pursuit keeps while turning toward a target off
@@ -29,7 +30,7 @@ pub(super) fn ranked<P: Propagator, C: ControlSampler, R: Rng>(
 ) {
     out.clear();
     let window = model.window(at);
-    let (sin_t, cos_t) = at.theta.sin_cos();
+    let (sin_t, cos_t) = sin_cos(at.theta);
     controls.columns(&window, rng, |turn, vs| {
         model.successors(at, [cos_t, sin_t], turn, vs, |e, _| out.push((0.0, *e)));
     });

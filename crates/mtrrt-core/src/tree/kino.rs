@@ -2,6 +2,7 @@
 
 use super::{PointIndex, NO_PARENT, SITE_SCAN};
 use crate::robot::{wrap_angle, State};
+use crate::trig::sin_cos;
 
 /// A kinodynamic tree: states reached by constant-control arcs from their parents.
 /// States are stored whole (one cache line each): every query reads all five fields.
@@ -50,7 +51,7 @@ impl KinoTree {
     }
 
     fn pose(s: &State, rho: f64) -> [f64; 4] {
-        let (sin, cos) = s.theta.sin_cos();
+        let (sin, cos) = sin_cos(s.theta);
         [s.x, s.y, rho * cos, rho * sin]
     }
 
@@ -105,7 +106,7 @@ impl KinoTree {
         let Some((poses, rho)) = &self.poses else {
             return self.nearest(p);
         };
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = sin_cos(theta);
         let (_, site) = poses
             .nearest_site([p[0], p[1], rho * cos, rho * sin])
             .expect("a tree always has its root");

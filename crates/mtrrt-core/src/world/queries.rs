@@ -5,6 +5,7 @@ use super::boxes::box_box_distance;
 use super::gap::PlacedPolygon;
 use super::{World, CONTACT_EPS};
 use crate::robot::{propagate, Robot, State, Turn};
+use crate::trig::sin_cos;
 use nalgebra::{Isometry2, Point2, Vector2};
 use parry2d::query::PointQuery;
 use parry2d::shape::Cuboid;
@@ -240,23 +241,36 @@ impl World {
         if !self.pose_free(robot, to) {
             return false;
         }
-        let radius = robot.bounding_radius();
         // A centred disk looks the same at every heading: only its centre's speed counts.
         let turning = if robot.shape().as_ball().is_some() {
             0.0
         } else {
-            omega.abs() * radius
+            omega.abs() * robot.bounding_radius()
         };
-        let speed = v.abs() + turning;
-        let (sin0, cos0) = s.theta.sin_cos();
+        let (sin0, cos0) = sin_cos(s.theta);
+        self.sweep_free(robot, v.abs() + turning, duration, |t| {
+            let (dx, dy) = Turn::new(cos0, sin0, omega, t).offset(v);
+            State::new(s.x + dx, s.y + dy, s.theta + omega * t, v, omega)
+        })
+    }
+
+    /// Conservative advancement over `pose_at(t)`, t in [0, duration], no footprint point
+    /// moving faster than `speed`: after a clearance d the sweep may advance d / speed.
+    #[inline]
+    fn sweep_free(
+        &self,
+        robot: &Robot,
+        speed: f64,
+        duration: f64,
+        pose_at: impl Fn(f64) -> State,
+    ) -> bool {
+        let radius = robot.bounding_radius();
         let mut t = 0.0;
         for _ in 0..MAX_ADVANCE_STEPS {
-            let (dx, dy) = Turn::new(cos0, sin0, omega, t).offset(v);
-            let (x, y) = (s.x + dx, s.y + dy);
-            let mut d = self.field.lower_bound(x, y) - radius;
+            let p = pose_at(t);
+            let mut d = self.field.lower_bound(p.x, p.y) - radius;
             if d < self.field.spacing {
                 // Too near for the field to vouch for a useful step: the exact distance.
-                let p = State::new(x, y, s.theta + omega * t, v, omega);
                 d = d.max(self.clearance_lower_bound(robot, &p));
                 if d <= CONTACT_EPS {
                     return false;
@@ -281,6 +295,13 @@ impl World {
         if self.crosses_wall(robot.inscribed_radius(), a, b) {
             return false;
         }
+        if robot.shape().as_ball().is_some() {
+            // A disk needs no heading: the sweep runs along the segment itself.
+            let at = |t: f64| State::new(a[0] + t * dx, a[1] + t * dy, 0.0, 0.0, 0.0);
+            return self.contains(a[0], a[1])
+                && self.pose_free(robot, &at(1.0))
+                && self.sweep_free(robot, (dx * dx + dy * dy).sqrt(), 1.0, at);
+        }
         let s = State::new(a[0], a[1], dy.atan2(dx), 0.0, 0.0);
         if !self.motion_free(robot, &s, dx.hypot(dy), 0.0, 1.0) {
             return false;
@@ -299,7 +320,8 @@ impl World {
     /// the sweep decides. The footprint holds its inscribed disk, so true is exact.
     pub(super) fn crosses_wall(&self, r: f64, a: [f64; 2], b: [f64; 2]) -> bool {
         const MAX_POINTS: usize = 32;
-        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = (dx * dx + dy * dy).sqrt();
         if r <= 0.0 || len <= 2.0 * r {
             return false;
         }

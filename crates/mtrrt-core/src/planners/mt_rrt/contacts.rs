@@ -42,7 +42,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             return;
         }
         let q = self.search.goal_pose().0;
-        let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+        let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
         if d >= self.goal.best {
             return;
         }

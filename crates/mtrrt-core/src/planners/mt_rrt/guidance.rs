@@ -129,7 +129,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         alternate: bool,
     ) -> Reach {
         let (cover, sigma, stall_after) = (self.set.cover, self.set.sigma, self.set.stall_after);
-        let dist = |p: [f64; 2]| (p[0] - t[0]).hypot(p[1] - t[1]);
+        let dist = |p: [f64; 2]| ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2)).sqrt();
         let mut anchor_d = dist(self.root.state(anchor).position());
         // Without `alternate`, every Extend starts at the anchor.
         let mut from_anchor = !alternate;

@@ -167,7 +167,7 @@ impl<P: Propagator, V: Validity> Search<'_, P, V> {
         if let Some(g) = self.goal_from(tree, at) {
             return g;
         }
-        let gap = |p: &State| (p.x - target[0]).hypot(p.y - target[1]);
+        let gap = |p: &State| ((p.x - target[0]).powi(2) + (p.y - target[1]).powi(2)).sqrt();
         for _ in 1..self.extender.steps {
             if !self.step_within_budget() {
                 break;
