@@ -292,6 +292,14 @@ impl World {
     /// (Disks and rectangles look the same both ways; other polygons are checked twice.)
     pub fn segment_free(&self, robot: &Robot, a: [f64; 2], b: [f64; 2]) -> bool {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        // Every point of the segment is within half its length of the midpoint: a
+        // midpoint that much clearer than the footprint's reach frees the whole sweep,
+        // at any heading, in one field lookup.
+        let half = 0.5 * (dx * dx + dy * dy).sqrt();
+        let (mx, my) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+        if self.field.lower_bound(mx, my) - robot.bounding_radius() > half + CONTACT_EPS {
+            return true;
+        }
         if self.crosses_wall(robot.inscribed_radius(), a, b) {
             return false;
         }
