@@ -34,21 +34,22 @@ const C: [f64; 6] = [
 /// (sin x, cos x).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    // Turns of one step mostly take this way.
     if x.abs() <= FRAC_PI_4 {
         return kernel(x);
     }
     if x.is_nan() || x.abs() > REDUCED_MAX {
         return x.sin_cos(); // huge or NaN
     }
+    // No branch on the quadrant: headings arrive in every one.
     let n = (x * TWO_OVER_PI).round();
     let r = (x - n * PIO2_HI) - n * PIO2_LO;
     let (s, c) = kernel(r);
-    match (n as i64).rem_euclid(4) {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let q = (n as i64) & 3;
+    let (a, b) = if q & 1 == 0 { (s, c) } else { (c, s) };
+    let sin = if q & 2 == 0 { a } else { -a };
+    let cos = if (q + 1) & 2 == 0 { b } else { -b };
+    (sin, cos)
 }
 
 /// (sin x, cos x) for |x| <= π/4 (a little beyond, after reduction).
