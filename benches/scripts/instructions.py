@@ -75,10 +75,26 @@ def main() -> None:
 
 
 def _top(out_file: str, n: int) -> str:
-    """The n functions with the most instructions of their own, as callgrind_annotate lists them."""
-    run = subprocess.run(["callgrind_annotate", out_file], capture_output=True, text=True, check=True)
-    lines = [ln for ln in run.stdout.splitlines() if re.match(r"\s*[\d,]+ \(", ln)]
-    return "".join(f"  {ln.strip()}\n" for ln in lines[1 : n + 1])
+    """The n functions with the most instructions of their own. callgrind_annotate lists
+    (file, function) pairs; with line tables in the build an inlined function shows
+    under each file it came from, so the counts are summed per function."""
+    run = subprocess.run(
+        ["callgrind_annotate", "--auto=no", "--threshold=100", out_file], capture_output=True, text=True, check=True
+    )
+    own: dict[str, int] = {}
+    total = 0
+    for line in run.stdout.splitlines():
+        m = re.match(r"\s*([\d,]+) \(\s*[\d.]+%\)\s+(.*)$", line)
+        if not m:
+            continue
+        count, where = int(m.group(1).replace(",", "")), m.group(2)
+        if "PROGRAM TOTALS" in where:
+            total = count
+            continue
+        function = re.sub(r"\s*\[.*$", "", where.split(":", 1)[-1])
+        own[function] = own.get(function, 0) + count
+    ranked = sorted(own.items(), key=lambda kv: -kv[1])[:n]
+    return "".join(f"  {c:,} ({100 * c / max(total, 1):.2f}%)  {f}\n" for f, c in ranked)
 
 
 if __name__ == "__main__":
