@@ -5,7 +5,8 @@ use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
 use rustc_hash::FxHashMap;
 
-type Kd<const K: usize> = KdTree<f64, u64, K, 32, u32>;
+/// Items are site ids (u32): a node index fits, and a leaf slot is 4 bytes smaller.
+type Kd<const K: usize> = KdTree<f64, u32, K, 32, u32>;
 
 /// Nearest-neighbour index over K-D points (positions, or poses with the heading on a
 /// circle), each carrying node ids (dense, from 0).
@@ -69,7 +70,7 @@ impl<const K: usize> PointIndex<K> {
         let s = site as usize;
         let new_site = self.count[s] == 0;
         if new_site {
-            self.kd.add(&self.site_pos[s], u64::from(site));
+            self.kd.add(&self.site_pos[s], site);
         }
         self.next[node as usize] = self.head[s];
         self.head[s] = node;
@@ -106,7 +107,7 @@ impl<const K: usize> PointIndex<K> {
         self.count[s] -= 1;
         // kiddo's `remove` can miss a point that sits on a split plane; the index must
         // never keep an empty site, so it is rebuilt from the live ones then.
-        if self.count[s] == 0 && self.kd.remove(&self.site_pos[s], u64::from(site)) == 0 {
+        if self.count[s] == 0 && self.kd.remove(&self.site_pos[s], site) == 0 {
             self.rebuild();
         }
         true
@@ -126,7 +127,7 @@ impl<const K: usize> PointIndex<K> {
         let mut kd = Kd::new();
         for k in spread_order(live.len()) {
             let site = live[k];
-            kd.add(&self.site_pos[site as usize], u64::from(site));
+            kd.add(&self.site_pos[site as usize], site);
         }
         self.kd = kd;
         self.balanced_at = live.len();
@@ -154,7 +155,7 @@ impl<const K: usize> PointIndex<K> {
             return None;
         }
         let nn = self.kd.nearest_one::<SquaredEuclidean>(&p);
-        Some((nn.distance, nn.item as u32))
+        Some((nn.distance, nn.item))
     }
 
     /// Calls `f(node, squared distance)` for every node within `radius` of `p`.
@@ -166,7 +167,7 @@ impl<const K: usize> PointIndex<K> {
             .kd
             .within_unsorted::<SquaredEuclidean>(&p, radius * radius)
         {
-            for node in self.site_nodes(nn.item as u32) {
+            for node in self.site_nodes(nn.item) {
                 f(node, nn.distance);
             }
         }
