@@ -17,6 +17,16 @@ fn world() -> World {
     World::new([0.0, 0.0, 300.0, 200.0], None, &shapes).unwrap()
 }
 
+/// The disk every test plans for.
+fn robot() -> Robot {
+    Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap()
+}
+
+/// The goal every test plans to: past both walls.
+fn goal() -> GoalRegion {
+    GoalRegion::disk([270.0, 40.0], 10.0)
+}
+
 const START: State = State {
     x: 30.0,
     y: 30.0,
@@ -42,12 +52,8 @@ fn run(p: &Problem, planner: &str, anytime: &str, time_limit: f64, seed: u64) ->
 
 #[test]
 fn improvement_never_costs_more_and_every_step_is_the_models() {
-    let (w, r) = (
-        world(),
-        Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap(),
-    );
-    let goal = GoalRegion::disk([270.0, 40.0], 10.0);
-    let p = Problem::new(&w, &r, START, goal).unwrap();
+    let (w, r) = (world(), robot());
+    let p = Problem::new(&w, &r, START, goal()).unwrap();
     let mut improved = 0;
     for planner in ["rrt", "b2u-rrt", "mt-rrt", "kpiece"] {
         for seed in 0..2 {
@@ -76,7 +82,7 @@ fn improvement_never_costs_more_and_every_step_is_the_models() {
             assert_eq!(out.stats.duration_s, Some(end.duration));
             improved += usize::from(history.len() > 1);
             assert_eq!(out.path[0], START);
-            assert!(goal.contains(out.path.last().unwrap()));
+            assert!(goal().contains(out.path.last().unwrap()));
             assert_eq!(out.controls.len() + 1, out.path.len());
             for (s, c) in out.path.windows(2).zip(&out.controls) {
                 let again = propagate(&s[0], s[1].v, s[1].omega, dt);
@@ -95,11 +101,8 @@ fn improvement_never_costs_more_and_every_step_is_the_models() {
 
 #[test]
 fn the_iteration_budget_covers_every_restart() {
-    let (w, r) = (
-        world(),
-        Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap(),
-    );
-    let p = Problem::new(&w, &r, START, GoalRegion::disk([270.0, 40.0], 10.0)).unwrap();
+    let (w, r) = (world(), robot());
+    let p = Problem::new(&w, &r, START, goal()).unwrap();
     let first = run(&p, "rrt", "off", 600.0, 3);
     let budget = 3 * first.stats.iterations;
     let params = params_for(
@@ -124,11 +127,8 @@ fn the_iteration_budget_covers_every_restart() {
 
 #[test]
 fn cancelling_ends_the_improvement() {
-    let (w, r) = (
-        world(),
-        Robot::new(Footprint::Disk { radius: 4.0 }, BUNDLED_LIMITS).unwrap(),
-    );
-    let p = Problem::new(&w, &r, START, GoalRegion::disk([270.0, 40.0], 10.0)).unwrap();
+    let (w, r) = (world(), robot());
+    let p = Problem::new(&w, &r, START, goal()).unwrap();
     let params = params_for(
         "mt-rrt",
         Preset::Default,

@@ -295,9 +295,9 @@ impl World {
         // Every point of the segment is within half its length of the midpoint: a
         // midpoint that much clearer than the footprint's reach frees the whole sweep,
         // at any heading, in one field lookup.
-        let half = 0.5 * (dx * dx + dy * dy).sqrt();
+        let len = (dx * dx + dy * dy).sqrt();
         let (mx, my) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
-        if self.field.lower_bound(mx, my) - robot.bounding_radius() > half + CONTACT_EPS {
+        if self.field.lower_bound(mx, my) - robot.bounding_radius() > 0.5 * len + CONTACT_EPS {
             return true;
         }
         if self.crosses_wall(robot.inscribed_radius(), a, b) {
@@ -308,15 +308,15 @@ impl World {
             let at = |t: f64| State::new(a[0] + t * dx, a[1] + t * dy, 0.0, 0.0, 0.0);
             return self.contains(a[0], a[1])
                 && self.pose_free(robot, &at(1.0))
-                && self.sweep_free(robot, (dx * dx + dy * dy).sqrt(), 1.0, at);
+                && self.sweep_free(robot, len, 1.0, at);
         }
         let s = State::new(a[0], a[1], dy.atan2(dx), 0.0, 0.0);
-        if !self.motion_free(robot, &s, dx.hypot(dy), 0.0, 1.0) {
+        if !self.motion_free(robot, &s, len, 0.0, 1.0) {
             return false;
         }
         if matches!(robot.footprint, crate::robot::Footprint::Polygon { .. }) {
             let back = State::new(b[0], b[1], (-dy).atan2(-dx), 0.0, 0.0);
-            return self.motion_free(robot, &back, dx.hypot(dy), 0.0, 1.0);
+            return self.motion_free(robot, &back, len, 0.0, 1.0);
         }
         true
     }
