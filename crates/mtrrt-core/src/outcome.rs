@@ -46,7 +46,7 @@ impl TreeDump {
             kind,
             states: t.states.clone(),
             parents,
-            born: t.born.clone(),
+            born: t.born.iter().map(|&b| u64::from(b)).collect(),
         }
     }
 
@@ -79,7 +79,10 @@ impl TreeDump {
                         }
                     })
                     .collect();
-                let born = nodes.iter().map(|&n| f.born[n as usize]).collect();
+                let born = nodes
+                    .iter()
+                    .map(|&n| u64::from(f.born[n as usize]))
+                    .collect();
                 TreeDump {
                     kind,
                     states,

@@ -14,8 +14,8 @@ pub struct Forest {
     pub parent: Vec<u32>,
     /// Heading the footprint faced on the edge into each node (0 for a root).
     pub theta: Vec<f64>,
-    /// The iteration at which each node was added.
-    pub born: Vec<u64>,
+    /// The iteration at which each node was added, saturating at u32::MAX.
+    pub born: Vec<u32>,
     /// Which tree each node belongs to; stale for nodes of removed trees.
     pub tree_of: Vec<u32>,
     trees: Vec<Option<Vec<u32>>>,
@@ -71,7 +71,7 @@ impl Forest {
         self.x.push(p[0]);
         self.y.push(p[1]);
         self.theta.push(theta);
-        self.born.push(born);
+        self.born.push(u32::try_from(born).unwrap_or(u32::MAX));
         self.parent.push(parent);
         self.edge_head.push(NONE);
         if parent != NO_PARENT {
@@ -82,7 +82,8 @@ impl Forest {
             .as_mut()
             .expect("adding to a live tree")
             .push(n);
-        self.index.insert(p, n);
+        let (x, y) = (&self.x, &self.y);
+        self.index.insert(p, n, |m| [x[m as usize], y[m as usize]]);
         n
     }
 
@@ -105,12 +106,7 @@ impl Forest {
     /// Nearest live node to `p` with its distance.
     pub fn nearest(&self, p: [f64; 2]) -> Option<(u32, f64)> {
         let (d2, site) = self.index.nearest_site(p)?;
-        let node = self
-            .index
-            .site_nodes(site)
-            .next()
-            .expect("a site in the k-d tree has nodes");
-        Some((node, d2.sqrt()))
+        Some((self.index.site_head(site), d2.sqrt()))
     }
 
     /// Calls `f(node, distance)` for live nodes within `radius` of `p`.
@@ -164,8 +160,10 @@ impl Forest {
     /// Deletes a tree and its nodes from the index.
     pub fn remove_tree(&mut self, tree: u32) {
         if let Some(nodes) = self.trees[tree as usize].take() {
+            let (x, y) = (&self.x, &self.y);
+            let point = |m: u32| [x[m as usize], y[m as usize]];
             for n in nodes {
-                self.index.remove(self.position(n), n);
+                self.index.remove(point(n), n, point);
             }
             self.alive -= 1;
         }

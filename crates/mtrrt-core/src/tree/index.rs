@@ -5,14 +5,21 @@ use kiddo::float::kdtree::KdTree;
 use kiddo::SquaredEuclidean;
 use rustc_hash::FxHashMap;
 
+/// Marks an emptied site's head (above every node id).
+const EMPTY: u32 = 1 << 31;
+
 /// Items are site ids (u32): a node index fits, and a leaf slot is 4 bytes smaller.
 type Kd<const K: usize> = KdTree<f64, u32, K, 32, u32>;
 
 /// Nearest-neighbour index over K-D points (positions, or poses with the heading on a
-/// circle), each carrying node ids (dense, from 0).
+/// circle), each carrying node ids (dense, from 0). The index keeps no copy of the points:
+/// its calls take `point(node)`, the owner's point of a node it holds.
 ///
-/// Nodes on one site form a list, most recent first, threaded through `next`: no
-/// allocation per node.
+/// Nodes on exactly one point (a robot turning in place, or one Extend made twice) share
+/// one k-d tree entry, a *site*: kiddo's mutable tree cannot hold more than a bucket's
+/// worth of identical points, and a site keeps nearest queries one lookup deep however
+/// many nodes stand on one spot. Nodes on one site form a list, most recent first,
+/// threaded through `next`: no allocation per node.
 ///
 /// A tree grows along its own outline, so its points arrive in spatial order, and a k-d
 /// tree built incrementally in that order degenerates: kiddo's mutable tree never
@@ -24,12 +31,17 @@ pub struct PointIndex<const K: usize = 2> {
     pub(super) kd: Kd<K>,
     /// Sites in the k-d tree when it was last rebuilt.
     balanced_at: usize,
-    site_of: FxHashMap<[u64; K], u32>,
+    /// Sites by a hash of their point. An entry is confirmed against the site's point,
+    /// so a colliding point just opens a site of its own. An emptied site keeps its
+    /// entry, and a node on its point later revives it.
+    site_of_point: FxHashMap<u64, u32>,
+    /// Each site's most recent node; once the site is empty, EMPTY | its last node (whose
+    /// point is the site's).
     head: Vec<u32>,
-    pub(super) count: Vec<u32>,
+    /// Each node's next older node on its site.
     next: Vec<u32>,
-    /// Where each site is (as first inserted).
-    pub(super) site_pos: Vec<[f64; K]>,
+    /// Each node's site (NONE before it is first indexed).
+    site_of: Vec<u32>,
 }
 
 impl<const K: usize> Default for PointIndex<K> {
@@ -43,72 +55,87 @@ impl<const K: usize> PointIndex<K> {
         PointIndex {
             kd: Kd::new(),
             balanced_at: 0,
-            site_of: FxHashMap::default(),
+            site_of_point: FxHashMap::default(),
             head: Vec::new(),
-            count: Vec::new(),
             next: Vec::new(),
-            site_pos: Vec::new(),
+            site_of: Vec::new(),
         }
     }
 
-    fn key(p: [f64; K]) -> [u64; K] {
-        // +0.0 and -0.0 are one position.
-        p.map(|c| (c + 0.0).to_bits())
+    /// A hash of a point's coordinates (+0.0 and -0.0 are one point).
+    fn key(p: &[f64; K]) -> u64 {
+        p.iter().fold(0u64, |h, c| {
+            (h.rotate_left(29) ^ (c + 0.0).to_bits()).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        })
     }
 
-    pub fn insert(&mut self, p: [f64; K], node: u32) {
-        if self.next.len() <= node as usize {
-            self.next.resize(node as usize + 1, NONE);
+    /// The site at exactly `p`, if any (live or emptied).
+    fn site_at(&self, p: &[f64; K], point: impl Fn(u32) -> [f64; K]) -> Option<u32> {
+        let &site = self.site_of_point.get(&Self::key(p))?;
+        (point(self.head[site as usize] & !EMPTY) == *p).then_some(site)
+    }
+
+    /// Indexes `node` at `p`.
+    pub fn insert(&mut self, p: [f64; K], node: u32, point: impl Fn(u32) -> [f64; K]) {
+        assert!(node < EMPTY, "node ids stay below 2^31");
+        let n = node as usize;
+        if self.site_of.len() <= n {
+            self.site_of.resize(n + 1, NONE);
+            self.next.resize(n + 1, NONE);
         }
-        let next_site = self.head.len() as u32;
-        let site = *self.site_of.entry(Self::key(p)).or_insert(next_site);
-        if site == next_site {
-            self.head.push(NONE);
-            self.count.push(0);
-            self.site_pos.push(p);
+        if let Some(site) = self.site_at(&p, &point) {
+            let s = site as usize;
+            if self.head[s] & EMPTY != 0 {
+                self.head[s] = NONE;
+                self.kd.add(&p, site);
+            }
+            self.next[n] = self.head[s];
+            self.head[s] = node;
+            self.site_of[n] = site;
+            return;
         }
-        let s = site as usize;
-        let new_site = self.count[s] == 0;
-        if new_site {
-            self.kd.add(&self.site_pos[s], site);
-        }
-        self.next[node as usize] = self.head[s];
-        self.head[s] = node;
-        self.count[s] += 1;
-        if new_site
-            && self.kd.size() as usize >= 2 * self.balanced_at.max(Self::FIRST_REBALANCE / 2)
-        {
-            self.rebuild();
+        let site = self.head.len() as u32;
+        self.head.push(node);
+        self.next[n] = NONE;
+        self.site_of[n] = site;
+        self.site_of_point.insert(Self::key(&p), site);
+        self.kd.add(&p, site);
+        if self.kd.size() as usize >= 2 * self.balanced_at.max(Self::FIRST_REBALANCE / 2) {
+            self.rebuild(point);
         }
     }
 
-    /// Removes `node` at `p`; false if it was not there.
-    pub fn remove(&mut self, p: [f64; K], node: u32) -> bool {
-        let Some(&site) = self.site_of.get(&Self::key(p)) else {
+    /// Removes `node`, indexed at `p`; false if it was not indexed.
+    pub fn remove(&mut self, p: [f64; K], node: u32, point: impl Fn(u32) -> [f64; K]) -> bool {
+        let site = self.site_of.get(node as usize).copied().unwrap_or(NONE);
+        if site == NONE {
             return false;
-        };
+        }
         let s = site as usize;
         // Unlink `node` from the site's list.
         let mut link = self.head[s];
         let mut prev = NONE;
-        while link != NONE && link != node {
+        while link < EMPTY && link != node {
             prev = link;
             link = self.next[link as usize];
         }
-        if link == NONE {
+        if link != node {
             return false;
         }
         let after = self.next[node as usize];
-        if prev == NONE {
-            self.head[s] = after;
-        } else {
+        if prev != NONE {
             self.next[prev as usize] = after;
+            return true;
         }
-        self.count[s] -= 1;
+        if after != NONE {
+            self.head[s] = after;
+            return true;
+        }
+        self.head[s] = EMPTY | node;
         // kiddo's `remove` can miss a point that sits on a split plane; the index must
         // never keep an empty site, so it is rebuilt from the live ones then.
-        if self.count[s] == 0 && self.kd.remove(&self.site_pos[s], site) == 0 {
-            self.rebuild();
+        if self.kd.remove(&p, site) == 0 {
+            self.rebuild(point);
         }
         true
     }
@@ -120,14 +147,14 @@ impl<const K: usize> PointIndex<K> {
     /// stride through them near n/φ (coprime with n) visits every site once and takes
     /// consecutive ones from far apart on the tree's outline, so the splits balance as
     /// they would for random points, with no random numbers drawn.
-    fn rebuild(&mut self) {
-        let live: Vec<u32> = (0..self.count.len() as u32)
-            .filter(|&site| self.count[site as usize] > 0)
+    fn rebuild(&mut self, point: impl Fn(u32) -> [f64; K]) {
+        let live: Vec<u32> = (0..self.head.len() as u32)
+            .filter(|&site| self.head[site as usize] < EMPTY)
             .collect();
         let mut kd = Kd::new();
         for k in spread_order(live.len()) {
             let site = live[k];
-            kd.add(&self.site_pos[site as usize], site);
+            kd.add(&point(self.head[site as usize]), site);
         }
         self.kd = kd;
         self.balanced_at = live.len();
@@ -137,12 +164,17 @@ impl<const K: usize> PointIndex<K> {
         self.kd.size() == 0
     }
 
+    /// The most recent node of a site in the k-d tree.
+    pub fn site_head(&self, site: u32) -> u32 {
+        self.head[site as usize]
+    }
+
     /// The nodes of one site, most recent first.
     pub fn site_nodes(&self, site: u32) -> impl Iterator<Item = u32> + '_ {
         let mut n = self.head[site as usize];
         std::iter::from_fn(move || {
             let here = n;
-            (here != NONE).then(|| {
+            (here < EMPTY).then(|| {
                 n = self.next[here as usize];
                 here
             })
@@ -171,6 +203,12 @@ impl<const K: usize> PointIndex<K> {
                 f(node, nn.distance);
             }
         }
+    }
+
+    /// Sites that hold nodes.
+    #[cfg(test)]
+    pub(super) fn live_sites(&self) -> usize {
+        self.head.iter().filter(|&&h| h < EMPTY).count()
     }
 }
 
@@ -254,20 +292,21 @@ mod tests {
     #[test]
     fn removing_every_point_empties_the_index() {
         let mut idx = PointIndex::new();
-        let mut pts = Vec::new();
-        for k in 0..4000u32 {
-            // Few distinct x values: many points sit on the planes kiddo splits at.
-            let p = [f64::from(k % 7), f64::from(k) * 0.37 % 50.0];
-            idx.insert(p, k);
-            pts.push(p);
+        // Few distinct x values: many points sit on the planes kiddo splits at.
+        let pts: Vec<[f64; 2]> = (0..4000u32)
+            .map(|k| [f64::from(k % 7), f64::from(k) * 0.37 % 50.0])
+            .collect();
+        let point = |n: u32| pts[n as usize];
+        for (k, p) in pts.iter().enumerate() {
+            idx.insert(*p, k as u32, point);
         }
         for (k, p) in pts.iter().enumerate().rev() {
-            assert!(idx.remove(*p, k as u32));
+            assert!(idx.remove(*p, k as u32, point));
+            assert!(!idx.remove(*p, k as u32, point), "removed once only");
             if k % 500 == 0 && k > 0 {
-                let live = idx.count.iter().filter(|&&c| c > 0).count();
-                assert_eq!(idx.kd.size() as usize, live);
+                assert_eq!(idx.kd.size() as usize, idx.live_sites());
                 let (_, site) = idx.nearest_site([3.0, 3.0]).unwrap();
-                assert!(idx.count[site as usize] > 0);
+                assert!(idx.site_head(site) < EMPTY, "nearest lands on a live site");
             }
         }
         assert!(idx.is_empty());

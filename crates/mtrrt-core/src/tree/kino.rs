@@ -10,8 +10,8 @@ use crate::trig::sin_cos;
 pub struct KinoTree {
     pub states: Vec<State>,
     pub parent: Vec<u32>,
-    /// The iteration (sample count) at which each node was added.
-    pub born: Vec<u64>,
+    /// The iteration (sample count) at which each node was added, saturating at u32::MAX.
+    pub born: Vec<u32>,
     /// Failed Extends from each node (saturating), for retiring nodes that keep failing.
     pub failures: Vec<u16>,
     index: PointIndex,
@@ -72,11 +72,15 @@ impl KinoTree {
         let id = self.states.len() as u32;
         self.states.push(s);
         self.parent.push(parent);
-        self.born.push(born);
+        self.born.push(u32::try_from(born).unwrap_or(u32::MAX));
         self.failures.push(0);
-        self.index.insert([s.x, s.y], id);
+        let states = &self.states;
+        self.index
+            .insert([s.x, s.y], id, |n| states[n as usize].position());
         if let Some((poses, rho)) = &mut self.poses {
-            poses.insert(Self::pose(&s, *rho), id);
+            let rho = *rho;
+            let pose = |n: u32| Self::pose(&states[n as usize], rho);
+            poses.insert(pose(id), id, pose);
         }
         self.indexed += 1;
         id
@@ -88,10 +92,16 @@ impl KinoTree {
         if self.indexed <= 1 {
             return false;
         }
-        let s = self.states[i as usize];
-        if self.index.remove([s.x, s.y], i) {
+        let states = &self.states;
+        let s = states[i as usize];
+        if self
+            .index
+            .remove([s.x, s.y], i, |n| states[n as usize].position())
+        {
             if let Some((poses, rho)) = &mut self.poses {
-                let removed = poses.remove(Self::pose(&s, *rho), i);
+                let rho = *rho;
+                let pose = |n: u32| Self::pose(&states[n as usize], rho);
+                let removed = poses.remove(pose(i), i, pose);
                 debug_assert!(removed, "the two indexes hold the same nodes");
             }
             self.indexed -= 1;
@@ -110,10 +120,7 @@ impl KinoTree {
         let (_, site) = poses
             .nearest_site([p[0], p[1], rho * cos, rho * sin])
             .expect("a tree always has its root");
-        let n = poses
-            .site_nodes(site)
-            .next()
-            .expect("a site in the k-d tree has nodes");
+        let n = poses.site_head(site);
         let s = &self.states[n as usize];
         (n, (s.x - p[0]).hypot(s.y - p[1]))
     }
@@ -141,25 +148,25 @@ impl KinoTree {
             .index
             .nearest_site(p)
             .expect("a tree always has its root");
-        sees(self.index.site_pos[site as usize]).then(|| (self.facing_on_site(site, p), d2.sqrt()))
+        let at = self.states[self.index.site_head(site) as usize].position();
+        sees(at).then(|| (self.facing_on_site(site, at, p), d2.sqrt()))
     }
 
-    /// The node on `site` whose heading points most nearly at `p` (of the `SITE_SCAN`
-    /// most recent there).
-    fn facing_on_site(&self, site: u32, p: [f64; 2]) -> u32 {
+    /// The node on `site` (at `at`) whose heading points most nearly at `p` (of the
+    /// `SITE_SCAN` most recent there).
+    fn facing_on_site(&self, site: u32, at: [f64; 2], p: [f64; 2]) -> u32 {
         let mut nodes = self.index.site_nodes(site);
         let first = nodes.next().expect("a site in the k-d tree has nodes");
-        if self.index.count[site as usize] == 1 {
+        let Some(second) = nodes.next() else {
             return first;
-        }
+        };
         let mut best = first;
         let mut best_err = f64::INFINITY;
         // The nodes of a site share its position exactly, so they share the bearing to p.
-        let at = self.index.site_pos[site as usize];
         let bearing = (p[1] - at[1]).atan2(p[0] - at[0]);
         // Only the most recent few: a robot spinning on one spot can leave thousands
         // of nodes there, and weighing them all would make each query linear.
-        for n in std::iter::once(first).chain(nodes).take(SITE_SCAN) {
+        for n in [first, second].into_iter().chain(nodes).take(SITE_SCAN) {
             let s = &self.states[n as usize];
             let err = wrap_angle(bearing - s.theta).abs();
             if err < best_err {
@@ -285,7 +292,12 @@ mod tests {
                 let _ = t.nearest(q);
             }
         }
-        let live_sites = t.index.count.iter().filter(|&&c| c > 0).count();
-        assert_eq!(t.index.kd.size() as usize, live_sites);
+        assert_eq!(t.index.kd.size() as usize, t.index.live_sites());
+        // Nodes on one spot share its site: at most one site a spot of the 50 x 50.
+        assert!(
+            t.index.live_sites() <= 2500,
+            "{} sites",
+            t.index.live_sites()
+        );
     }
 }

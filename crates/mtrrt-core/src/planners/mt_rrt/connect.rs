@@ -19,7 +19,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             let root_near = self.nearest_rooted_if_near(goal);
             let g = self.plant(goal, root_near);
             self.forest.set_root_heading(g, heading);
-            self.goal.plant(g, goal);
+            self.goal.plant(g, &self.forest);
         }
         for _ in 0..self.set.initial_trees {
             if !self.search.within_budget() || !self.search.has_node_room() {
@@ -123,7 +123,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
             .add_node(tree, parent, p, self.search.stats.iterations);
         self.search.stats.nodes += 1;
         if self.holds_goal(tree) {
-            self.goal.index.insert(p, n);
+            self.goal.add(n, &self.forest);
         }
         n
     }

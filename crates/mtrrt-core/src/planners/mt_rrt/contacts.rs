@@ -156,7 +156,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         if self.holds_goal(ta) || self.holds_goal(tb) {
             let other = if self.holds_goal(ta) { tb } else { ta };
             for &m in self.forest.nodes(other) {
-                self.goal.index.insert(self.forest.position(m), m);
+                self.goal.add(m, &self.forest);
             }
         }
         self.forest.merge(a, b);

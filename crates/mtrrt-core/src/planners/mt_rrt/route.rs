@@ -9,7 +9,7 @@ use super::guidance::Reach;
 use super::Run;
 use crate::model::Propagator;
 use crate::sampling::Gmm;
-use crate::tree::PointIndex;
+use crate::tree::{Forest, PointIndex};
 use crate::validity::Validity;
 use rand::Rng;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -49,10 +49,16 @@ impl GoalTree {
         }
     }
 
-    /// The goal tree is planted: node `g` at `p`.
-    pub(super) fn plant(&mut self, g: u32, p: [f64; 2]) {
+    /// The goal tree is planted: node `g` of the forest.
+    pub(super) fn plant(&mut self, g: u32, forest: &Forest) {
         self.node = Some(g);
-        self.index.insert(p, g);
+        self.add(g, forest);
+    }
+
+    /// Forest node `n` joins the goal tree.
+    pub(super) fn add(&mut self, n: u32, forest: &Forest) {
+        let point = |m: u32| forest.position(m);
+        self.index.insert(point(n), n, point);
     }
 
     /// The goal tree was deleted.
@@ -109,12 +115,7 @@ impl<P: Propagator, V: Validity> Run<'_, '_, P, V> {
         if d <= lambda {
             return;
         }
-        let near = self
-            .goal
-            .index
-            .site_nodes(site)
-            .next()
-            .expect("a site in the goal index has nodes");
+        let near = self.goal.index.site_head(site);
         debug_assert!(self.holds_goal(self.forest.tree_of[near as usize]));
         let from = self.forest.position(near);
         let k = lambda / d;
