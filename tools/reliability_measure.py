@@ -127,11 +127,11 @@ print(r.stats.nodes, hwm() - before)
 # The documented bytes per node (docs/RELIABILITY.md) that `memory` holds each planner
 # to: while searching, and with the trees copied out (`keep_trees`, the API's default).
 BYTES_PER_NODE = {
-    "rrt": (120, 195),
-    "b2u-rrt": (120, 195),
-    "mt-rrt": (120, 195),
+    "rrt": (110, 195),
+    "b2u-rrt": (110, 195),
+    "mt-rrt": (110, 195),
     "sst": (150, 240),
-    "kpiece": (150, 240),
+    "kpiece": (140, 240),
 }
 # What a run costs beyond its nodes: allocator slack, the outcome, the path.
 CONSTANT = 8 * 2**20

@@ -44,7 +44,7 @@ impl TreeDump {
             .collect();
         TreeDump {
             kind,
-            states: t.states.clone(),
+            states: t.states().collect(),
             parents,
             born: t.born.iter().map(|&b| u64::from(b)).collect(),
         }

@@ -270,7 +270,7 @@ mod tests {
                 let q = [rnd(), rnd()];
                 let (_, d) = t.nearest(q);
                 let brute = (0..t.len())
-                    .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
+                    .map(|i| (t.state(i as u32).x - q[0]).hypot(t.state(i as u32).y - q[1]))
                     .fold(f64::INFINITY, f64::min);
                 assert!((d - brute).abs() < 1e-9, "node {k}: {d} against {brute}");
             }

@@ -4,11 +4,30 @@ use super::{PointIndex, NO_PARENT, SITE_SCAN};
 use crate::robot::{wrap_angle, State};
 use crate::trig::sin_cos;
 
+/// What every node stores of its state: all but the car's fields.
+#[derive(Debug, Clone, Copy)]
+struct Core {
+    x: f64,
+    y: f64,
+    theta: f64,
+    v: f64,
+    omega: f64,
+}
+
+impl Core {
+    fn position(&self) -> [f64; 2] {
+        [self.x, self.y]
+    }
+}
+
 /// A kinodynamic tree: states reached by constant-control arcs from their parents.
-/// States are stored whole (one cache line each): every query reads all five fields.
 #[derive(Debug, Clone)]
 pub struct KinoTree {
-    pub states: Vec<State>,
+    core: Vec<Core>,
+    /// Each node's (steering, trailer heading), stored from the first node with either
+    /// nonzero on (zeros filled in before it): a unicycle's node keeps 40 bytes of
+    /// state, not 56.
+    car: Vec<[f64; 2]>,
     pub parent: Vec<u32>,
     /// The iteration (sample count) at which each node was added, saturating at u32::MAX.
     pub born: Vec<u32>,
@@ -34,7 +53,8 @@ impl KinoTree {
 
     fn rooted(root: State, poses: Option<(PointIndex<4>, f64)>) -> Self {
         let mut t = KinoTree {
-            states: Vec::new(),
+            core: Vec::new(),
+            car: Vec::new(),
             parent: Vec::new(),
             born: Vec::new(),
             failures: Vec::new(),
@@ -50,31 +70,57 @@ impl KinoTree {
         self.poses.is_some()
     }
 
-    fn pose(s: &State, rho: f64) -> [f64; 4] {
+    fn pose(s: &Core, rho: f64) -> [f64; 4] {
         let (sin, cos) = sin_cos(s.theta);
         [s.x, s.y, rho * cos, rho * sin]
     }
 
     pub fn len(&self) -> usize {
-        self.states.len()
+        self.core.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.states.is_empty()
+        self.core.is_empty()
     }
 
     #[inline]
     pub fn state(&self, i: u32) -> State {
-        self.states[i as usize]
+        let c = self.core[i as usize];
+        let [steer, trailer] = self.car.get(i as usize).copied().unwrap_or([0.0; 2]);
+        State {
+            x: c.x,
+            y: c.y,
+            theta: c.theta,
+            v: c.v,
+            omega: c.omega,
+            steer,
+            trailer,
+        }
+    }
+
+    /// Every node's state, in node order.
+    pub fn states(&self) -> impl ExactSizeIterator<Item = State> + '_ {
+        (0..self.len() as u32).map(|i| self.state(i))
     }
 
     pub fn push(&mut self, s: State, parent: u32, born: u64) -> u32 {
-        let id = self.states.len() as u32;
-        self.states.push(s);
+        let id = self.core.len() as u32;
+        self.core.push(Core {
+            x: s.x,
+            y: s.y,
+            theta: s.theta,
+            v: s.v,
+            omega: s.omega,
+        });
+        // Bits, not values: a -0.0 comes back as it went in.
+        if !self.car.is_empty() || (s.steer.to_bits() | s.trailer.to_bits()) != 0 {
+            self.car.resize(id as usize, [0.0; 2]);
+            self.car.push([s.steer, s.trailer]);
+        }
         self.parent.push(parent);
         self.born.push(u32::try_from(born).unwrap_or(u32::MAX));
         self.failures.push(0);
-        let states = &self.states;
+        let states = &self.core;
         self.index
             .insert([s.x, s.y], id, |n| states[n as usize].position());
         if let Some((poses, rho)) = &mut self.poses {
@@ -92,7 +138,7 @@ impl KinoTree {
         if self.indexed <= 1 {
             return false;
         }
-        let states = &self.states;
+        let states = &self.core;
         let s = states[i as usize];
         if self
             .index
@@ -121,7 +167,7 @@ impl KinoTree {
             .nearest_site([p[0], p[1], rho * cos, rho * sin])
             .expect("a tree always has its root");
         let n = poses.site_head(site);
-        let s = &self.states[n as usize];
+        let s = &self.core[n as usize];
         (n, (s.x - p[0]).hypot(s.y - p[1]))
     }
 
@@ -148,7 +194,7 @@ impl KinoTree {
             .index
             .nearest_site(p)
             .expect("a tree always has its root");
-        let at = self.states[self.index.site_head(site) as usize].position();
+        let at = self.core[self.index.site_head(site) as usize].position();
         sees(at).then(|| (self.facing_on_site(site, at, p), d2.sqrt()))
     }
 
@@ -167,7 +213,7 @@ impl KinoTree {
         // Only the most recent few: a robot spinning on one spot can leave thousands
         // of nodes there, and weighing them all would make each query linear.
         for n in [first, second].into_iter().chain(nodes).take(SITE_SCAN) {
-            let s = &self.states[n as usize];
+            let s = &self.core[n as usize];
             let err = wrap_angle(bearing - s.theta).abs();
             if err < best_err {
                 best_err = err;
@@ -209,9 +255,27 @@ mod tests {
         // there (2.68 ..= 2.99) the one nearest 2.8 wins.
         let (n, d) = t.nearest([1.0 + 2.0 * 2.8f64.cos(), 1.0 + 2.0 * 2.8f64.sin()]);
         assert!((d - 2.0).abs() < 1e-12);
-        let theta = t.states[n as usize].theta;
+        let theta = t.state(n).theta;
         assert!((theta - 2.8).abs() < 0.006, "{theta}");
         assert_eq!(t.nearest([4.0, 1.0]).0, 201);
+    }
+
+    #[test]
+    fn car_fields_round_trip_and_a_unicycle_tree_stores_none() {
+        let mut t = KinoTree::new(State::new(0.0, 0.0, 0.0, 0.0, 0.0));
+        t.push(State::new(1.0, 0.0, 0.0, 1.0, 0.0), 0, 0);
+        assert!(t.car.is_empty(), "no car fields while every one is zero");
+        let mut car = State::new(2.0, 0.0, 0.1, 1.0, 0.2);
+        car.steer = -0.0;
+        car.trailer = 0.3;
+        let id = t.push(car, 1, 0);
+        assert_eq!(t.car.len(), t.len());
+        assert_eq!(t.state(id).steer.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(t.state(id), car);
+        assert_eq!(t.state(1), State::new(1.0, 0.0, 0.0, 1.0, 0.0));
+        let plain = t.push(State::new(3.0, 0.0, 0.0, 1.0, 0.0), id, 0);
+        assert_eq!(t.state(plain).trailer, 0.0);
+        assert_eq!(t.states().count(), 4);
     }
 
     #[test]
@@ -227,7 +291,7 @@ mod tests {
             let q = [rnd(), rnd()];
             let (_, d) = t.nearest(q);
             let brute = (0..t.len())
-                .map(|i| (t.states[i].x - q[0]).hypot(t.states[i].y - q[1]))
+                .map(|i| (t.state(i as u32).x - q[0]).hypot(t.state(i as u32).y - q[1]))
                 .fold(f64::INFINITY, f64::min);
             assert!((d - brute).abs() < 1e-9);
         }
@@ -263,9 +327,9 @@ mod tests {
             let (n, d) = t.nearest_pose(q, th);
             let brute = (0..t.len())
                 .filter(|&i| !retired[i])
-                .map(|i| pose_d(&t.states[i], q, th))
+                .map(|i| pose_d(&t.state(i as u32), q, th))
                 .fold(f64::INFINITY, f64::min);
-            let s = t.states[n as usize];
+            let s = t.state(n);
             assert!(!retired[n as usize]);
             assert!((pose_d(&s, q, th) - brute).abs() < 1e-9);
             assert!((d - (s.x - q[0]).hypot(s.y - q[1])).abs() < 1e-12);
