@@ -49,13 +49,14 @@ impl CoarseGrid {
     /// False only when no marked point lies within `r` of `p` (r as given to `new`).
     pub fn any_near(&self, p: [f64; 2]) -> bool {
         let (i, j) = self.cell_of(p);
-        let rows = j.saturating_sub(1)..=(j + 1).min(self.rows - 1);
-        rows.into_iter().any(|jj| {
-            let row = &self.marked[jj * self.cols..][..self.cols];
-            row[i.saturating_sub(1)..=(i + 1).min(self.cols - 1)]
-                .iter()
-                .any(|&m| m)
-        })
+        let (i0, i1) = (i.saturating_sub(1), (i + 1).min(self.cols - 1));
+        for jj in j.saturating_sub(1)..=(j + 1).min(self.rows - 1) {
+            let row = jj * self.cols;
+            if self.marked[row + i0..=row + i1].contains(&true) {
+                return true;
+            }
+        }
+        false
     }
 }
 
