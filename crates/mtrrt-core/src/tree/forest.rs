@@ -29,6 +29,12 @@ pub struct Forest {
     edge_next: Vec<u32>,
 }
 
+/// The nodes' positions, for the index (a borrow of the coordinates alone, so that the
+/// index can be borrowed mutably beside it).
+fn points<'a>(x: &'a [f64], y: &'a [f64]) -> impl Fn(u32) -> [f64; 2] + 'a {
+    |n| [x[n as usize], y[n as usize]]
+}
+
 impl Forest {
     pub fn new() -> Self {
         Forest {
@@ -82,8 +88,7 @@ impl Forest {
             .as_mut()
             .expect("adding to a live tree")
             .push(n);
-        let (x, y) = (&self.x, &self.y);
-        self.index.insert(p, n, |m| [x[m as usize], y[m as usize]]);
+        self.index.insert(n, points(&self.x, &self.y));
         n
     }
 
@@ -160,10 +165,8 @@ impl Forest {
     /// Deletes a tree and its nodes from the index.
     pub fn remove_tree(&mut self, tree: u32) {
         if let Some(nodes) = self.trees[tree as usize].take() {
-            let (x, y) = (&self.x, &self.y);
-            let point = |m: u32| [x[m as usize], y[m as usize]];
             for n in nodes {
-                self.index.remove(point(n), n, point);
+                self.index.remove(n, points(&self.x, &self.y));
             }
             self.alive -= 1;
         }

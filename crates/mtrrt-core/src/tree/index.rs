@@ -75,9 +75,10 @@ impl<const K: usize> PointIndex<K> {
         (point(self.head[site as usize] & !EMPTY) == *p).then_some(site)
     }
 
-    /// Indexes `node` at `p`.
-    pub fn insert(&mut self, p: [f64; K], node: u32, point: impl Fn(u32) -> [f64; K]) {
+    /// Indexes `node` (at `point(node)`).
+    pub fn insert(&mut self, node: u32, point: impl Fn(u32) -> [f64; K]) {
         assert!(node < EMPTY, "node ids stay below 2^31");
+        let p = point(node);
         let n = node as usize;
         if self.site_of.len() <= n {
             self.site_of.resize(n + 1, NONE);
@@ -105,8 +106,8 @@ impl<const K: usize> PointIndex<K> {
         }
     }
 
-    /// Removes `node`, indexed at `p`; false if it was not indexed.
-    pub fn remove(&mut self, p: [f64; K], node: u32, point: impl Fn(u32) -> [f64; K]) -> bool {
+    /// Removes `node`; false if it was not indexed.
+    pub fn remove(&mut self, node: u32, point: impl Fn(u32) -> [f64; K]) -> bool {
         let site = self.site_of.get(node as usize).copied().unwrap_or(NONE);
         if site == NONE {
             return false;
@@ -132,6 +133,7 @@ impl<const K: usize> PointIndex<K> {
             return true;
         }
         self.head[s] = EMPTY | node;
+        let p = point(node);
         // kiddo's `remove` can miss a point that sits on a split plane; the index must
         // never keep an empty site, so it is rebuilt from the live ones then.
         if self.kd.remove(&p, site) == 0 {
@@ -297,12 +299,12 @@ mod tests {
             .map(|k| [f64::from(k % 7), f64::from(k) * 0.37 % 50.0])
             .collect();
         let point = |n: u32| pts[n as usize];
-        for (k, p) in pts.iter().enumerate() {
-            idx.insert(*p, k as u32, point);
+        for k in 0..pts.len() as u32 {
+            idx.insert(k, point);
         }
-        for (k, p) in pts.iter().enumerate().rev() {
-            assert!(idx.remove(*p, k as u32, point));
-            assert!(!idx.remove(*p, k as u32, point), "removed once only");
+        for k in (0..pts.len()).rev() {
+            assert!(idx.remove(k as u32, point));
+            assert!(!idx.remove(k as u32, point), "removed once only");
             if k % 500 == 0 && k > 0 {
                 assert_eq!(idx.kd.size() as usize, idx.live_sites());
                 let (_, site) = idx.nearest_site([3.0, 3.0]).unwrap();

@@ -20,6 +20,21 @@ impl Core {
     }
 }
 
+/// The nodes' positions, for the position index (a borrow of the states alone, so that
+/// the index can be borrowed mutably beside it).
+fn positions(core: &[Core]) -> impl Fn(u32) -> [f64; 2] + '_ {
+    |n| core[n as usize].position()
+}
+
+/// The nodes' poses (x, y, rho cos theta, rho sin theta), for the pose index.
+fn pose_points(core: &[Core], rho: f64) -> impl Fn(u32) -> [f64; 4] + '_ {
+    move |n| {
+        let s = &core[n as usize];
+        let (sin, cos) = sin_cos(s.theta);
+        [s.x, s.y, rho * cos, rho * sin]
+    }
+}
+
 /// A kinodynamic tree: states reached by constant-control arcs from their parents.
 #[derive(Debug, Clone)]
 pub struct KinoTree {
@@ -70,11 +85,6 @@ impl KinoTree {
         self.poses.is_some()
     }
 
-    fn pose(s: &Core, rho: f64) -> [f64; 4] {
-        let (sin, cos) = sin_cos(s.theta);
-        [s.x, s.y, rho * cos, rho * sin]
-    }
-
     pub fn len(&self) -> usize {
         self.core.len()
     }
@@ -120,13 +130,9 @@ impl KinoTree {
         self.parent.push(parent);
         self.born.push(u32::try_from(born).unwrap_or(u32::MAX));
         self.failures.push(0);
-        let states = &self.core;
-        self.index
-            .insert([s.x, s.y], id, |n| states[n as usize].position());
+        self.index.insert(id, positions(&self.core));
         if let Some((poses, rho)) = &mut self.poses {
-            let rho = *rho;
-            let pose = |n: u32| Self::pose(&states[n as usize], rho);
-            poses.insert(pose(id), id, pose);
+            poses.insert(id, pose_points(&self.core, *rho));
         }
         self.indexed += 1;
         id
@@ -138,16 +144,9 @@ impl KinoTree {
         if self.indexed <= 1 {
             return false;
         }
-        let states = &self.core;
-        let s = states[i as usize];
-        if self
-            .index
-            .remove([s.x, s.y], i, |n| states[n as usize].position())
-        {
+        if self.index.remove(i, positions(&self.core)) {
             if let Some((poses, rho)) = &mut self.poses {
-                let rho = *rho;
-                let pose = |n: u32| Self::pose(&states[n as usize], rho);
-                let removed = poses.remove(pose(i), i, pose);
+                let removed = poses.remove(i, pose_points(&self.core, *rho));
                 debug_assert!(removed, "the two indexes hold the same nodes");
             }
             self.indexed -= 1;

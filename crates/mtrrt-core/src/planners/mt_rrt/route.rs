@@ -57,8 +57,7 @@ impl GoalTree {
 
     /// Forest node `n` joins the goal tree.
     pub(super) fn add(&mut self, n: u32, forest: &Forest) {
-        let point = |m: u32| forest.position(m);
-        self.index.insert(point(n), n, point);
+        self.index.insert(n, |m| forest.position(m));
     }
 
     /// The goal tree was deleted.
